@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(imutrack VERSION 0.1.0 LANGUAGES CXX)
+
+# One library per top-level folder, each depending only downwards:
+#   tracker (Eigen only)  <-  drivers, calibration  <-  apps
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2, not -O3 and not -march=native: GCC 12.2 miscompiles Eigen::Quaternionf::normalize() in loops
+# with AVX-512 on the CI CPU, and the shipped flags are the ones the tests run under.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(IMUTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(IMUTRACK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(IMUTRACK_WERROR "Treat warnings as errors" OFF)
+set(IMUTRACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+add_library(imutrack_warnings INTERFACE)
+target_compile_options(imutrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                   -Wnon-virtual-dtor -Wold-style-cast)
+if(IMUTRACK_WERROR)
+  target_compile_options(imutrack_warnings INTERFACE -Werror)
+endif()
+
+if(IMUTRACK_SANITIZE)
+  add_compile_options(-fsanitize=${IMUTRACK_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${IMUTRACK_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(tracker)
+add_subdirectory(drivers)
+add_subdirectory(calibration)
+add_subdirectory(apps/imutrack)
+
+if(IMUTRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IMUTRACK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# The imutrack command: the subcommands live in a library so the tests can run them in-process.
+add_library(imutrack_commands
+  cli_values.cpp
+  replay.cpp
+  replay_command.cpp)
+target_include_directories(imutrack_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(imutrack_commands
+  PUBLIC imutrack::tracker imutrack::drivers imutrack::calibration CLI11::CLI11
+  PRIVATE imutrack_warnings)
+
+add_executable(imutrack main.cpp)
+target_link_libraries(imutrack PRIVATE imutrack_commands imutrack_warnings)

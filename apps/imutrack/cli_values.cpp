@@ -1,0 +1,66 @@
+#include "cli_values.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+namespace imutrack::cli {
+
+namespace {
+
+std::vector<double> parse_numbers(std::string_view option, std::string_view text, char separator,
+                                  std::size_t count, std::string_view expected) {
+  const auto fail = [&] {
+    return UsageError(std::string(option) + ": expected " + std::string(expected) + ", got \"" +
+                      std::string(text) + "\"");
+  };
+  std::vector<double> values;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = text.find(separator, start);
+    std::string_view field = text.substr(start, end - start);
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
+    if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size() ||
+        !std::isfinite(v)) {
+      throw fail();
+    }
+    values.push_back(v);
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  if (values.size() != count) throw fail();
+  return values;
+}
+
+}  // namespace
+
+Eigen::Vector3d parse_vector3(std::string_view option, std::string_view text,
+                              std::string_view expected) {
+  const auto v = parse_numbers(option, text, ',', 3, expected);
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Quaterniond parse_quaternion(std::string_view option, std::string_view text) {
+  const auto v = parse_numbers(option, text, ',', 4, "a unit quaternion w,x,y,z (scalar first)");
+  Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
+  if (std::abs(q.norm() - 1.0) > 1e-6) {
+    throw UsageError(std::string(option) + ": expected a unit quaternion w,x,y,z, got \"" +
+                     std::string(text) + "\" of norm " + std::to_string(q.norm()));
+  }
+  return q.normalized();
+}
+
+TimeWindow parse_time_window(std::string_view option, std::string_view text) {
+  const auto v = parse_numbers(option, text, ':', 2, "a time window T0:T1 in seconds");
+  if (!(v[1] > v[0])) {
+    throw UsageError(std::string(option) + ": expected T0:T1 with T1 after T0, got \"" +
+                     std::string(text) + "\"");
+  }
+  return {v[0], v[1]};
+}
+
+}  // namespace imutrack::cli

@@ -1,0 +1,35 @@
+// imutrack: IMU orientation tracking. Each subcommand is added by its own file.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "cli_values.hpp"
+#include "imutrack/drivers/io_error.hpp"
+#include "replay_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"imutrack: IMU orientation tracking on S³"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "imutrack 0.1.0");
+  std::map<std::string, std::function<int()>> actions;
+  actions["replay"] = imutrack::add_replay_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  const std::string name = app.get_subcommands().front()->get_name();
+  try {
+    return actions.at(name)();
+  } catch (const imutrack::cli::UsageError& e) {
+    std::fprintf(stderr, "imutrack %s: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const imutrack::IoError& e) {
+    std::fprintf(stderr, "imutrack %s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}

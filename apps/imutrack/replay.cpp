@@ -1,0 +1,179 @@
+#include "replay.hpp"
+
+#include <memory>
+
+#include "cli_values.hpp"
+#include "imutrack/drivers/io_error.hpp"
+#include "imutrack/drivers/movement_segments.hpp"
+#include "imutrack/drivers/orientation_csv_writer.hpp"
+#include "imutrack/drivers/query_times_reader.hpp"
+#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/drivers/truth_log_reader.hpp"
+#include "imutrack/tracker/estimate_resampler.hpp"
+
+namespace imutrack {
+
+namespace {
+
+RestBiasAccumulator mean_gyro_over_window(const std::string& log_path, TimeWindow window) {
+  SampleLogReader reader(log_path);
+  RestBiasAccumulator rest(window);
+  ImuSample sample;
+  while (!rest.past_window() && reader.next(sample)) rest.add(sample);
+  if (rest.count() == 0) {
+    throw cli::UsageError("--bias-window: no sample of " + log_path + " lies in " +
+                          std::to_string(window.begin_s) + ":" + std::to_string(window.end_s) +
+                          " s");
+  }
+  return rest;
+}
+
+Eigen::Quaterniond first_valid_truth(const std::string& truth_path) {
+  TruthLogReader truth(truth_path);
+  TruthSample row;
+  while (truth.next(row)) {
+    if (row.valid) return row.q;
+  }
+  throw IoError::in_file(truth_path, "--init-from-truth: no valid (non-nan) row in the truth log");
+}
+
+// Scores estimates against a truth log read alongside them: each truth row is compared with the
+// estimate resampled at its time.
+class TruthScorer {
+ public:
+  TruthScorer(const std::string& truth_path, const std::string& segments_path,
+              ScoreAlignment alignment)
+      : truth_(truth_path), alignment_(alignment) {
+    if (!segments_path.empty()) segments_ = read_movement_segments(segments_path);
+    score_.segments = segments_.size();
+    advance();
+  }
+
+  /// Scores every truth row the resampler can now answer.
+  void drain(const EstimateResampler& estimates) {
+    while (pending_ && row_.t_s <= estimates.newest_t()) {
+      if (row_.valid && in_segments(row_.t_s)) score(estimates.at(row_.t_s));
+      advance();
+    }
+  }
+
+  ReplayScore take() { return score_; }
+
+ private:
+  void advance() {
+    pending_ = truth_.next(row_);
+    if (pending_) {
+      ++score_.truth_rows;
+      if (row_.valid) ++score_.truth_valid_rows;
+    }
+  }
+
+  bool in_segments(double t) const {
+    if (segments_.empty()) return true;
+    for (const auto& s : segments_) {
+      if (s.contains(t)) return true;
+    }
+    return false;
+  }
+
+  void score(const Estimate& e) {
+    if (e.status & kStatusOutOfRange) return;
+    if (!score_.aligned_at_s) {
+      score_.aligned_at_s = row_.t_s;
+      // World-frame rotation that takes the estimate onto the truth: truth = A ⊗ estimate.
+      if (alignment_ == ScoreAlignment::first_scored_row) {
+        score_.world_alignment = (row_.q * e.q.conjugate()).normalized();
+      }
+    }
+    score_.rms.add(orientation_error(score_.world_alignment * e.q, row_.q));
+  }
+
+  TruthLogReader truth_;
+  std::vector<TimeSegment> segments_;
+  ScoreAlignment alignment_;
+  TruthSample row_;
+  bool pending_ = false;
+  ReplayScore score_;
+};
+
+}  // namespace
+
+ReplayReport run_replay(const ReplayOptions& options) {
+  ReplayReport report;
+  TrackerParams params = options.tracker;
+  if (options.bias_window) {
+    if (options.log_path == "-") {
+      throw cli::UsageError("--bias-window reads the log twice and cannot be used with stdin");
+    }
+    const RestBiasAccumulator rest = mean_gyro_over_window(options.log_path, *options.bias_window);
+    params.gyro_bias_rad_s = rest.mean_rad_s();
+    report.bias_window_samples = rest.count();
+    report.bias_window_stddev_rad_s = rest.stddev_rad_s();
+  }
+  if (options.init_from_truth) {
+    if (options.truth_path.empty()) throw cli::UsageError("--init-from-truth needs --truth");
+    params.initial_orientation = first_valid_truth(options.truth_path);
+  }
+  if (!options.segments_path.empty() && options.truth_path.empty()) {
+    throw cli::UsageError("--segments needs --truth");
+  }
+
+  // Inputs first, so that a missing or malformed input never truncates an existing output file.
+  SampleLogReader reader(options.log_path);
+  std::unique_ptr<TruthScorer> scorer;
+  if (!options.truth_path.empty()) {
+    scorer =
+        std::make_unique<TruthScorer>(options.truth_path, options.segments_path, options.alignment);
+  }
+  std::unique_ptr<QueryTimesReader> queries;
+  if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
+  std::unique_ptr<OrientationCsvWriter> writer;
+  if (!options.output_path.empty()) {
+    writer = std::make_unique<OrientationCsvWriter>(options.output_path);
+  }
+
+  Tracker tracker(params);
+  EstimateResampler resampler;
+  double query_t = 0.0;
+  bool query_pending = queries && queries->next(query_t);
+  bool first = true;
+  ImuSample sample;
+  while (reader.next(sample)) {
+    const Estimate& e = tracker.update(sample);
+    if (e.status & kStatusRejected) continue;
+    if (first) {
+      report.first_t_s = e.t_s;
+      report.initial_orientation = e.q;
+      first = false;
+    }
+    resampler.push(e);
+    if (scorer) scorer->drain(resampler);
+    if (queries) {
+      while (query_pending && query_t <= resampler.newest_t()) {
+        if (writer) writer->write(resampler.at(query_t));
+        ++report.rows_written;
+        query_pending = queries->next(query_t);
+      }
+    } else if (writer) {
+      writer->write(e);
+      ++report.rows_written;
+    }
+  }
+  // Query times after the last estimate cannot be interpolated; they are still answered, so the
+  // output has one row per query.
+  while (query_pending) {
+    if (writer) writer->write(EstimateResampler::out_of_range(query_t));
+    ++report.rows_written;
+    query_pending = queries->next(query_t);
+  }
+  if (writer) writer->close();
+
+  report.counters = tracker.counters();
+  report.gyro_bias_rad_s = params.gyro_bias_rad_s;
+  report.last_t_s = tracker.estimate().t_s;
+  report.final_orientation = tracker.estimate().q;
+  if (scorer) report.score = scorer->take();
+  return report;
+}
+
+}  // namespace imutrack

@@ -1,0 +1,130 @@
+#include "replay_command.hpp"
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "cli_values.hpp"
+#include "replay.hpp"
+
+namespace imutrack {
+
+namespace {
+
+struct ReplayArguments {
+  ReplayOptions options;
+  std::string bias;
+  std::string bias_window;
+  std::string init;
+  std::string integrator = "first";
+  std::string align = "first";
+};
+
+void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
+  const auto& c = r.counters;
+  std::fprintf(out, "replayed %llu samples of %s, t = %.6f .. %.6f s: %llu integrated",
+               static_cast<unsigned long long>(c.samples), options.log_path.c_str(), r.first_t_s,
+               r.last_t_s, static_cast<unsigned long long>(c.integrated));
+  if (c.gaps) std::fprintf(out, ", %llu gaps", static_cast<unsigned long long>(c.gaps));
+  if (c.rejected_non_finite) {
+    std::fprintf(out, ", %llu refused (non-finite)",
+                 static_cast<unsigned long long>(c.rejected_non_finite));
+  }
+  std::fprintf(out, "\n");
+  const Eigen::Vector3d b = r.gyro_bias_rad_s * 1e3;
+  std::fprintf(out, "gyro bias: %.4f, %.4f, %.4f mrad/s", b.x(), b.y(), b.z());
+  if (options.bias_window) {
+    std::fprintf(out, " (mean of %llu samples in %g:%g s)",
+                 static_cast<unsigned long long>(r.bias_window_samples),
+                 options.bias_window->begin_s, options.bias_window->end_s);
+  }
+  std::fprintf(out, "\n");
+  if (!r.score) return;
+  const ReplayScore& s = *r.score;
+  std::fprintf(out, "scored %llu of %llu valid truth rows",
+               static_cast<unsigned long long>(s.rms.count()),
+               static_cast<unsigned long long>(s.truth_valid_rows));
+  if (s.segments)
+    std::fprintf(out, " in %llu segments", static_cast<unsigned long long>(s.segments));
+  if (s.aligned_at_s && options.alignment == ScoreAlignment::first_scored_row) {
+    std::fprintf(out, ", world frame aligned to truth at t = %.6f s (by %.3f deg)", *s.aligned_at_s,
+                 2.0 * std::atan2(s.world_alignment.vec().norm(), std::abs(s.world_alignment.w())) *
+                     180.0 / std::numbers::pi);
+  }
+  std::fprintf(out, "\n");
+  std::fprintf(out, "RMS error: total %.3f deg, heading %.3f deg, inclination %.3f deg\n",
+               s.rms.total_deg(), s.rms.heading_deg(), s.rms.inclination_deg());
+}
+
+}  // namespace
+
+std::function<int()> add_replay_command(CLI::App& app) {
+  auto args = std::make_shared<ReplayArguments>();
+  ReplayOptions& o = args->options;
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Run the tracker over a recorded sample log (plain or .gz) as fast as possible");
+  cmd->add_option("LOG", o.log_path, "Sample log: t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]; - for stdin")
+      ->required();
+  cmd->add_option("-o,--output", o.output_path,
+                  "Write the orientation CSV here (- for stdout): "
+                  "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status");
+  auto* bias = cmd->add_option("--bias", args->bias, "Gyro bias bx,by,bz in rad/s (default 0)");
+  cmd->add_option("--bias-window", args->bias_window,
+                  "Gyro bias = mean gyro over T0:T1 s of the log (a rest)")
+      ->excludes(bias);
+  cmd->add_option("--integrator", args->integrator,
+                  "first: exact exp-map step; second: with two-sample coning correction")
+      ->check(CLI::IsMember({"first", "second"}))
+      ->default_str("first");
+  auto* init = cmd->add_option("--init", args->init,
+                               "Initial orientation w,x,y,z, body to world (default: from the "
+                               "first accelerometer reading with yaw 0, else identity)");
+  cmd->add_flag("--init-from-truth", o.init_from_truth,
+                "Initial orientation = the first valid row of --truth")
+      ->excludes(init);
+  cmd->add_option("--max-gap", o.tracker.max_gap_s,
+                  "Do not integrate over intervals longer than this, seconds")
+      ->check(CLI::PositiveNumber)
+      ->default_val(o.tracker.max_gap_s);
+  auto* truth = cmd->add_option("--truth", o.truth_path,
+                                "Truth log t_s,qw,qx,qy,qz (nan allowed): print RMS error angles");
+  cmd->add_option("--segments", o.segments_path,
+                  "Score only inside these segments (t_start_s,t_end_s per row)")
+      ->needs(truth);
+  cmd->add_option("--align", args->align,
+                  "first: rotate the world frame onto the truth at the first scored row "
+                  "(gyro-only heading is arbitrary); none: score as is")
+      ->check(CLI::IsMember({"first", "none"}))
+      ->default_str("first");
+  cmd->add_option("--at", o.at_path,
+                  "Write the orientation at these times (a CSV with a t_s column), by slerp "
+                  "between estimates, instead of at every sample");
+
+  return [args, cmd]() {
+    ReplayOptions& opt = args->options;
+    if (!args->bias.empty()) {
+      opt.tracker.gyro_bias_rad_s =
+          cli::parse_vector3("--bias", args->bias, "three numbers bx,by,bz in rad/s");
+    }
+    if (!args->bias_window.empty()) {
+      opt.bias_window = cli::parse_time_window("--bias-window", args->bias_window);
+    }
+    if (!args->init.empty())
+      opt.tracker.initial_orientation = cli::parse_quaternion("--init", args->init);
+    opt.tracker.integrator =
+        args->integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+    opt.alignment = args->align == "none" ? ScoreAlignment::none : ScoreAlignment::first_scored_row;
+    if (!opt.at_path.empty() && opt.output_path.empty()) {
+      throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
+    }
+    const ReplayReport report = run_replay(opt);
+    // The report goes where the orientation CSV does not.
+    print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
+    (void)cmd;
+    return 0;
+  };
+}
+
+}  // namespace imutrack

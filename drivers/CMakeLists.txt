@@ -1,0 +1,17 @@
+# Everything that turns bytes from outside into samples and back: sample logs (plain or gzip) and,
+# later, serial ports and device protocols.
+add_library(imutrack_drivers
+  src/io_error.cpp
+  src/line_source.cpp
+  src/csv_table_reader.cpp
+  src/sample_log_reader.cpp
+  src/sample_log_writer.cpp
+  src/truth_log_reader.cpp
+  src/movement_segments.cpp
+  src/query_times_reader.cpp
+  src/csv_number_format.cpp
+  src/csv_file_writer.cpp
+  src/orientation_csv_writer.cpp)
+add_library(imutrack::drivers ALIAS imutrack_drivers)
+target_include_directories(imutrack_drivers PUBLIC include)
+target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)

@@ -1,0 +1,32 @@
+// What the tracker says after each sample, and the flags that tell how it got there (as x-io Fusion
+// exposes its internal states: a user must be able to see what the filter did with each sample).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+
+namespace imutrack {
+
+/// Bits of Estimate::status. 0 means a normal, integrated sample.
+enum StatusFlag : std::uint32_t {
+  kStatusFirstSample = 1u << 0,  ///< starts the stream: the initial orientation, nothing integrated
+  kStatusGap = 1u << 1,  ///< came after a gap longer than TrackerParams::max_gap_s; not integrated
+  kStatusRejectedNonFinite = 1u << 2,  ///< refused: time or gyro not finite; state unchanged
+  kStatusRejectedTime = 1u << 3,       ///< refused: time not after the previous sample's
+  kStatusRenormalized = 1u << 4,       ///< |q| had drifted past tolerance and was renormalised
+  kStatusInterpolated = 1u << 5,       ///< resampled between two estimates at a query time (slerp)
+  kStatusOutOfRange = 1u << 6,         ///< query time outside the estimates' span; q is NaN
+};
+
+inline constexpr std::uint32_t kStatusRejected = kStatusRejectedNonFinite | kStatusRejectedTime;
+
+struct Estimate {
+  double t_s = 0.0;                                       ///< time of the sample, seconds
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< body → world (eq. 2.4)
+  Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected body rate, rad/s
+  Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();   ///< gyro bias subtracted, rad/s
+  std::uint32_t status = 0;                               ///< StatusFlag bits
+  std::uint64_t sequence = 0;  ///< 0-based index of the sample among all fed, refused ones included
+};
+
+}  // namespace imutrack

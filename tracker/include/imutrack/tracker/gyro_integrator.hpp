@@ -1,0 +1,71 @@
+// Integration of body-frame gyro samples on S³.
+//
+// A sample k holds its rate ω_k over its interval (t_{k−1}, t_k], Δt = t_k − t_{k−1} taken from the
+// samples' own timestamps. From ω = 2 q⁻¹ q̇ (eq. 2.5), a rate held constant for Δt moves q along
+//   q_k = q_{k−1} ⊗ exp(ω_k Δt / 2)                                   (first order, eq. 2.7)
+// which is exact for a fixed rotation axis. When the axis itself moves (coning), interval-averaged
+// rates lose the non-commuting part; the classic two-sample coning correction restores it to second
+// order in the interval:
+//   Δθ_k = ω_k Δt,  φ_k = Δθ_k + (1/12) Δθ_{k−1} × Δθ_k,  q_k = q_{k−1} ⊗ exp(φ_k / 2).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "imutrack/tracker/s3.hpp"
+
+namespace imutrack {
+
+enum class IntegratorOrder : unsigned char {
+  first,   ///< exact exp-map step per sample
+  second,  ///< exp-map step with the two-sample coning correction
+};
+
+/// The integrator's whole state. Plain data, so callers can inspect or checkpoint it.
+struct GyroIntegratorState {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< body → world orientation
+  Eigen::Vector3d previous_delta_theta_rad =
+      Eigen::Vector3d::Zero();  ///< Δθ_{k−1} = ω_{k−1} Δt, rad
+};
+
+class GyroIntegrator {
+ public:
+  /// |q| drifts from 1 by rounding only; it is renormalised once the drift exceeds this (unitless).
+  static constexpr double kRenormalizeTolerance = 1e-12;
+
+  explicit GyroIntegrator(IntegratorOrder order = IntegratorOrder::first,
+                          const Eigen::Quaterniond& q0 = Eigen::Quaterniond::Identity())
+      : order_(order) {
+    reset(q0);
+  }
+
+  /// Advances by one sample: body rate ω (rad/s) held for dt (s). Returns true when the step had
+  /// to renormalise q. Does not allocate, throw or log.
+  bool step(const Eigen::Vector3d& omega_rad_s, double dt_s) {
+    const Eigen::Vector3d delta_theta = omega_rad_s * dt_s;
+    Eigen::Vector3d phi = delta_theta;
+    if (order_ == IntegratorOrder::second) {
+      phi += state_.previous_delta_theta_rad.cross(delta_theta) * (1.0 / 12.0);
+      state_.previous_delta_theta_rad = delta_theta;
+    }
+    state_.q = state_.q * s3::exp<double>(0.5 * phi);
+    return s3::renormalize_if_drifted(state_.q, kRenormalizeTolerance);
+  }
+
+  /// Sets the orientation and forgets the previous interval (the coning term needs two adjacent
+  /// intervals; after a reset or a gap there is no previous one).
+  void reset(const Eigen::Quaterniond& q) {
+    state_.q = q.normalized();
+    forget_previous_interval();
+  }
+  void forget_previous_interval() { state_.previous_delta_theta_rad.setZero(); }
+
+  const Eigen::Quaterniond& orientation() const { return state_.q; }
+  const GyroIntegratorState& state() const { return state_; }
+  IntegratorOrder order() const { return order_; }
+
+ private:
+  IntegratorOrder order_;
+  GyroIntegratorState state_;
+};
+
+}  // namespace imutrack

@@ -1,0 +1,152 @@
+// Lie-group operations on the unit-quaternion sphere S³.
+//
+// Conventions (see README "Conventions"; equation numbers refer to the quaternion preliminaries,
+// chapter 2, that the project's math follows):
+//   * Hamilton quaternions, scalar first (w, x, y, z) in every file and message; Eigen::Quaternion
+//   in
+//     code (whose coefficient *storage* is x, y, z, w -- never index coeffs() by hand).
+//   * A unit quaternion q maps body-frame vectors to the world frame: v_w = q v_b q⁻¹ (eq. 2.4).
+//   * Tangent vectors are the "half-angle" vectors of eq. 2.7: exp(v) rotates by 2|v| about v̂. A
+//   body
+//     rate ω held for Δt therefore enters as exp(ω Δt / 2) (eq. 2.5); rotation angles shown to
+//     users are 2·dist, in degrees.
+//
+// The names follow manif and Sophus: compose, inverse, exp, log, dist, slerp. Everything is a
+// template on the scalar so that a float instantiation serves small targets; the tracker uses
+// double.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace imutrack::s3 {
+
+template <typename Scalar>
+using Quaternion = Eigen::Quaternion<Scalar>;
+template <typename Scalar>
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+
+namespace detail {
+// Below this |v|² the Taylor polynomials in exp() are exact to the scalar's rounding: the first
+// term left out is θ¹⁴/14! ≈ 4e-20 at θ = 0.25 for double, θ⁸/8! ≈ 4e-12 at θ = 0.1 for float. This
+// is the path every realistic sample takes (θ = |ω|Δt/2 = 0.25 rad is 2,865 °/s at 100 Hz), and it
+// needs no sqrt and no libm call.
+template <typename Scalar>
+constexpr Scalar kExpSeriesMaxSquaredNorm = std::is_same_v<Scalar, float> ? Scalar(0.01)
+                                                                          : Scalar(0.0625);
+}  // namespace detail
+
+/// q1 ⊗ q2, the Hamilton product (eq. 2.2, 2.3). Applies q2 first, then q1, to body vectors.
+template <typename Scalar>
+Quaternion<Scalar> compose(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2) {
+  return q1 * q2;
+}
+
+/// q⁻¹ = (w, −x, −y, −z) / |q|² (eq. 2.3 and the text below it); for unit q the conjugate.
+template <typename Scalar>
+Quaternion<Scalar> inverse(const Quaternion<Scalar>& q) {
+  return q.inverse();
+}
+
+/// exp(v) = (cos|v|, v̂ sin|v|) (eq. 2.7), a unit quaternion rotating by 2|v| about v̂.
+/// Exact to rounding for every v; small |v| use a series in |v|² that avoids sqrt, sin and cos.
+template <typename Scalar>
+Quaternion<Scalar> exp(const Vector3<Scalar>& v) {
+  const Scalar t2 = v.squaredNorm();
+  Scalar cos_t;
+  Scalar sin_t_over_t;
+  if (t2 <= detail::kExpSeriesMaxSquaredNorm<Scalar>) {
+    // Horner form of cos θ = Σ (−θ²)ⁿ/(2n)! and sin θ / θ = Σ (−θ²)ⁿ/(2n+1)!, through θ¹².
+    cos_t = Scalar(1) -
+            t2 / 2 *
+                (Scalar(1) -
+                 t2 / 12 *
+                     (Scalar(1) -
+                      t2 / 30 *
+                          (Scalar(1) - t2 / 56 * (Scalar(1) - t2 / 90 * (Scalar(1) - t2 / 132)))));
+    sin_t_over_t =
+        Scalar(1) -
+        t2 / 6 *
+            (Scalar(1) -
+             t2 / 20 *
+                 (Scalar(1) -
+                  t2 / 42 *
+                      (Scalar(1) - t2 / 72 * (Scalar(1) - t2 / 110 * (Scalar(1) - t2 / 156)))));
+  } else {
+    const Scalar t = std::sqrt(t2);
+    cos_t = std::cos(t);
+    sin_t_over_t = std::sin(t) / t;
+  }
+  return Quaternion<Scalar>(cos_t, sin_t_over_t * v.x(), sin_t_over_t * v.y(),
+                            sin_t_over_t * v.z());
+}
+
+/// log(q) (eq. 2.8): the half-angle vector v with exp(v) = ±q and |v| ≤ π/2, i.e. the shortest of
+/// the two representatives q and −q of one rotation. Robust at w → 0 (|v| → π/2) and at w → ±1
+/// (v → 0, where atan(|v|/w)/|v| is replaced by its series). q must be of unit length.
+template <typename Scalar>
+Vector3<Scalar> log(const Quaternion<Scalar>& q) {
+  // q and −q are one rotation (eq. 2.4); taking w ≥ 0 picks the shorter geodesic.
+  const Scalar sign = q.w() < Scalar(0) ? Scalar(-1) : Scalar(1);
+  const Scalar w = sign * q.w();
+  const Vector3<Scalar> u = sign * q.vec();
+  const Scalar n2 = u.squaredNorm();
+  // For n = |u| ≪ w: atan(n/w)/n = (1/w)(1 − r/3 + r²/5 − r³/7), r = n²/w²; the first term left
+  // out, r⁴/9, is below rounding when n² < sqrt(eps)-ish. Near w = 0 the general branch is exact.
+  constexpr Scalar kSeriesMaxSquaredNorm =
+      std::is_same_v<Scalar, float> ? Scalar(1e-4) : Scalar(1e-8);
+  if (n2 < kSeriesMaxSquaredNorm) {
+    const Scalar r = n2 / (w * w);
+    return u * ((Scalar(1) - r * (Scalar(1) / 3 - r * (Scalar(1) / 5 - r / 7))) / w);
+  }
+  const Scalar n = std::sqrt(n2);
+  return u * (std::atan2(n, w) / n);
+}
+
+/// Geodesic distance dist(q1, q2) = |log(q1⁻¹ q2)| (eq. 2.9), in [0, π/2]: half the angle of the
+/// rotation between them. Bi-invariant (eq. 2.10). Computed as atan2(|v|, |w|) of the relative
+/// quaternion, which is accurate for both tiny and near-antipodal differences.
+template <typename Scalar>
+Scalar dist(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2) {
+  const Quaternion<Scalar> d = q1.conjugate() * q2;
+  return std::atan2(d.vec().norm(), std::abs(d.w()));
+}
+
+/// The angle of the rotation from q1 to q2, 2·dist (eq. 2.9), in radians, in [0, π].
+template <typename Scalar>
+Scalar rotation_angle(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2) {
+  return Scalar(2) * dist(q1, q2);
+}
+
+/// The angle of the rotation q itself, in radians, in [0, π].
+template <typename Scalar>
+Scalar rotation_angle(const Quaternion<Scalar>& q) {
+  return Scalar(2) * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
+
+/// slerp_t(q1, q2) = q1 exp(t · log(q1⁻¹ q2)) (eq. 2.11): constant angular velocity along the
+/// shortest geodesic, slerp_0 = q1 and slerp_1 = ±q2 (the representative nearest q1).
+template <typename Scalar>
+Quaternion<Scalar> slerp(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2, Scalar t) {
+  return q1 * exp<Scalar>(t * log<Scalar>(q1.conjugate() * q2));
+}
+
+/// Rotates a body-frame vector into the world frame, v_w = q v_b q⁻¹ (eq. 2.4).
+template <typename Scalar>
+Vector3<Scalar> rotate(const Quaternion<Scalar>& q, const Vector3<Scalar>& v_body) {
+  return q * v_body;
+}
+
+/// Renormalises q when its squared norm has drifted from 1 by more than 2·tolerance (|q| drifts by
+/// about half as much as |q|²). Returns true if it did. Avoids a sqrt and a division per sample.
+template <typename Scalar>
+bool renormalize_if_drifted(Quaternion<Scalar>& q, Scalar tolerance) {
+  const Scalar n2 = q.squaredNorm();
+  if (std::abs(n2 - Scalar(1)) <= Scalar(2) * tolerance) return false;
+  q.coeffs() /= std::sqrt(n2);
+  return true;
+}
+
+}  // namespace imutrack::s3

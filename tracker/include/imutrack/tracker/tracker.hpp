@@ -1,0 +1,56 @@
+// The tracker: ImuSample in, Estimate out, one sample at a time.
+//
+//   ω_k = T (raw_k − b)                      calibration (TrackerParams)
+//   q_k = q_{k−1} ⊗ exp(φ_k / 2)             integration on S³ (gyro_integrator.hpp)
+//
+// Bad samples never corrupt the state: a non-finite time or rate, or a time not after the previous
+// sample's, is refused (the estimate keeps the previous orientation and says why in its status);
+// a gap longer than max_gap_s is not integrated over. Each case is counted.
+// update() does not allocate, throw or log: it is the per-sample path of the daemon and of replay.
+#pragma once
+
+#include <cstdint>
+
+#include "imutrack/tracker/estimate.hpp"
+#include "imutrack/tracker/gyro_integrator.hpp"
+#include "imutrack/tracker/imu_sample.hpp"
+#include "imutrack/tracker/tracker_params.hpp"
+
+namespace imutrack {
+
+/// What the tracker has seen, for `?DEVICE`-style reports and tests.
+struct TrackerCounters {
+  std::uint64_t samples = 0;              ///< fed to update(), refused ones included
+  std::uint64_t integrated = 0;           ///< samples whose interval was integrated
+  std::uint64_t rejected_non_finite = 0;  ///< refused for a non-finite time or rate
+  std::uint64_t rejected_time = 0;        ///< refused for a time not after the previous one
+  std::uint64_t gaps = 0;                 ///< intervals longer than max_gap_s, not integrated
+  std::uint64_t renormalizations = 0;     ///< times |q| was renormalised
+};
+
+class Tracker {
+ public:
+  explicit Tracker(const TrackerParams& params = {});
+
+  /// Feeds one sample; returns the estimate after it (valid until the next call).
+  const Estimate& update(const ImuSample& sample);
+
+  /// Sets the orientation from now on (body → world), e.g. a tare or a known pose.
+  void set_orientation(const Eigen::Quaterniond& q);
+
+  const Estimate& estimate() const { return estimate_; }
+  const TrackerCounters& counters() const { return counters_; }
+  const TrackerParams& params() const { return params_; }
+  bool started() const { return started_; }
+
+ private:
+  void start(const ImuSample& sample);
+
+  TrackerParams params_;
+  GyroIntegrator integrator_;
+  Estimate estimate_;
+  TrackerCounters counters_;
+  bool started_ = false;  ///< a first valid sample has set the time origin
+};
+
+}  // namespace imutrack

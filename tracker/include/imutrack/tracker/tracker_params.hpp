@@ -1,0 +1,34 @@
+// Parameters of the tracker: set once, before the first sample. Every field documents its unit and
+// default; the defaults are what `imutrack replay` uses unless told otherwise.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+
+#include "imutrack/tracker/gyro_integrator.hpp"
+
+namespace imutrack {
+
+struct TrackerParams {
+  /// Integration scheme (see gyro_integrator.hpp). Default: first order, the exact exp-map step.
+  IntegratorOrder integrator = IntegratorOrder::first;
+
+  /// Gyro bias b, rad/s, in the raw sensor axes. Default: zero.
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+
+  /// Gyro correction T (scale and misalignment, unitless): the rate integrated is ω = T (raw − b).
+  /// Default: identity.
+  Eigen::Matrix3d gyro_matrix = Eigen::Matrix3d::Identity();
+
+  /// Initial orientation, body → world. Default (nullopt): from the first sample's accelerometer
+  /// (gravity direction, yaw 0) when it has one, else identity.
+  std::optional<Eigen::Quaterniond> initial_orientation;
+
+  /// A sample arriving more than this after the previous one (seconds) is not integrated over: its
+  /// rate says nothing about the motion during a dropout. It is flagged kStatusGap and the stream
+  /// goes on from it. Default 0.5 s: well above the jitter of USB-serial links, well below a
+  /// replug.
+  double max_gap_s = 0.5;
+};
+
+}  // namespace imutrack
