@@ -1,1 +1,17 @@
 find_package(benchmark REQUIRED)
+
+add_executable(integrator_bench integrator_bench.cpp)
+target_link_libraries(integrator_bench PRIVATE imutrack::tracker benchmark::benchmark imutrack_warnings)
+
+add_executable(replay_bench replay_bench.cpp)
+target_link_libraries(replay_bench PRIVATE imutrack_commands ZLIB::ZLIB benchmark::benchmark
+                                           imutrack_warnings)
+target_compile_definitions(replay_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(IMUTRACK_BUILD_TESTS)
+  # Not a measurement: checks that every benchmark still runs (a few iterations each).
+  add_test(NAME bench_smoke_integrator
+           COMMAND integrator_bench --benchmark_min_time=0.001)
+  add_test(NAME bench_smoke_replay
+           COMMAND replay_bench --benchmark_min_time=0.001)
+endif()

@@ -9,7 +9,7 @@ add_library(imutrack_drivers
   src/truth_log_reader.cpp
   src/movement_segments.cpp
   src/query_times_reader.cpp
-  src/csv_number_format.cpp
+  src/csv_numbers.cpp
   src/csv_file_writer.cpp
   src/orientation_csv_writer.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)

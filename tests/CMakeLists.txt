@@ -1,8 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(imutrack_tests
-  s3_test.cpp)
-target_link_libraries(imutrack_tests PRIVATE imutrack_commands GTest::gtest_main imutrack_warnings)
+  support/synthetic_motion.cpp
+  s3_test.cpp
+  gyro_integrator_test.cpp
+  tracker_test.cpp
+  sample_log_test.cpp
+  replay_test.cpp
+  replay_cli_test.cpp
+  support/run_command.cpp
+  support/temp_dir.cpp)
+target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(imutrack_tests PRIVATE imutrack_commands GTest::gtest_main ZLIB::ZLIB imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMUTRACK_BINARY="$<TARGET_FILE:imutrack>")

@@ -1,6 +1,7 @@
 #include "cli_values.hpp"
 
-#include <charconv>
+#include "imutrack/drivers/csv_numbers.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -21,11 +22,8 @@ std::vector<double> parse_numbers(std::string_view option, std::string_view text
     std::string_view field = text.substr(start, end - start);
     while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
     while (!field.empty() && field.back() == ' ') field.remove_suffix(1);
-    if (!field.empty() && field.front() == '+') field.remove_prefix(1);
     double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size() ||
-        !std::isfinite(v)) {
+    if (!parse_number(field, v) || !std::isfinite(v)) {
       throw fail();
     }
     values.push_back(v);

@@ -1,8 +1,7 @@
 #include "imutrack/drivers/csv_table_reader.hpp"
 
-#include "imutrack/drivers/csv_number_format.hpp"
+#include "imutrack/drivers/csv_numbers.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -20,13 +19,8 @@ bool is_blank(std::string_view line) {
   return trim(line).empty();
 }
 
-// std::from_chars refuses a leading '+', which other tools write.
-bool parse_number(std::string_view field, double& value) {
-  field = trim(field);
-  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
-  if (field.empty()) return false;
-  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-  return ec == std::errc() && end == field.data() + field.size();
+bool parse_field(std::string_view field, double& value) {
+  return parse_number(trim(field), value);
 }
 
 }  // namespace
@@ -55,7 +49,7 @@ CsvTableReader::CsvTableReader(std::string file_path, std::string_view what)
   }
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     double ignored;
-    if (columns_[i].empty() || parse_number(columns_[i], ignored)) {
+    if (columns_[i].empty() || parse_field(columns_[i], ignored)) {
       throw IoError::at_line(
           path(), header_line_,
           "expected a header line naming the columns (" + what_ + "), got " + quote_field(line));
@@ -97,7 +91,7 @@ bool CsvTableReader::next_row(std::span<double> values) {
   for (;;) {
     const std::size_t comma = line.find(',', start);
     const std::string_view field = line.substr(start, comma - start);
-    if (column < values.size() && !parse_number(field, values[column])) {
+    if (column < values.size() && !parse_field(field, values[column])) {
       throw field_error(column, field.empty() ? "expected a number, got an empty field"
                                               : "expected a number, got " + quote_field(field));
     }

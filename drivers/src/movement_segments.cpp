@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "imutrack/drivers/csv_number_format.hpp"
+#include "imutrack/drivers/csv_numbers.hpp"
 #include "imutrack/drivers/csv_table_reader.hpp"
 
 namespace imutrack {

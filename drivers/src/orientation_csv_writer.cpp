@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "imutrack/drivers/csv_number_format.hpp"
+#include "imutrack/drivers/csv_numbers.hpp"
 
 namespace imutrack {
 

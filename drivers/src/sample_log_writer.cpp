@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "imutrack/drivers/csv_number_format.hpp"
+#include "imutrack/drivers/csv_numbers.hpp"
 #include "imutrack/drivers/io_error.hpp"
 
 namespace imutrack {

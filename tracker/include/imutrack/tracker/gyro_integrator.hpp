@@ -40,14 +40,17 @@ class GyroIntegrator {
 
   /// Advances by one sample: body rate ω (rad/s) held for dt (s). Returns true when the step had
   /// to renormalise q. Does not allocate, throw or log.
-  bool step(const Eigen::Vector3d& omega_rad_s, double dt_s) {
-    const Eigen::Vector3d delta_theta = omega_rad_s * dt_s;
-    Eigen::Vector3d phi = delta_theta;
-    if (order_ == IntegratorOrder::second) {
-      phi += state_.previous_delta_theta_rad.cross(delta_theta) * (1.0 / 12.0);
+  [[gnu::always_inline]] bool step(const Eigen::Vector3d& omega_rad_s, double dt_s) {
+    Eigen::Vector3d half_phi;  // φ/2, rad
+    if (order_ == IntegratorOrder::first) {
+      half_phi = omega_rad_s * (0.5 * dt_s);
+    } else {
+      const Eigen::Vector3d delta_theta = omega_rad_s * dt_s;
+      half_phi =
+          0.5 * delta_theta + state_.previous_delta_theta_rad.cross(delta_theta) * (1.0 / 24.0);
       state_.previous_delta_theta_rad = delta_theta;
     }
-    state_.q = state_.q * s3::exp<double>(0.5 * phi);
+    state_.q = s3::compose(state_.q, s3::exp<double>(half_phi));
     return s3::renormalize_if_drifted(state_.q, kRenormalizeTolerance);
   }
 

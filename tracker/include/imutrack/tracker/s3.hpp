@@ -29,19 +29,39 @@ template <typename Scalar>
 using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
 
 namespace detail {
-// Below this |v|² the Taylor polynomials in exp() are exact to the scalar's rounding: the first
-// term left out is θ¹⁴/14! ≈ 4e-20 at θ = 0.25 for double, θ⁸/8! ≈ 4e-12 at θ = 0.1 for float. This
-// is the path every realistic sample takes (θ = |ω|Δt/2 = 0.25 rad is 2,865 °/s at 100 Hz), and it
-// needs no sqrt and no libm call.
+// exp() evaluates cos θ and sin θ / θ as polynomials in θ² below these |v|² (θ = |v|), with no sqrt
+// and no libm call: the path every realistic sample takes. Each tier is exact to the scalar's
+// rounding: the first term left out is θ⁸/8! ≈ 6e-19 at θ = 0.02 (double, tier 1),
+// θ¹⁴/14! ≈ 4e-20 at θ = 0.25 (tier 2), θ⁸/8! ≈ 2.5e-12 at θ = 0.1 (float, tier 1).
+// θ = |ω|Δt/2, so tier 1 holds up to 4 rad/s at 100 Hz and 40 rad/s at 1 kHz, tier 2 up to 50 rad/s
+// at 100 Hz.
 template <typename Scalar>
-constexpr Scalar kExpSeriesMaxSquaredNorm = std::is_same_v<Scalar, float> ? Scalar(0.01)
-                                                                          : Scalar(0.0625);
+constexpr Scalar kExpShortSeriesMaxSquaredNorm = std::is_same_v<Scalar, float> ? Scalar(0.01)
+                                                                               : Scalar(4e-4);
+template <typename Scalar>
+constexpr Scalar kExpSeriesMaxSquaredNorm = Scalar(0.0625);
+
+// The rare large-angle case, kept out of line so that exp() itself stays small enough to inline
+// into the integrator's loop (a call there costs more than the whole series).
+template <typename Scalar>
+[[gnu::noinline]] void cos_and_sinc_libm(Scalar t2, Scalar& cos_t, Scalar& sin_t_over_t) {
+  const Scalar t = std::sqrt(t2);
+  cos_t = std::cos(t);
+  sin_t_over_t = std::sin(t) / t;
+}
 }  // namespace detail
 
 /// q1 ⊗ q2, the Hamilton product (eq. 2.2, 2.3). Applies q2 first, then q1, to body vectors.
+/// Written out with pairwise sums, which shortens the dependency chain when orientations are
+/// composed one after another (the integrator's inner loop) compared with Eigen's operator*.
 template <typename Scalar>
-Quaternion<Scalar> compose(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2) {
-  return q1 * q2;
+[[gnu::always_inline]] inline Quaternion<Scalar> compose(const Quaternion<Scalar>& q1,
+                                                         const Quaternion<Scalar>& q2) {
+  const Scalar w1 = q1.w(), x1 = q1.x(), y1 = q1.y(), z1 = q1.z();
+  const Scalar w2 = q2.w(), x2 = q2.x(), y2 = q2.y(), z2 = q2.z();
+  return Quaternion<Scalar>(
+      (w1 * w2 - x1 * x2) - (y1 * y2 + z1 * z2), (w1 * x2 + x1 * w2) + (y1 * z2 - z1 * y2),
+      (w1 * y2 - x1 * z2) + (y1 * w2 + z1 * x2), (w1 * z2 + x1 * y2) - (y1 * x2 - z1 * w2));
 }
 
 /// q⁻¹ = (w, −x, −y, −z) / |q|² (eq. 2.3 and the text below it); for unit q the conjugate.
@@ -51,33 +71,30 @@ Quaternion<Scalar> inverse(const Quaternion<Scalar>& q) {
 }
 
 /// exp(v) = (cos|v|, v̂ sin|v|) (eq. 2.7), a unit quaternion rotating by 2|v| about v̂.
-/// Exact to rounding for every v; small |v| use a series in |v|² that avoids sqrt, sin and cos.
+/// Exact to rounding for every v; small |v| use series in |v|² that avoid sqrt, sin and cos.
 template <typename Scalar>
-Quaternion<Scalar> exp(const Vector3<Scalar>& v) {
+[[gnu::always_inline]] inline Quaternion<Scalar> exp(const Vector3<Scalar>& v) {
   const Scalar t2 = v.squaredNorm();
   Scalar cos_t;
   Scalar sin_t_over_t;
-  if (t2 <= detail::kExpSeriesMaxSquaredNorm<Scalar>) {
-    // Horner form of cos θ = Σ (−θ²)ⁿ/(2n)! and sin θ / θ = Σ (−θ²)ⁿ/(2n+1)!, through θ¹².
-    cos_t = Scalar(1) -
-            t2 / 2 *
-                (Scalar(1) -
-                 t2 / 12 *
-                     (Scalar(1) -
-                      t2 / 30 *
-                          (Scalar(1) - t2 / 56 * (Scalar(1) - t2 / 90 * (Scalar(1) - t2 / 132)))));
+  // Coefficients as constants (divisions would cost more than libm), grouped by Estrin's scheme:
+  // the shorter dependency chain lets a stream of steps overlap in the CPU.
+  if (t2 <= detail::kExpShortSeriesMaxSquaredNorm<Scalar>) {
+    const Scalar t4 = t2 * t2;
+    cos_t = (Scalar(1) - t2 * Scalar(1.0 / 2)) + t4 * (Scalar(1.0 / 24) - t2 * Scalar(1.0 / 720));
     sin_t_over_t =
-        Scalar(1) -
-        t2 / 6 *
-            (Scalar(1) -
-             t2 / 20 *
-                 (Scalar(1) -
-                  t2 / 42 *
-                      (Scalar(1) - t2 / 72 * (Scalar(1) - t2 / 110 * (Scalar(1) - t2 / 156)))));
+        (Scalar(1) - t2 * Scalar(1.0 / 6)) + t4 * (Scalar(1.0 / 120) - t2 * Scalar(1.0 / 5040));
+  } else if (t2 <= detail::kExpSeriesMaxSquaredNorm<Scalar>) {
+    const Scalar t4 = t2 * t2;
+    const Scalar t8 = t4 * t4;
+    cos_t =
+        ((Scalar(1) - t2 * Scalar(1.0 / 2)) + t4 * (Scalar(1.0 / 24) - t2 * Scalar(1.0 / 720))) +
+        t8 * ((Scalar(1.0 / 40320) - t2 * Scalar(1.0 / 3628800)) + t4 * Scalar(1.0 / 479001600));
+    sin_t_over_t =
+        ((Scalar(1) - t2 * Scalar(1.0 / 6)) + t4 * (Scalar(1.0 / 120) - t2 * Scalar(1.0 / 5040))) +
+        t8 * ((Scalar(1.0 / 362880) - t2 * Scalar(1.0 / 39916800)) + t4 * Scalar(1.0 / 6227020800));
   } else {
-    const Scalar t = std::sqrt(t2);
-    cos_t = std::cos(t);
-    sin_t_over_t = std::sin(t) / t;
+    detail::cos_and_sinc_libm(t2, cos_t, sin_t_over_t);
   }
   return Quaternion<Scalar>(cos_t, sin_t_over_t * v.x(), sin_t_over_t * v.y(),
                             sin_t_over_t * v.z());
@@ -141,11 +158,22 @@ Vector3<Scalar> rotate(const Quaternion<Scalar>& q, const Vector3<Scalar>& v_bod
 
 /// Renormalises q when its squared norm has drifted from 1 by more than 2·tolerance (|q| drifts by
 /// about half as much as |q|²). Returns true if it did. Avoids a sqrt and a division per sample.
+namespace detail {
 template <typename Scalar>
-bool renormalize_if_drifted(Quaternion<Scalar>& q, Scalar tolerance) {
-  const Scalar n2 = q.squaredNorm();
-  if (std::abs(n2 - Scalar(1)) <= Scalar(2) * tolerance) return false;
-  q.coeffs() /= std::sqrt(n2);
+[[gnu::noinline]] void renormalize(Quaternion<Scalar>& q, Scalar squared_norm) {
+  q.coeffs() /= std::sqrt(squared_norm);
+}
+}  // namespace detail
+
+/// The check is inlined and the rare renormalisation is not, so that in the integrator's loop q
+/// stays in registers (a call would send it through memory on every step).
+template <typename Scalar>
+[[gnu::always_inline]] inline bool renormalize_if_drifted(Quaternion<Scalar>& q, Scalar tolerance) {
+  const Scalar n2 = (q.w() * q.w() + q.x() * q.x()) + (q.y() * q.y() + q.z() * q.z());
+  if (std::abs(n2 - Scalar(1)) <= Scalar(2) * tolerance) [[likely]] {
+    return false;
+  }
+  detail::renormalize(q, n2);
   return true;
 }
 

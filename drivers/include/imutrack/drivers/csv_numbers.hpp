@@ -1,9 +1,16 @@
-// Number formatting for the CSV writers. Logs are written in the C locale whatever the user's is.
+// Numbers in imutrack's CSV files: parsed and formatted in the C locale whatever the user's is, and
+// fast, because a replay is mostly parsing and formatting.
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace imutrack {
+
+/// Parses a whole field as a decimal number (optional sign, digits, point, exponent; "nan",
+/// "inf"). Gives exactly std::from_chars's correctly rounded result; false if the field is not a
+/// number or has anything around it.
+bool parse_number(std::string_view field, double& value);
 
 /// Appends x with exactly `decimals` digits after the point (at most 9), e.g. -0.012345679.
 /// Finite values beyond ±9e9 and non-finite ones fall back to the shortest exact form ("nan",

@@ -1,0 +1,132 @@
+// The command line as a user meets it: exit status, one-line diagnostics, outputs left readable.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
+
+namespace imutrack {
+namespace {
+
+using testing::run_imutrack;
+using testing::TempDir;
+
+std::size_t count_lines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+bool is_one_line(const std::string& text) {
+  return count_lines(text) == 1 && !text.empty() && text.back() == '\n';
+}
+
+TEST(ReplayCli, PrintsTheScoreOfABundledRecording) {
+  const std::string base =
+      std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/07_undisturbed_fast_rotation_B";
+  const auto r = run_imutrack("replay " + base + ".csv.gz --bias-window 0:24.5 --truth " + base +
+                              "_truth.csv.gz --segments " + base + "_movement_segments.csv");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("RMS error: total 3.105 deg, heading 1.750 deg, inclination 2.565 deg"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(ReplayCli, WritesOrientationToStdoutAndTheReportToStderr) {
+  TempDir dir;
+  const auto log = dir.write("l.csv", "t_s,gx,gy,gz\n0,0,0,1\n0.5,0,0,1\n");
+  const auto r = run_imutrack("replay " + log + " -o -");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status\n"
+            "0.000000000,1.000000000,0.000000000,0.000000000,0.000000000,0.000000000,0.000000000,"
+            "1.000000000,0.000000000,0.000000000,0.000000000,1\n"
+            // 1 rad/s about z for 0.5 s: 0.5 rad, q = (cos 0.25, 0, 0, sin 0.25).
+            "0.500000000,0.968912422,0.000000000,0.000000000,0.247403959,0.000000000,0.000000000,"
+            "1.000000000,0.000000000,0.000000000,0.000000000,0\n");
+  EXPECT_NE(r.err.find("replayed 2 samples"), std::string::npos) << r.err;
+}
+
+TEST(ReplayCli, MalformedRowStopsWithOneLineAndKeepsCompleteRows) {
+  TempDir dir;
+  std::ostringstream text;
+  text << "t_s,gx,gy,gz\n";
+  for (int k = 0; k < 50000; ++k) text << k * 0.001 << ",0.1,0.2,0.3\n";
+  text << "50,0.1,oops,0.3\n";
+  const auto log = dir.write("bad.csv", text.str());
+  const auto out = dir.file("out.csv");
+  const auto r = run_imutrack("replay " + log + " -o " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(is_one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("imutrack replay: error: " + log +
+                       ":50002: column 3 (gy): expected a number, got \"oops\""),
+            std::string::npos)
+      << r.err;
+  // Everything before the bad row is in the output, every line whole.
+  const std::string written = testing::read_file(out);
+  EXPECT_EQ(count_lines(written), 1u + 50000u);
+  ASSERT_FALSE(written.empty());
+  EXPECT_EQ(written.back(), '\n');
+  std::istringstream lines(written);
+  std::string line;
+  while (std::getline(lines, line)) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+  }
+}
+
+TEST(ReplayCli, MissingInputNeverTouchesAnExistingOutput) {
+  TempDir dir;
+  const auto out = dir.write("keep.csv", "precious\n");
+  const auto r = run_imutrack("replay " + dir.file("absent.csv") + " -o " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(is_one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("absent.csv: cannot open: No such file or directory"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(testing::read_file(out), "precious\n");
+}
+
+struct UsageCase {
+  const char* name;
+  const char* args;      // after "replay LOG"
+  const char* expected;  // in stderr
+};
+
+class ReplayUsage : public ::testing::TestWithParam<UsageCase> {};
+
+TEST_P(ReplayUsage, IsRefusedWithExitTwo) {
+  TempDir dir;
+  const auto log = dir.write("l.csv", "t_s,gx,gy,gz\n0,0,0,1\n0.5,0,0,1\n");
+  const auto r = run_imutrack("replay " + log + " " + GetParam().args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expected), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryCase, ReplayUsage,
+    ::testing::Values(
+        UsageCase{"bias_two_numbers", "--bias 1,2",
+                  "--bias: expected three numbers bx,by,bz in rad/s, got \"1,2\""},
+        UsageCase{"bias_text", "--bias a,b,c", "--bias: expected three numbers"},
+        UsageCase{"init_not_unit", "--init 1,1,0,0", "--init: expected a unit quaternion"},
+        UsageCase{"window_backwards", "--bias-window 5:1", "--bias-window: expected T0:T1 with T1"},
+        UsageCase{"window_empty", "--bias-window 100:200", "no sample of"},
+        UsageCase{"integrator", "--integrator third", "--integrator"},
+        UsageCase{"segments_without_truth", "--segments s.csv", "--segments requires --truth"},
+        UsageCase{"init_from_truth_without_truth", "--init-from-truth",
+                  "--init-from-truth needs --truth"},
+        UsageCase{"at_without_output", "--at t.csv", "--at needs -o"},
+        UsageCase{"bias_and_window", "--bias 0,0,0 --bias-window 0:1", "excludes"}),
+    [](const auto& test_case) { return std::string(test_case.param.name); });
+
+TEST(ReplayCli, TruthErrorsNameTheTruthFile) {
+  TempDir dir;
+  const auto log = dir.write("l.csv", "t_s,gx,gy,gz\n0,0,0,1\n0.5,0,0,1\n");
+  const auto truth = dir.write("t.csv", "t_s,qw,qx,qy\n0,1,0,0\n");
+  const auto r = run_imutrack("replay " + log + " --truth " + truth);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(is_one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find(truth + ":1: missing column \"qz\""), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace imutrack

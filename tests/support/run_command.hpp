@@ -1,0 +1,17 @@
+// Runs the imutrack executable as a user would, capturing its exit status and output.
+#pragma once
+
+#include <string>
+
+namespace imutrack::testing {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  ///< standard output
+  std::string err;  ///< standard error
+};
+
+/// Runs `imutrack ARGS` through the shell (ARGS is shell text) with stdin from /dev/null.
+CommandResult run_imutrack(const std::string& args);
+
+}  // namespace imutrack::testing

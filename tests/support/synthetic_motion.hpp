@@ -1,0 +1,37 @@
+// Synthetic motions with closed-form truth, for tests and benchmarks.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <random>
+#include <vector>
+
+#include "imutrack/tracker/imu_sample.hpp"
+
+namespace imutrack::testing {
+
+/// Classic coning: the body's orientation is a rotation by a fixed half-cone angle β about an axis
+/// that itself turns in the world x-y plane at Ω rad/s:
+///   q(t) = (cos β/2, sin β/2 · (cos Ωt, sin Ωt, 0)),
+/// whose body rate ω = 2 q⁻¹ q̇ (eq. 2.5) is Ω (−sin β sin Ωt, sin β cos Ωt, −(1 − cos β)).
+/// The axis of ω turns with the motion, so the non-commutativity of rotations matters (coning).
+struct ConingMotion {
+  double half_cone_rad = 0.1;                        ///< β
+  double cone_rate_rad_s = 2.0 * 3.141592653589793;  ///< Ω
+
+  Eigen::Quaterniond orientation(double t) const;
+  Eigen::Vector3d body_rate(double t) const;
+  /// The mean body rate over [t0, t1], ∫ω dt / (t1 − t0), in closed form: what an IMU that
+  /// averages over its sample interval reports.
+  Eigen::Vector3d mean_body_rate(double t0, double t1) const;
+};
+
+/// Interval-averaged samples of a coning motion at a fixed rate from t = 0 to duration_s.
+std::vector<ImuSample> coning_samples(const ConingMotion& motion, double rate_hz,
+                                      double duration_s);
+
+/// Sample times with jitter: nominal period, each step scaled by a uniform factor in
+/// [1 − jitter, 1 + jitter]; every gap_every-th step (if nonzero) is gap_s long instead.
+std::vector<double> jittered_times(std::size_t count, double period_s, double jitter,
+                                   std::size_t gap_every, double gap_s, unsigned seed);
+
+}  // namespace imutrack::testing

@@ -1,0 +1,158 @@
+#include "imutrack/tracker/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "imutrack/tracker/euler_angles.hpp"
+#include "imutrack/tracker/gravity_alignment.hpp"
+#include "support/synthetic_motion.hpp"
+
+namespace imutrack {
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+ImuSample gyro_sample(double t, const Vector3d& gyro) {
+  ImuSample s;
+  s.t_s = t;
+  s.gyro_rad_s = gyro;
+  return s;
+}
+
+TEST(Tracker, SubtractsTheBiasAndAppliesTheGyroMatrix) {
+  TrackerParams params;
+  params.gyro_bias_rad_s = Vector3d(0.01, -0.02, 0.03);
+  params.gyro_matrix = Eigen::Vector3d(2.0, 1.0, 0.5).asDiagonal();
+  Tracker tracker(params);
+  const Vector3d raw(0.11, 0.18, 0.43);
+  tracker.update(gyro_sample(0.0, raw));
+  const Estimate& e = tracker.update(gyro_sample(0.5, raw));
+  const Vector3d omega = params.gyro_matrix * (raw - params.gyro_bias_rad_s);
+  EXPECT_LT((e.omega_rad_s - omega).norm(), 1e-15);
+  EXPECT_EQ(e.bias_rad_s, params.gyro_bias_rad_s);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.25)), 1e-14);
+}
+
+TEST(Tracker, IntervalsComeFromTheSampleTimesNotAnAssumedRate) {
+  // Jittered timestamps (±40 %) and a steady turn: the result must be exact all the same.
+  const auto times = testing::jittered_times(5000, 0.01, 0.4, 0, 0.0, 3);
+  const Vector3d omega(0.2, 0.5, -0.3);
+  Tracker tracker;
+  for (double t : times) tracker.update(gyro_sample(t, omega));
+  const Quaterniond expected = s3::exp<double>(omega * (times.back() - times.front()) / 2);
+  EXPECT_LT(s3::rotation_angle(tracker.estimate().q, expected), 1e-12);
+  EXPECT_EQ(tracker.counters().integrated, times.size() - 1);
+}
+
+TEST(Tracker, InitialOrientationFromGravityHasYawZeroAndLevelsTheAccelerometer) {
+  const Quaterniond tilt = quaternion_from_euler_zyx<double>({0.3, -0.2, 0.0});
+  ImuSample s = gyro_sample(0.0, Vector3d::Zero());
+  // At rest the accelerometer reads world up (+g) in body coordinates: q⁻¹ (0,0,g).
+  s.accel_m_s2 = tilt.conjugate() * Vector3d(0, 0, 9.81);
+  Tracker tracker;
+  const Estimate& e = tracker.update(s);
+  EXPECT_EQ(e.status, kStatusFirstSample);
+  EXPECT_LT(s3::rotation_angle(e.q, tilt), 1e-12);
+  EXPECT_NEAR(euler_angles_zyx(e.q).yaw_rad, 0.0, 1e-12);
+  EXPECT_LT((e.q * *s.accel_m_s2 - Vector3d(0, 0, 9.81)).norm(), 1e-12);
+}
+
+TEST(Tracker, ExplicitInitialOrientationWinsOverGravity) {
+  TrackerParams params;
+  params.initial_orientation = s3::exp<double>(Vector3d(0.1, 0.2, 0.3));
+  ImuSample s = gyro_sample(0.0, Vector3d::Zero());
+  s.accel_m_s2 = Vector3d(1, 2, 3);
+  Tracker tracker(params);
+  EXPECT_LT(s3::rotation_angle(tracker.update(s).q, *params.initial_orientation), 1e-15);
+}
+
+TEST(Tracker, WithoutAccelerometerStartsAtIdentity) {
+  Tracker tracker;
+  EXPECT_EQ(tracker.update(gyro_sample(0.0, Vector3d(1, 1, 1))).q.coeffs(),
+            Quaterniond::Identity().coeffs());
+  EXPECT_FALSE(orientation_from_gravity(Vector3d(kNan, 0, 1)).has_value());
+  EXPECT_FALSE(orientation_from_gravity(Vector3d::Zero()).has_value());
+}
+
+TEST(Tracker, RefusesNonFiniteSamplesWithoutTouchingTheState) {
+  Tracker tracker;
+  const Vector3d omega(0.0, 0.0, 1.0);
+  tracker.update(gyro_sample(0.0, omega));
+  tracker.update(gyro_sample(0.1, omega));
+  const Estimate before = tracker.estimate();
+  for (const auto& bad : {gyro_sample(0.2, Vector3d(kNan, 0, 0)),
+                          gyro_sample(0.2, Vector3d(0, std::numeric_limits<double>::infinity(), 0)),
+                          gyro_sample(kNan, omega)}) {
+    const Estimate& e = tracker.update(bad);
+    EXPECT_EQ(e.status, kStatusRejectedNonFinite);
+    EXPECT_EQ(e.q.coeffs(), before.q.coeffs());
+    EXPECT_EQ(e.t_s, before.t_s);
+  }
+  // The next good sample integrates from the last good one, over 0.2 s.
+  const Estimate& e = tracker.update(gyro_sample(0.3, omega));
+  EXPECT_EQ(e.status, 0u);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.3 / 2)), 1e-14);
+  EXPECT_EQ(tracker.counters().rejected_non_finite, 3u);
+  EXPECT_EQ(e.sequence, 5u);
+}
+
+TEST(Tracker, RefusesTimeThatDoesNotAdvance) {
+  Tracker tracker;
+  const Vector3d omega(1.0, 0.0, 0.0);
+  tracker.update(gyro_sample(1.0, omega));
+  tracker.update(gyro_sample(1.1, omega));
+  EXPECT_EQ(tracker.update(gyro_sample(1.1, omega)).status, kStatusRejectedTime);
+  EXPECT_EQ(tracker.update(gyro_sample(0.5, omega)).status, kStatusRejectedTime);
+  const Estimate& e = tracker.update(gyro_sample(1.2, omega));
+  EXPECT_EQ(e.status, 0u);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.2 / 2)), 1e-14);
+  EXPECT_EQ(tracker.counters().rejected_time, 2u);
+  EXPECT_EQ(tracker.counters().samples, 5u);
+}
+
+TEST(Tracker, DoesNotIntegrateAcrossAGapAndFlagsIt) {
+  TrackerParams params;
+  params.max_gap_s = 0.05;
+  // 100 Hz with a 0.5 s dropout every 100 samples.
+  const auto times = testing::jittered_times(1000, 0.01, 0.1, 100, 0.5, 11);
+  const Vector3d omega(0.0, 0.4, 0.0);
+  Tracker tracker(params);
+  double integrated_time = 0.0;
+  int flagged = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const Estimate& e = tracker.update(gyro_sample(times[k], omega));
+    if (e.status & kStatusGap) {
+      ++flagged;
+    } else if (k > 0) {
+      integrated_time += times[k] - times[k - 1];
+    }
+  }
+  EXPECT_EQ(flagged, 9);
+  EXPECT_EQ(tracker.counters().gaps, 9u);
+  EXPECT_EQ(tracker.counters().integrated, times.size() - 1 - 9);
+  EXPECT_LT(s3::rotation_angle(tracker.estimate().q, s3::exp<double>(omega * integrated_time / 2)),
+            1e-12);
+}
+
+TEST(Tracker, SecondOrderOptionReachesTheIntegrator) {
+  const testing::ConingMotion motion{.half_cone_rad = 0.2, .cone_rate_rad_s = 2 * std::numbers::pi};
+  const auto samples = testing::coning_samples(motion, 100.0, 5.0);
+  double error[2];
+  for (int order = 0; order < 2; ++order) {
+    TrackerParams params;
+    params.integrator = order == 0 ? IntegratorOrder::first : IntegratorOrder::second;
+    params.initial_orientation = motion.orientation(0.0);
+    Tracker tracker(params);
+    for (const auto& s : samples) tracker.update(s);
+    error[order] = s3::rotation_angle(tracker.estimate().q, motion.orientation(5.0));
+  }
+  EXPECT_LT(error[1] * 10, error[0]);
+}
+
+}  // namespace
+}  // namespace imutrack
