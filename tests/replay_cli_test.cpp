@@ -1,6 +1,8 @@
 // The command line as a user meets it: exit status, one-line diagnostics, outputs left readable.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <algorithm>
 #include <sstream>
 
@@ -90,6 +92,11 @@ struct UsageCase {
   const char* args;      // after "replay LOG"
   const char* expected;  // in stderr
 };
+
+// Names the case in test listings (instead of a dump of its bytes).
+void PrintTo(const UsageCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class ReplayUsage : public ::testing::TestWithParam<UsageCase> {};
 

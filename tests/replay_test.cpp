@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -29,6 +31,11 @@ struct BroadTrial {
   // bias = mean of the initial rest.
   double published_total;
 };
+
+// Names the case in test listings (instead of a dump of its bytes).
+void PrintTo(const BroadTrial& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class BroadReplay : public ::testing::TestWithParam<BroadTrial> {};
 

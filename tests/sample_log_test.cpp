@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -116,6 +118,11 @@ struct MalformedCase {
   const char* text;
   const char* expected;  // substring of the diagnostic, after "file:"
 };
+
+// Names the case in test listings (instead of a dump of its bytes).
+void PrintTo(const MalformedCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class MalformedSampleLog : public ::testing::TestWithParam<MalformedCase> {};
 
