@@ -1,7 +1,6 @@
 #include "replay_command.hpp"
 
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -102,7 +101,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "Write the orientation at these times (a CSV with a t_s column), by slerp "
                   "between estimates, instead of at every sample");
 
-  return [args, cmd]() {
+  return [args]() {
     ReplayOptions& opt = args->options;
     if (!args->bias.empty()) {
       opt.tracker.gyro_bias_rad_s =
@@ -122,7 +121,6 @@ std::function<int()> add_replay_command(CLI::App& app) {
     const ReplayReport report = run_replay(opt);
     // The report goes where the orientation CSV does not.
     print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
-    (void)cmd;
     return 0;
   };
 }
