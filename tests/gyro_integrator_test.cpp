@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "support/synthetic_motion.hpp"
 
@@ -92,6 +93,30 @@ TEST(Coning, BothOrdersConvergeWithRateAndSecondOrderFaster) {
   EXPECT_NEAR(first_100 / first_1k, 100.0, 10.0);
   EXPECT_GT(second_100 / second_1k, 100.0);
   EXPECT_LT(second_1k, first_1k / 100);
+}
+
+// The norm is checked every kNormCheckInterval steps against a tightened tolerance; that is only
+// safe if one step moves |q|² by less than kMaxSquaredNormDriftPerStep. Check both, on fast random
+// rotations and both orders.
+TEST(GyroIntegrator, NormNeverDriftsBeyondTheToleranceBetweenChecks) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> rate(0.0, 20.0);  // rad/s: violent motion, every exp() tier
+  for (auto order : {IntegratorOrder::first, IntegratorOrder::second}) {
+    GyroIntegrator integrator(order);
+    double worst_step_drift = 0.0, worst_norm_error = 0.0;
+    for (int k = 0; k < 1'000'000; ++k) {
+      const double before = integrator.orientation().squaredNorm();
+      const bool renormalized =
+          integrator.step(Vector3d(rate(rng), rate(rng), rate(rng)), (k % 7 + 1) * 1e-3);
+      const double after = integrator.orientation().squaredNorm();
+      if (!renormalized) worst_step_drift = std::max(worst_step_drift, std::abs(after - before));
+      worst_norm_error = std::max(worst_norm_error, std::abs(integrator.orientation().norm() - 1));
+    }
+    std::printf("worst |q|² change per step %.2e, worst | |q| - 1 | %.2e\n", worst_step_drift,
+                worst_norm_error);
+    EXPECT_LT(worst_step_drift, GyroIntegrator::kMaxSquaredNormDriftPerStep);
+    EXPECT_LE(worst_norm_error, GyroIntegrator::kRenormalizeTolerance);
+  }
 }
 
 TEST(GyroIntegrator, ResetForgetsTheConingHistory) {

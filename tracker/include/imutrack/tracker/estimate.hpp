@@ -13,7 +13,7 @@ enum StatusFlag : std::uint32_t {
   kStatusGap = 1u << 1,  ///< came after a gap longer than TrackerParams::max_gap_s; not integrated
   kStatusRejectedNonFinite = 1u << 2,  ///< refused: time or gyro not finite; state unchanged
   kStatusRejectedTime = 1u << 3,       ///< refused: time not after the previous sample's
-  kStatusRenormalized = 1u << 4,       ///< |q| had drifted past tolerance and was renormalised
+  kStatusRenormalized = 1u << 4,       ///< |q| neared its drift tolerance and was renormalised
   kStatusInterpolated = 1u << 5,       ///< resampled between two estimates at a query time (slerp)
   kStatusOutOfRange = 1u << 6,         ///< query time outside the estimates' span; q is NaN
 };

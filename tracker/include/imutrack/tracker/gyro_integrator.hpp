@@ -22,15 +22,27 @@ enum class IntegratorOrder : unsigned char {
 
 /// The integrator's whole state. Plain data, so callers can inspect or checkpoint it.
 struct GyroIntegratorState {
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< body → world orientation
-  Eigen::Vector3d previous_delta_theta_rad =
-      Eigen::Vector3d::Zero();  ///< Δθ_{k−1} = ω_{k−1} Δt, rad
+  /// body → world orientation
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  /// Δθ_{k−1} = ω_{k−1} Δt, rad: the previous interval's rotation vector, for the coning term
+  Eigen::Vector3d previous_delta_theta_rad = Eigen::Vector3d::Zero();
+  /// steps since |q| was last compared with 1
+  unsigned steps_since_norm_check = 0;
 };
 
 class GyroIntegrator {
  public:
-  /// |q| drifts from 1 by rounding only; it is renormalised once the drift exceeds this (unitless).
+  /// |q| drifts from 1 by rounding only; it is renormalised before the drift exceeds this.
   static constexpr double kRenormalizeTolerance = 1e-12;
+  /// |q| is compared with 1 every this many steps, not every step (that costs 1.3 of 8 ns).
+  static constexpr unsigned kNormCheckInterval = 8;
+  /// Bound on how far one step moves |q|² by rounding: the product of two unit quaternions errs by
+  /// at most a few ulp per coefficient, and exp() is unit to an ulp. 5e-15 is ~45 ulp, generous.
+  static constexpr double kMaxSquaredNormDriftPerStep = 5e-15;
+  /// The |q| tolerance the periodic check uses, tightened so that |q| never drifts beyond
+  /// kRenormalizeTolerance between two checks (|q|² drifts twice as fast as |q|).
+  static constexpr double kCheckedTolerance =
+      kRenormalizeTolerance - kNormCheckInterval * kMaxSquaredNormDriftPerStep / 2;
 
   explicit GyroIntegrator(IntegratorOrder order = IntegratorOrder::first,
                           const Eigen::Quaterniond& q0 = Eigen::Quaterniond::Identity())
@@ -51,13 +63,18 @@ class GyroIntegrator {
       state_.previous_delta_theta_rad = delta_theta;
     }
     state_.q = s3::compose(state_.q, s3::exp<double>(half_phi));
-    return s3::renormalize_if_drifted(state_.q, kRenormalizeTolerance);
+    if (++state_.steps_since_norm_check < kNormCheckInterval) [[likely]] {
+      return false;
+    }
+    state_.steps_since_norm_check = 0;
+    return s3::renormalize_if_drifted(state_.q, kCheckedTolerance);
   }
 
   /// Sets the orientation and forgets the previous interval (the coning term needs two adjacent
   /// intervals; after a reset or a gap there is no previous one).
   void reset(const Eigen::Quaterniond& q) {
     state_.q = q.normalized();
+    state_.steps_since_norm_check = 0;
     forget_previous_interval();
   }
   void forget_previous_interval() { state_.previous_delta_theta_rad.setZero(); }
