@@ -37,15 +37,22 @@ void PrintTo(const BroadTrial& c, std::ostream* os) {
   *os << c.name;
 }
 
-class BroadReplay : public ::testing::TestWithParam<BroadTrial> {};
+class BroadReplay : public ::testing::TestWithParam<BroadTrial> {
+ protected:
+  // The trial's log, truth and movement segments, scored as the benchmark does.
+  static ReplayOptions scored_replay(const BroadTrial& trial) {
+    ReplayOptions options;
+    const std::string base = kRecordings + trial.name;
+    options.log_path = base + ".csv.gz";
+    options.truth_path = base + "_truth.csv.gz";
+    options.segments_path = base + "_movement_segments.csv";
+    return options;
+  }
+};
 
 TEST_P(BroadReplay, GyroOnlyWithRestBiasScoresAsPublished) {
   const BroadTrial& trial = GetParam();
-  ReplayOptions options;
-  const std::string base = kRecordings + trial.name;
-  options.log_path = base + ".csv.gz";
-  options.truth_path = base + "_truth.csv.gz";
-  options.segments_path = base + "_movement_segments.csv";
+  ReplayOptions options = scored_replay(trial);
   options.bias_window = TimeWindow{0.0, trial.rest_end_s};
   const ReplayReport report = run_replay(options);
   ASSERT_TRUE(report.score);
@@ -65,12 +72,7 @@ TEST_P(BroadReplay, GyroOnlyWithRestBiasScoresAsPublished) {
 
 TEST_P(BroadReplay, WithoutTheBiasTheErrorIsManyTimesLarger) {
   const BroadTrial& trial = GetParam();
-  ReplayOptions options;
-  const std::string base = kRecordings + trial.name;
-  options.log_path = base + ".csv.gz";
-  options.truth_path = base + "_truth.csv.gz";
-  options.segments_path = base + "_movement_segments.csv";
-  const ReplayReport report = run_replay(options);
+  const ReplayReport report = run_replay(scored_replay(trial));
   EXPECT_GT(report.score->rms.total_deg(), 3 * trial.total);
 }
 
