@@ -11,7 +11,10 @@ add_library(imutrack_drivers
   src/query_times_reader.cpp
   src/csv_numbers.cpp
   src/csv_file_writer.cpp
-  src/orientation_csv_writer.cpp)
+  src/orientation_csv_writer.cpp
+  src/xsens_mtdata2.cpp
+  src/mip.cpp
+  src/decoder_registry.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)

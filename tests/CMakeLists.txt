@@ -8,6 +8,9 @@ add_executable(imutrack_tests
   sample_log_test.cpp
   replay_test.cpp
   replay_cli_test.cpp
+  xsens_decoder_test.cpp
+  mip_decoder_test.cpp
+  support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,8 +11,9 @@ namespace imutrack {
 enum class TimeSource : unsigned char { device, host };
 
 struct ImuSample {
-  double t_s = 0.0;              ///< sample time, seconds; strictly increasing along a stream
-  Eigen::Vector3d gyro_rad_s{};  ///< body-frame angular rate ω, rad/s, held over (t_prev, t]
+  double t_s = 0.0;  ///< sample time, seconds; strictly increasing along a stream
+  /// body-frame angular rate ω, rad/s, held over (t_prev, t]
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d>
       accel_m_s2;                         ///< specific force, m/s² (≈ +g on the up axis at rest)
   std::optional<Eigen::Vector3d> mag_uT;  ///< magnetic field, µT

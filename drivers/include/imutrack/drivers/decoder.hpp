@@ -1,0 +1,49 @@
+// A protocol decoder: bytes in, any chunking, samples out. Push-based and incremental: feed()
+// whatever the byte source read, and every complete, valid measurement frame in it reaches the
+// sink. After corruption it resynchronises by rescanning from the byte after a bad sync, so a real
+// frame that starts inside a corrupted one is not lost. It never reads past its buffer and caps
+// every length field. feed() does not allocate, throw or log.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imutrack/drivers/device_sample.hpp"
+
+namespace imutrack {
+
+struct DecoderCounters {
+  std::uint64_t frames = 0;            ///< frames with a valid checksum
+  std::uint64_t samples = 0;           ///< measurement frames delivered to the sink
+  std::uint64_t checksum_errors = 0;   ///< candidate frames whose checksum failed
+  std::uint64_t bytes_skipped = 0;     ///< bytes discarded while looking for a frame
+  std::uint64_t unknown_messages = 0;  ///< valid frames of a type the decoder does not use
+  std::uint64_t truncated_frames =
+      0;  ///< length field over its cap, or a field overrunning its frame
+};
+
+class Decoder {
+ public:
+  virtual ~Decoder() = default;
+
+  /// Feeds bytes received at host_time_s (host monotonic clock, seconds); decoded samples go to
+  /// sink before feed() returns. A frame split across calls is decoded when its last byte arrives.
+  virtual void feed(std::span<const std::uint8_t> bytes, double host_time_s, SampleSink& sink) = 0;
+
+  virtual const DecoderCounters& counters() const = 0;
+  /// The protocol's command-line name ("xsens", "mip", ...).
+  virtual std::string_view protocol() const = 0;
+};
+
+/// The protocols on the command line, in the order `imutrack --help` lists them.
+const std::vector<std::string>& decoder_protocols();
+
+/// A decoder for a protocol name from decoder_protocols(); nullptr for an unknown name.
+std::unique_ptr<Decoder> make_decoder(std::string_view protocol);
+
+}  // namespace imutrack
