@@ -14,6 +14,9 @@ add_library(imutrack_drivers
   src/orientation_csv_writer.cpp
   src/xsens_mtdata2.cpp
   src/mip.cpp
+  src/vectornav.cpp
+  src/witmotion.cpp
+  src/ascii_lines.cpp
   src/decoder_registry.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)

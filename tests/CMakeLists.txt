@@ -10,6 +10,9 @@ add_executable(imutrack_tests
   replay_cli_test.cpp
   xsens_decoder_test.cpp
   mip_decoder_test.cpp
+  vectornav_decoder_test.cpp
+  witmotion_decoder_test.cpp
+  ascii_decoder_test.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)

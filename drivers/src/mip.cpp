@@ -1,5 +1,7 @@
 #include "imutrack/drivers/mip.hpp"
 
+#include <cstring>
+
 #include "imutrack/drivers/big_endian.hpp"
 #include "imutrack/tracker/s3.hpp"
 
@@ -20,6 +22,11 @@ std::uint16_t fletcher16(const std::uint8_t* data, std::size_t n) {
     b = static_cast<std::uint8_t>(b + a);
   }
   return static_cast<std::uint16_t>((a << 8) | b);
+}
+
+const std::uint8_t* Protocol::find_sync(const std::uint8_t* p, const std::uint8_t* end) {
+  const void* found = std::memchr(p, kSync1, static_cast<std::size_t>(end - p));
+  return found ? static_cast<const std::uint8_t*>(found) : end;
 }
 
 bool Protocol::checksum_ok(const std::uint8_t* frame, std::size_t n) {

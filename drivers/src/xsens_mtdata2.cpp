@@ -1,5 +1,7 @@
 #include "imutrack/drivers/xsens_mtdata2.hpp"
 
+#include <cstring>
+
 #include "imutrack/drivers/big_endian.hpp"
 
 namespace imutrack::xsens {
@@ -56,10 +58,20 @@ std::uint8_t checksum_for(const std::uint8_t* from_bid, std::size_t n) {
   return static_cast<std::uint8_t>(0x100 - (sum & 0xFF));
 }
 
-std::size_t Protocol::frame_bytes(const std::uint8_t* p) {
-  if (p[3] != 0xFF) return 4 + std::size_t{p[3]} + 1;
+const std::uint8_t* Protocol::find_sync(const std::uint8_t* p, const std::uint8_t* end) {
+  const void* found = std::memchr(p, kPreamble, static_cast<std::size_t>(end - p));
+  return found ? static_cast<const std::uint8_t*>(found) : end;
+}
+
+FrameLength Protocol::frame_length(const std::uint8_t* p, std::size_t available) const {
+  if (available < 2) return FrameLength::more();
+  if (p[1] != kBusMaster) return FrameLength::no_sync();
+  if (available < 4) return FrameLength::more();
+  if (p[3] != 0xFF) return FrameLength::of(4 + std::size_t{p[3]} + 1, available);
+  if (available < 6) return FrameLength::more();
   const std::size_t payload = wire::u16_be(p + 4);
-  return payload > kMaxPayloadBytes ? 0 : 6 + payload + 1;
+  if (payload > kMaxPayloadBytes) return FrameLength::bad();
+  return FrameLength::of(6 + payload + 1, available);
 }
 
 bool Protocol::checksum_ok(const std::uint8_t* frame, std::size_t n) {

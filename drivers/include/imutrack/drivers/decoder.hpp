@@ -43,7 +43,16 @@ class Decoder {
 /// The protocols on the command line, in the order `imutrack --help` lists them.
 const std::vector<std::string>& decoder_protocols();
 
-/// A decoder for a protocol name from decoder_protocols(); nullptr for an unknown name.
-std::unique_ptr<Decoder> make_decoder(std::string_view protocol);
+/// Settings some protocols need.
+struct DecoderOptions {
+  /// The ascii protocol's line layout: a column list such as "t:ms,gx:dps,gy:dps,gz:dps", or
+  /// "motioncal" (see ascii_lines.hpp).
+  std::string ascii_columns = "motioncal";
+};
+
+/// A decoder for a protocol name from decoder_protocols(); nullptr for an unknown name. Throws
+/// std::invalid_argument for options the protocol cannot use (a bad column list).
+std::unique_ptr<Decoder> make_decoder(std::string_view protocol,
+                                      const DecoderOptions& options = {});
 
 }  // namespace imutrack

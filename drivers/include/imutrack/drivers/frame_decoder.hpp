@@ -5,24 +5,42 @@
 //
 // A Protocol provides:
 //   static constexpr std::string_view kName;
-//   static constexpr std::size_t kMaxFrameBytes;               // the cap on any frame
-//   static constexpr std::uint8_t kSync0;                      // first sync byte
-//   static bool sync_matches(const uint8_t* p, size_t avail);  // the rest of the sync, as far as
-//                                                              // available (true if unknown yet)
-//   static size_t header_bytes(const uint8_t* p, size_t avail);  // bytes needed to know the frame
-//                                                                 // length; 0 if not known yet
-//   static size_t frame_bytes(const uint8_t* p);               // whole frame; 0 if over the cap
+//   static constexpr std::size_t kMaxFrameBytes;  // the cap on any frame
+//   // The first byte in [p, end) that may start a frame, or end.
+//   static const uint8_t* find_sync(const uint8_t* p, const uint8_t* end);
+//   // Given `available` bytes from a sync candidate: how long its frame is, if it can tell yet.
+//   FrameLength frame_length(const uint8_t* p, size_t available) const;
 //   static bool checksum_ok(const uint8_t* frame, size_t n);
 //   FrameResult decode(const uint8_t* frame, size_t n, double host_time_s, DeviceSample& out);
 #pragma once
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "imutrack/drivers/decoder.hpp"
 
 namespace imutrack {
+
+/// What a protocol can tell of a frame from its first bytes.
+struct FrameLength {
+  enum Kind {
+    need_more,    ///< cannot tell yet: wait for more bytes
+    not_a_frame,  ///< the sync byte is not followed by the rest of a header: skip it
+    invalid,      ///< a header whose length is over the cap or impossible: skip it, count it
+    complete,
+  } kind;
+  std::size_t bytes = 0;  ///< with complete: the whole frame, never more than was available
+
+  static FrameLength more() { return {need_more, 0}; }
+  static FrameLength no_sync() { return {not_a_frame, 0}; }
+  static FrameLength bad() { return {invalid, 0}; }
+  /// n bytes, if that many are available; otherwise wait for them.
+  static FrameLength of(std::size_t n, std::size_t available) {
+    return n <= available ? FrameLength{complete, n} : more();
+  }
+};
 
 enum class FrameResult {
   sample,     ///< a measurement: deliver `out`
@@ -34,7 +52,9 @@ enum class FrameResult {
 template <typename Protocol>
 class FrameDecoder final : public Decoder {
  public:
-  FrameDecoder() : buffer_(2 * Protocol::kMaxFrameBytes) {}
+  template <typename... Args>
+  explicit FrameDecoder(Args&&... args)
+      : protocol_(std::forward<Args>(args)...), buffer_(2 * Protocol::kMaxFrameBytes) {}
 
   void feed(std::span<const std::uint8_t> bytes, double host_time_s, SampleSink& sink) override {
     while (!bytes.empty()) {
@@ -59,26 +79,21 @@ class FrameDecoder final : public Decoder {
     const std::uint8_t* data = buffer_.data();
     std::size_t pos = 0;
     while (pos < end_) {
-      const void* sync = std::memchr(data + pos, Protocol::kSync0, end_ - pos);
-      if (!sync) {
-        skip(pos, end_ - pos);
-        break;
-      }
-      skip(pos, static_cast<std::size_t>(static_cast<const std::uint8_t*>(sync) - (data + pos)));
-      const std::size_t available = end_ - pos;
-      if (!Protocol::sync_matches(data + pos, available)) {
+      const std::uint8_t* sync = Protocol::find_sync(data + pos, data + end_);
+      skip(pos, static_cast<std::size_t>(sync - (data + pos)));
+      if (pos == end_) break;
+      const FrameLength length = protocol_.frame_length(data + pos, end_ - pos);
+      if (length.kind == FrameLength::need_more) break;  // wait for the rest of the frame
+      if (length.kind == FrameLength::not_a_frame) {
         skip(pos, 1);
         continue;
       }
-      const std::size_t header = Protocol::header_bytes(data + pos, available);
-      if (header == 0 || available < header) break;  // wait for the rest of the header
-      const std::size_t frame = Protocol::frame_bytes(data + pos);
-      if (frame == 0) {
+      if (length.kind == FrameLength::invalid) {
         ++counters_.truncated_frames;
         skip(pos, 1);
         continue;
       }
-      if (available < frame) break;  // wait for the rest of the frame
+      const std::size_t frame = length.bytes;
       if (!Protocol::checksum_ok(data + pos, frame)) {
         ++counters_.checksum_errors;
         skip(pos, 1);

@@ -43,15 +43,13 @@ std::uint16_t fletcher16(const std::uint8_t* data, std::size_t n);
 struct Protocol {
   static constexpr std::string_view kName = "mip";
   static constexpr std::size_t kMaxFrameBytes = 4 + 255 + 2;
-  static constexpr std::uint8_t kSync0 = kSync1;
-
-  static bool sync_matches(const std::uint8_t* p, std::size_t available) {
-    return available < 2 || p[1] == kSync2;
+  static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);
+  FrameLength frame_length(const std::uint8_t* p, std::size_t available) const {
+    if (available < 2) return FrameLength::more();
+    if (p[1] != kSync2) return FrameLength::no_sync();
+    if (available < 4) return FrameLength::more();
+    return FrameLength::of(4 + std::size_t{p[3]} + 2, available);  // at most 261: no cap needed
   }
-  static std::size_t header_bytes(const std::uint8_t*, std::size_t available) {
-    return available < 4 ? 0 : 4;
-  }
-  static std::size_t frame_bytes(const std::uint8_t* p) { return 4 + std::size_t{p[3]} + 2; }
   static bool checksum_ok(const std::uint8_t* frame, std::size_t n);
   FrameResult decode(const std::uint8_t* frame, std::size_t n, double host_time_s,
                      DeviceSample& out);

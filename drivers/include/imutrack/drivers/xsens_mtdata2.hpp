@@ -49,16 +49,8 @@ struct Protocol {
   /// from stalling the stream.
   static constexpr std::size_t kMaxPayloadBytes = 2048;
   static constexpr std::size_t kMaxFrameBytes = 6 + kMaxPayloadBytes + 1;
-  static constexpr std::uint8_t kSync0 = kPreamble;
-
-  static bool sync_matches(const std::uint8_t* p, std::size_t available) {
-    return available < 2 || p[1] == kBusMaster;
-  }
-  static std::size_t header_bytes(const std::uint8_t* p, std::size_t available) {
-    if (available < 4) return 0;
-    return p[3] == 0xFF ? 6 : 4;
-  }
-  static std::size_t frame_bytes(const std::uint8_t* p);
+  static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);
+  FrameLength frame_length(const std::uint8_t* p, std::size_t available) const;
   static bool checksum_ok(const std::uint8_t* frame, std::size_t n);
   FrameResult decode(const std::uint8_t* frame, std::size_t n, double host_time_s,
                      DeviceSample& out);
