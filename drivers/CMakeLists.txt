@@ -17,7 +17,8 @@ add_library(imutrack_drivers
   src/vectornav.cpp
   src/witmotion.cpp
   src/ascii_lines.cpp
-  src/decoder_registry.cpp)
+  src/decoder_registry.cpp
+  src/encoders.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)

@@ -13,6 +13,7 @@ add_executable(imutrack_tests
   vectornav_decoder_test.cpp
   witmotion_decoder_test.cpp
   ascii_decoder_test.cpp
+  protocol_round_trip_test.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)

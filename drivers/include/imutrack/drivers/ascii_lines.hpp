@@ -45,6 +45,7 @@ Layout parse_layout(std::string_view spec);
 
 struct Protocol {
   static constexpr std::string_view kName = "ascii";
+  static constexpr bool kGapsAreSeparators = true;  // CR and LF between lines
   static constexpr std::size_t kMaxFrameBytes = 512;
 
   explicit Protocol(std::string_view spec = "motioncal") : layout_(parse_layout(spec)) {}

@@ -6,6 +6,8 @@
 // A Protocol provides:
 //   static constexpr std::string_view kName;
 //   static constexpr std::size_t kMaxFrameBytes;  // the cap on any frame
+//   static constexpr bool kGapsAreSeparators;      // bytes find_sync passes over are line ends,
+//                                                  // not lost data (not counted as skipped)
 //   // The first byte in [p, end) that may start a frame, or end.
 //   static const uint8_t* find_sync(const uint8_t* p, const uint8_t* end);
 //   // Given `available` bytes from a sync candidate: how long its frame is, if it can tell yet.
@@ -80,7 +82,12 @@ class FrameDecoder final : public Decoder {
     std::size_t pos = 0;
     while (pos < end_) {
       const std::uint8_t* sync = Protocol::find_sync(data + pos, data + end_);
-      skip(pos, static_cast<std::size_t>(sync - (data + pos)));
+      const auto gap = static_cast<std::size_t>(sync - (data + pos));
+      if (Protocol::kGapsAreSeparators) {
+        pos += gap;
+      } else {
+        skip(pos, gap);
+      }
       if (pos == end_) break;
       const FrameLength length = protocol_.frame_length(data + pos, end_ - pos);
       if (length.kind == FrameLength::need_more) break;  // wait for the rest of the frame

@@ -42,6 +42,7 @@ std::uint16_t fletcher16(const std::uint8_t* data, std::size_t n);
 
 struct Protocol {
   static constexpr std::string_view kName = "mip";
+  static constexpr bool kGapsAreSeparators = false;
   static constexpr std::size_t kMaxFrameBytes = 4 + 255 + 2;
   static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);
   FrameLength frame_length(const std::uint8_t* p, std::size_t available) const {

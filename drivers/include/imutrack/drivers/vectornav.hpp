@@ -36,6 +36,7 @@ std::size_t field_bytes(int group, int bit);
 
 struct Protocol {
   static constexpr std::string_view kName = "vectornav";
+  static constexpr bool kGapsAreSeparators = false;
   static constexpr std::size_t kMaxFrameBytes = 256;  // the vendor library's own cap
 
   static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);

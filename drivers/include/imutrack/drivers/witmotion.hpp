@@ -42,6 +42,7 @@ enum FrameType : std::uint8_t {
 
 struct Protocol {
   static constexpr std::string_view kName = "witmotion";
+  static constexpr bool kGapsAreSeparators = false;
   static constexpr std::size_t kMaxFrameBytes = 22;
 
   static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);

@@ -48,6 +48,7 @@ struct Protocol {
   /// Real MTData2 messages are a few hundred bytes; the cap keeps a corrupted extended length
   /// from stalling the stream.
   static constexpr std::size_t kMaxPayloadBytes = 2048;
+  static constexpr bool kGapsAreSeparators = false;
   static constexpr std::size_t kMaxFrameBytes = 6 + kMaxPayloadBytes + 1;
   static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);
   FrameLength frame_length(const std::uint8_t* p, std::size_t available) const;
