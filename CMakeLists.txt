@@ -36,6 +36,8 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport>=0.1.1)
 
 add_subdirectory(tracker)
 add_subdirectory(drivers)

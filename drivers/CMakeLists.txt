@@ -18,7 +18,13 @@ add_library(imutrack_drivers
   src/witmotion.cpp
   src/ascii_lines.cpp
   src/decoder_registry.cpp
-  src/encoders.cpp)
+  src/encoders.cpp
+  src/byte_source.cpp
+  src/serial_port.cpp
+  src/raw_capture.cpp
+  src/emulated_imu.cpp
+  src/decoded_sample_source.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
-target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)
+target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker
+                      PRIVATE ZLIB::ZLIB PkgConfig::libserialport imutrack_warnings)

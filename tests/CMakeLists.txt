@@ -23,3 +23,24 @@ target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMUTRACK_BINARY="$<TARGET_FILE:imutrack>")
 gtest_discover_tests(imutrack_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end tests through pseudo-terminals, with the test-only shim that lets libserialport open
+# ptys preloaded. The shim is plain C and built without sanitizers: it is loaded before everything.
+enable_language(C)
+add_library(libserialport_pty_shim MODULE support/libserialport_pty_shim.c)
+target_compile_options(libserialport_pty_shim PRIVATE -fno-sanitize=all)
+target_link_options(libserialport_pty_shim PRIVATE -fno-sanitize=all)
+target_link_libraries(libserialport_pty_shim PRIVATE dl)
+
+add_executable(imutrack_serial_tests
+  serial_pty_test.cpp
+  support/decoder_harness.cpp
+  support/temp_dir.cpp)
+target_include_directories(imutrack_serial_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(imutrack_serial_tests PRIVATE imutrack::drivers GTest::gtest_main ZLIB::ZLIB
+                                                    imutrack_warnings)
+target_compile_definitions(imutrack_serial_tests PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(imutrack_serial_tests libserialport_pty_shim)
+gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT
+  "LD_PRELOAD=$<TARGET_FILE:libserialport_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=1")

@@ -6,7 +6,10 @@
 #include <string>
 
 #include "cli_values.hpp"
+#include "decode_command.hpp"
+#include "emulate_command.hpp"
 #include "imutrack/drivers/io_error.hpp"
+#include "ports_command.hpp"
 #include "replay_command.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +18,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "imutrack 0.1.0");
   std::map<std::string, std::function<int()>> actions;
   actions["replay"] = imutrack::add_replay_command(app);
+  actions["decode"] = imutrack::add_decode_command(app);
+  actions["emulate"] = imutrack::add_emulate_command(app);
+  actions["ports"] = imutrack::add_ports_command(app);
 
   try {
     app.parse(argc, argv);

@@ -3,10 +3,12 @@
 #include <memory>
 
 #include "cli_values.hpp"
+#include "imutrack/drivers/decoded_sample_source.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/movement_segments.hpp"
 #include "imutrack/drivers/orientation_csv_writer.hpp"
 #include "imutrack/drivers/query_times_reader.hpp"
+#include "imutrack/drivers/raw_capture.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "imutrack/drivers/truth_log_reader.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
@@ -15,13 +17,13 @@ namespace imutrack {
 
 namespace {
 
-RestBiasAccumulator mean_gyro_over_window(const std::string& log_path, TimeWindow window) {
-  SampleLogReader reader(log_path);
+RestBiasAccumulator mean_gyro_over_window(const ReplayOptions& options, TimeWindow window) {
+  const auto samples = open_samples(options);
   RestBiasAccumulator rest(window);
   ImuSample sample;
-  while (!rest.past_window() && reader.next(sample)) rest.add(sample);
+  while (!rest.past_window() && samples->next(sample)) rest.add(sample);
   if (rest.count() == 0) {
-    throw cli::UsageError("--bias-window: no sample of " + log_path + " lies in " +
+    throw cli::UsageError("--bias-window: no sample of " + options.log_path + " lies in " +
                           std::to_string(window.begin_s) + ":" + std::to_string(window.end_s) +
                           " s");
   }
@@ -98,6 +100,20 @@ class TruthScorer {
 
 }  // namespace
 
+std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
+  if (options.protocol.empty()) return std::make_unique<SampleLogReader>(options.log_path);
+  std::unique_ptr<Decoder> decoder;
+  try {
+    decoder = make_decoder(options.protocol, options.protocol_options);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--columns: ") + e.what());
+  }
+  if (!decoder) throw cli::UsageError("--protocol: unknown protocol \"" + options.protocol + "\"");
+  auto bytes = std::make_unique<FileByteSource>(options.log_path);
+  const bool timed = bytes->has_receive_times();
+  return std::make_unique<DecodedSampleSource>(std::move(bytes), std::move(decoder), timed);
+}
+
 ReplayReport run_replay(const ReplayOptions& options) {
   ReplayReport report;
   TrackerParams params = options.tracker;
@@ -105,7 +121,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
     if (options.log_path == "-") {
       throw cli::UsageError("--bias-window reads the log twice and cannot be used with stdin");
     }
-    const RestBiasAccumulator rest = mean_gyro_over_window(options.log_path, *options.bias_window);
+    const RestBiasAccumulator rest = mean_gyro_over_window(options, *options.bias_window);
     params.gyro_bias_rad_s = rest.mean_rad_s();
     report.bias_window_samples = rest.count();
     report.bias_window_stddev_rad_s = rest.stddev_rad_s();
@@ -119,7 +135,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   }
 
   // Inputs first, so that a missing or malformed input never truncates an existing output file.
-  SampleLogReader reader(options.log_path);
+  const std::unique_ptr<SampleSource> reader = open_samples(options);
   std::unique_ptr<TruthScorer> scorer;
   if (!options.truth_path.empty()) {
     scorer =
@@ -138,7 +154,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   bool query_pending = queries && queries->next(query_t);
   bool first = true;
   ImuSample sample;
-  while (reader.next(sample)) {
+  while (reader->next(sample)) {
     const Estimate& e = tracker.update(sample);
     if (e.status & kStatusRejected) continue;
     if (first) {

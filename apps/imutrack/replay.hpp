@@ -5,10 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "imutrack/calibration/rest_bias.hpp"
+#include "imutrack/drivers/decoder.hpp"
+#include "imutrack/drivers/sample_source.hpp"
 #include "imutrack/tracker/orientation_error.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
@@ -23,9 +26,12 @@ enum class ScoreAlignment {
 };
 
 struct ReplayOptions {
-  std::string log_path;     ///< sample log (plain or .gz, "-" for standard input)
-  std::string output_path;  ///< orientation CSV ("-" for standard output); empty: none
-  TrackerParams tracker;    ///< integrator, bias, gyro matrix, initial orientation, gap limit
+  std::string log_path;  ///< sample log (plain or .gz, "-" for standard input)
+  /// When set, log_path is a raw capture or plain binary dump of this protocol, decoded on the way.
+  std::string protocol;
+  DecoderOptions protocol_options;  ///< the ascii layout
+  std::string output_path;          ///< orientation CSV ("-" for standard output); empty: none
+  TrackerParams tracker;  ///< integrator, bias, gyro matrix, initial orientation, gap limit
   /// When set, the bias is the mean gyro over this window of the log (an initial rest), read in a
   /// first pass; it replaces tracker.gyro_bias_rad_s.
   std::optional<TimeWindow> bias_window;
@@ -57,6 +63,10 @@ struct ReplayReport {
   Eigen::Quaterniond final_orientation = Eigen::Quaterniond::Identity();
   std::optional<ReplayScore> score;  ///< with a truth log
 };
+
+/// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.
+/// Throws IoError, or cli::UsageError for an unknown protocol or a bad ascii layout.
+std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options);
 
 /// Runs the replay. Throws IoError for bad input or output (naming file, line and column) and
 /// cli::UsageError for options that contradict the data; output rows written before an error stay

@@ -66,6 +66,11 @@ std::function<int()> add_replay_command(CLI::App& app) {
       "replay", "Run the tracker over a recorded sample log (plain or .gz) as fast as possible");
   cmd->add_option("LOG", o.log_path, "Sample log: t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]; - for stdin")
       ->required();
+  cmd->add_option("--protocol", o.protocol,
+                  "LOG is a raw capture or binary dump of this protocol: xsens, mip, vectornav, "
+                  "witmotion, ascii");
+  cmd->add_option("--columns", o.protocol_options.ascii_columns,
+                  "ascii line layout, e.g. t:ms,gx:dps,gy:dps,gz:dps (default: motioncal)");
   cmd->add_option("-o,--output", o.output_path,
                   "Write the orientation CSV here (- for stdout): "
                   "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status");

@@ -11,11 +11,12 @@
 #include <vector>
 
 #include "imutrack/drivers/csv_table_reader.hpp"
+#include "imutrack/drivers/sample_source.hpp"
 #include "imutrack/tracker/imu_sample.hpp"
 
 namespace imutrack {
 
-class SampleLogReader {
+class SampleLogReader final : public SampleSource {
  public:
   static constexpr const char* kExpected =
       "a sample log with columns t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]";
@@ -23,7 +24,7 @@ class SampleLogReader {
   explicit SampleLogReader(std::string path);
 
   /// The next sample; false at the end. Throws IoError naming file, line and column.
-  bool next(ImuSample& sample);
+  bool next(ImuSample& sample) override;
 
   bool has_accel() const { return accel_[0] != kAbsent; }
   bool has_mag() const { return mag_[0] != kAbsent; }

@@ -1,0 +1,81 @@
+#include "emulate_command.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+
+#include "cli_values.hpp"
+#include "imutrack/drivers/emulated_imu.hpp"
+#include "imutrack/drivers/sample_log_reader.hpp"
+
+namespace imutrack {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void request_stop(int) {
+  g_stop.store(true);
+}
+}  // namespace
+
+std::function<int()> add_emulate_command(CLI::App& app) {
+  auto o = std::make_shared<EmulatorOptions>();
+  auto log = std::make_shared<std::string>();
+  auto disconnect = std::make_shared<double>(0.0);
+  CLI::App* cmd = app.add_subcommand(
+      "emulate", "Emulate a serial IMU on a pseudo-terminal, playing a sample log in real time");
+  cmd->add_option("--protocol", o->protocol, "xsens, mip, vectornav, witmotion or ascii")
+      ->required();
+  cmd->add_option("--from", *log, "Sample log to play (plain or .gz)")->required();
+  cmd->add_option("--columns", o->protocol_options.ascii_columns,
+                  "ascii line layout (default: motioncal)");
+  cmd->add_option("--link", o->link_path,
+                  "Keep a symbolic link here to the current pty (it changes on each replug)");
+  cmd->add_option("--speed", o->speed, "Playback speed, times real time")
+      ->check(CLI::PositiveNumber)
+      ->default_val(1.0);
+  cmd->add_flag("--loop", o->loop, "Start over at the end of the log");
+  cmd->add_option("--corrupt", o->corrupt_rate, "Probability that a byte is flipped")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--drop", o->drop_rate, "Probability that a byte is dropped")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--disconnect-after", *disconnect,
+                  "Unplug after this many seconds (the pty closes), then replug")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--reconnect-after", o->reconnect_after_s, "Seconds unplugged (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "Seed of the fault injection");
+
+  return [o, log, disconnect]() {
+    if (*disconnect > 0) o->disconnect_after_s = *disconnect;
+    std::vector<ImuSample> samples;
+    SampleLogReader reader(*log);
+    for (ImuSample s; reader.next(s);) samples.push_back(s);
+    if (samples.empty()) throw cli::UsageError("--from: " + *log + " has no samples");
+    std::unique_ptr<EmulatedImu> imu;
+    try {
+      imu = std::make_unique<EmulatedImu>(*o, std::move(samples));
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(e.what());
+    }
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    // The device path on stdout, alone on its line, for scripts: DEV=$(imutrack emulate ... | head
+    // -1)
+    std::printf("%s\n", imu->device_path().c_str());
+    std::fflush(stdout);
+    const EmulatorCounters c = imu->run(g_stop);
+    std::fprintf(stderr,
+                 "emulated %llu samples, %llu bytes sent, %llu corrupted, %llu dropped, %llu "
+                 "unread, %llu disconnects\n",
+                 static_cast<unsigned long long>(c.samples_sent),
+                 static_cast<unsigned long long>(c.bytes_sent),
+                 static_cast<unsigned long long>(c.bytes_corrupted),
+                 static_cast<unsigned long long>(c.bytes_dropped),
+                 static_cast<unsigned long long>(c.bytes_unread),
+                 static_cast<unsigned long long>(c.disconnects));
+    return 0;
+  };
+}
+
+}  // namespace imutrack
