@@ -14,6 +14,7 @@ add_executable(imutrack_tests
   witmotion_decoder_test.cpp
   ascii_decoder_test.cpp
   protocol_round_trip_test.cpp
+  raw_capture_test.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)

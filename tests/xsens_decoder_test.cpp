@@ -6,7 +6,10 @@
 #include <map>
 #include <sstream>
 
+#include <numbers>
+#include <optional>
 #include "imutrack/drivers/xsens_mtdata2.hpp"
+#include "imutrack/tracker/gyro_integrator.hpp"
 #include "support/decoder_harness.hpp"
 
 namespace imutrack {
@@ -261,6 +264,64 @@ TEST(XsensDecoder, WrapsOfTheDeviceCountersAreUnrolled) {
   EXPECT_EQ(*sink.samples[1].device_ticks, 4294967296u + 50u);
   EXPECT_NEAR(sink.samples[1].imu.t_s - sink.samples[0].imu.t_s, 0.01, 1e-9);
 }
+
+}  // namespace
+}  // namespace imutrack
+
+namespace imutrack {
+namespace {
+
+// The device integrates internally at a higher rate and outputs DeltaQ, the orientation increment
+// over each output interval. Integrating its RateOfTurn samples with our exp map over the same
+// packets (Δt from SampleTimeFine) must agree with the product of the DeltaQs to within what a
+// 100 Hz rate output cannot capture of the motion between samples.
+class XsensDeltaQ : public ::testing::TestWithParam<int> {};
+
+TEST_P(XsensDeltaQ, IntegratedRateOfTurnAgreesWithTheDevicesOwnIncrements) {
+  const auto bytes = testing::read_binary(testing::test_data(
+      "protocols/xsens-go_testdata_" + std::to_string(GetParam()) + "_output.bin"));
+  xsens::Decoder decoder;
+  testing::CollectingSink sink;
+  decoder.feed(bytes, 0.0, sink);
+  GyroIntegrator ours;
+  Eigen::Quaterniond device = Eigen::Quaterniond::Identity();
+  std::optional<double> previous_t;
+  double first_t = 0.0, last_t = 0.0;
+  int intervals = 0;
+  for (const DeviceSample& s : sink.samples) {
+    if (!s.has_gyro || !s.delta_q) continue;
+    if (previous_t && s.imu.t_s > *previous_t) {
+      ours.step(s.imu.gyro_rad_s, s.imu.t_s - *previous_t);
+      device = (device * s.delta_q->normalized()).normalized();
+      last_t = s.imu.t_s;
+      ++intervals;
+    } else if (!previous_t) {
+      first_t = s.imu.t_s;
+    }
+    previous_t = s.imu.t_s;
+  }
+  const double minutes = (last_t - first_t) / 60.0;
+  const double difference_deg =
+      s3::rotation_angle(ours.orientation(), device) * 180 / std::numbers::pi;
+  std::printf(
+      "xsens recording %d: %d intervals over %.2f s, device turned %.4f deg, ours vs "
+      "DeltaQ %.2e deg = %.2e deg/min\n",
+      GetParam(), intervals, minutes * 60, s3::rotation_angle(device) * 180 / std::numbers::pi,
+      difference_deg, difference_deg / minutes);
+  ASSERT_GT(intervals, 90);
+  // Recording 2 sends DeltaQ in fixed 12.20: each increment is quantised to 2⁻²⁰ per component.
+  // The difference (0.011° over 95 increments) is more than rounding would give (0.009°) and less
+  // than truncation's bound, one full step per component, 2·√3·2⁻²⁰ rad per increment (0.018°): the
+  // device apparently truncates. Recordings 1 (float32) and 3 (fixed 16.32) carry DeltaQ to 1e-7 or
+  // better, and agree to 1e-4° or better.
+  const double format_bound_deg =
+      GetParam() == 2
+          ? intervals * 2 * std::sqrt(3.0) * std::ldexp(1.0, -20) * 180 / std::numbers::pi
+          : 1e-4;
+  EXPECT_LT(difference_deg, format_bound_deg);
+}
+
+INSTANTIATE_TEST_SUITE_P(Recordings, XsensDeltaQ, ::testing::Values(1, 2, 3));
 
 }  // namespace
 }  // namespace imutrack

@@ -5,7 +5,8 @@ add_library(imutrack_commands
   replay_command.cpp
   decode_command.cpp
   emulate_command.cpp
-  ports_command.cpp)
+  ports_command.cpp
+  capture_command.cpp)
 target_include_directories(imutrack_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imutrack_commands
   PUBLIC imutrack::tracker imutrack::drivers imutrack::calibration CLI11::CLI11

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "capture_command.hpp"
 #include "cli_values.hpp"
 #include "decode_command.hpp"
 #include "emulate_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   actions["decode"] = imutrack::add_decode_command(app);
   actions["emulate"] = imutrack::add_emulate_command(app);
   actions["ports"] = imutrack::add_ports_command(app);
+  actions["capture"] = imutrack::add_capture_command(app);
 
   try {
     app.parse(argc, argv);

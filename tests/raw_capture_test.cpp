@@ -1,0 +1,158 @@
+// Raw captures: written and read back chunk for chunk, a crash's truncated tail, and the
+// commands that use them (decode, replay --protocol, emulate, capture).
+#include "imutrack/drivers/raw_capture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "imutrack/drivers/encoder.hpp"
+#include "imutrack/drivers/io_error.hpp"
+#include "imutrack/drivers/sample_log_writer.hpp"
+#include "replay.hpp"
+#include "support/decoder_harness.hpp"
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
+
+namespace imutrack {
+namespace {
+
+using testing::TempDir;
+
+// A WitMotion capture of a steady turn: 11-byte frames timed only by their receive times.
+std::string witmotion_capture(const TempDir& dir, int samples, double rate_rad_s) {
+  const auto path = dir.file("wit.imucap");
+  CaptureWriter writer(path, {{"protocol", "witmotion"}});
+  auto encoder = make_encoder("witmotion");
+  for (int k = 0; k <= samples; ++k) {
+    ImuSample s;
+    s.gyro_rad_s = {0, 0, rate_rad_s};
+    s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.80665);
+    std::vector<std::uint8_t> bytes;
+    encoder->encode(s, bytes);
+    writer.write(bytes, 100.0 + 0.01 * k);
+  }
+  writer.flush();
+  return path;
+}
+
+TEST(RawCapture, ChunksAndTimesReadBackAsWritten) {
+  TempDir dir;
+  const auto path = dir.file("c.imucap");
+  {
+    CaptureWriter writer(path, {{"device", "/dev/ttyUSB0"}, {"protocol", "mip"}});
+    writer.write(testing::hex_bytes("01 02 03"), 1.5);
+    writer.write(testing::hex_bytes("04"), 2.25);
+  }
+  ASSERT_TRUE(is_raw_capture(path));
+  FileByteSource source(path);
+  EXPECT_TRUE(source.has_receive_times());
+  ASSERT_EQ(source.metadata().size(), 2u);
+  EXPECT_EQ(source.metadata()[1].second, "mip");
+  std::uint8_t buf[16];
+  ReadResult r = source.read(buf, 0);
+  ASSERT_EQ(r.status, ReadResult::data);
+  EXPECT_EQ(r.bytes, 3u);
+  EXPECT_EQ(r.host_time_s, 1.5);
+  r = source.read(buf, 0);
+  EXPECT_EQ(r.bytes, 1u);
+  EXPECT_EQ(r.host_time_s, 2.25);
+  EXPECT_EQ(source.read(buf, 0).status, ReadResult::gone);
+}
+
+TEST(RawCapture, ATruncatedLastRecordIsIgnoredAndCounted) {
+  TempDir dir;
+  const auto path = witmotion_capture(dir, 50, 1.0);
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 5);
+  FileByteSource source(path);
+  std::uint8_t buf[64];
+  int records = 0;
+  while (source.read(buf, 0).status == ReadResult::data) ++records;
+  EXPECT_EQ(records, 50);
+  EXPECT_EQ(source.truncated_tail_bytes(), 12u + 22u - 5u);  // record header + two frames, cut
+}
+
+TEST(RawCapture, ReplayDecodesItWithTheReceiveTimes) {
+  TempDir dir;
+  const double rate = 0.5;  // rad/s about z
+  ReplayOptions options;
+  options.log_path = witmotion_capture(dir, 200, rate);
+  options.protocol = "witmotion";
+  const ReplayReport report = run_replay(options);
+  // Every cycle comes out: the first when the second starts, the rest as they complete.
+  EXPECT_EQ(report.counters.samples, 201u);
+  // 2 s at the rate as a WitMotion count represents it (2000 °/s full scale, int16).
+  const double full_scale = 2000 * std::numbers::pi / 180;
+  const double quantised = std::round(rate / full_scale * 32768) / 32768 * full_scale;
+  EXPECT_NEAR(s3::rotation_angle(report.final_orientation), quantised * 2.0, 1e-9);
+}
+
+TEST(RawCapture, MalformedHeadersAreRefusedWithTheirLine) {
+  TempDir dir;
+  const auto path = dir.write("bad.imucap", std::string(kCaptureMagic) + "device /dev/x\n\n");
+  try {
+    FileByteSource s(path);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":2: expected a \"# key: value\""),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(DecodeCli, CaptureBecomesASampleLogAndPlainDumpsOfUntimedProtocolsAreRefused) {
+  TempDir dir;
+  const auto capture = witmotion_capture(dir, 20, 1.0);
+  const auto out = dir.file("decoded.csv");
+  auto r = testing::run_imutrack("decode --protocol witmotion " + capture + " -o " + out);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("decoded 21 samples"), std::string::npos) << r.err;
+  const std::string log = testing::read_file(out);
+  EXPECT_NE(log.find("t_s,gx,gy,gz,ax,ay,az\n100,"), std::string::npos) << log.substr(0, 200);
+
+  const auto dump = testing::test_data("protocols/wit_issue50_stream.bin");
+  r = testing::run_imutrack("decode --protocol witmotion " + dump);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("a plain dump has no receive times"), std::string::npos) << r.err;
+  r = testing::run_imutrack("decode --protocol sbus " + dump);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown protocol \"sbus\""), std::string::npos) << r.err;
+}
+
+TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
+  TempDir dir;
+  const auto log = dir.file("steady.csv");
+  {
+    SampleLogWriter writer(log, {.accel = true});
+    for (int k = 0; k < 100; ++k) {
+      ImuSample s;
+      s.t_s = 0.01 * k;
+      s.gyro_rad_s = {0.1, 0.2, 0.3};
+      s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
+      writer.write(s);
+    }
+  }
+  const auto link = dir.file("imu");
+  const auto capture = dir.file("emulated.imucap");
+  // The emulator in the background on a pty behind `link`, then capture reading that link.
+  const std::string script =
+      std::string(IMUTRACK_BINARY) + " emulate --protocol xsens --from " + log + " --link " + link +
+      " --speed 2 >/dev/null 2>" + dir.file("emulate.err") + " & sleep 0.3; " + IMUTRACK_BINARY +
+      " capture --device " + link + " -o " + capture + " --duration 1.0 --protocol xsens 2>" +
+      dir.file("capture.err") + "; wait";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  const auto d =
+      testing::run_imutrack("decode --protocol xsens " + capture + " -o " + dir.file("back.csv"));
+  EXPECT_EQ(d.exit_code, 0) << d.err;
+  // The emulator starts sending before capture opens the link; what capture saw decodes cleanly.
+  EXPECT_NE(d.err.find("0 checksum errors"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("decoded 100 samples"), std::string::npos) << d.err;
+  EXPECT_NE(testing::read_file(dir.file("emulate.err")).find("emulated 100 samples"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace imutrack
