@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <stdlib.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -144,7 +145,23 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
                                            static_cast<double>(samples_.size() - 1)
                                      : 0.0);
   } while (options_.loop && !stop.load());
+  drain(stop);
   return counters_;
+}
+
+void EmulatedImu::drain(const std::atomic<bool>& stop) {
+  // Closing the pty hangs it up, which discards bytes the reader has not taken yet. A device that
+  // finished sending is not unplugged that instant: wait (up to 1 s) until the reader's queue has
+  // stayed empty for 30 ms. Once is not enough: written bytes reach that queue a moment later,
+  // from the kernel's flip buffer.
+  const double deadline = host_monotonic_s() + 1.0;
+  int empty_checks = 0;
+  while (slave_hold_fd_ >= 0 && !stop.load() && host_monotonic_s() < deadline && empty_checks < 3) {
+    int queued = 0;
+    if (::ioctl(slave_hold_fd_, FIONREAD, &queued) != 0) break;
+    empty_checks = queued == 0 ? empty_checks + 1 : 0;
+    sleep_s(0.01);
+  }
 }
 
 }  // namespace imutrack

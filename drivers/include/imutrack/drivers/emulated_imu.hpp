@@ -59,6 +59,7 @@ class EmulatedImu {
   void open_pty();
   void close_pty();
   void send(std::vector<std::uint8_t>& bytes);
+  void drain(const std::atomic<bool>& stop);
 
   EmulatorOptions options_;
   std::vector<ImuSample> samples_;
