@@ -8,10 +8,16 @@ target_link_libraries(replay_bench PRIVATE imutrack_commands ZLIB::ZLIB benchmar
                                            imutrack_warnings)
 target_compile_definitions(replay_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_executable(decode_bench decode_bench.cpp)
+target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmark imutrack_warnings)
+target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(IMUTRACK_BUILD_TESTS)
   # Not a measurement: checks that every benchmark still runs (a few iterations each).
   add_test(NAME bench_smoke_integrator
            COMMAND integrator_bench --benchmark_min_time=0.001)
   add_test(NAME bench_smoke_replay
            COMMAND replay_bench --benchmark_min_time=0.001)
+  add_test(NAME bench_smoke_decode
+           COMMAND decode_bench --benchmark_min_time=0.001)
 endif()

@@ -1,0 +1,10 @@
+# libFuzzer targets, built only in a clang build with -DIMUTRACK_FUZZ=ON (scripts/fuzz).
+foreach(protocol xsens mip vectornav witmotion ascii)
+  add_executable(fuzz_${protocol} decoder_fuzzer.cpp)
+  target_compile_definitions(fuzz_${protocol} PRIVATE IMUTRACK_FUZZ_PROTOCOL="${protocol}")
+  target_link_libraries(fuzz_${protocol} PRIVATE imutrack::drivers)
+  target_link_options(fuzz_${protocol} PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_executable(fuzz_sample_log sample_log_fuzzer.cpp)
+target_link_libraries(fuzz_sample_log PRIVATE imutrack::drivers)
+target_link_options(fuzz_sample_log PRIVATE -fsanitize=fuzzer)
