@@ -55,6 +55,36 @@ int wait_readable(int fd, double timeout_s) {
   return 1;
 }
 
+// Waits for the port, reads once with read_some() (a read(2)-like call: bytes, 0 at hang-up, or
+// -1 with errno) and says what happened. Shared by both backends.
+template <typename ReadSome>
+ReadResult read_when_ready(int fd, double timeout_s, ReadSome&& read_some) {
+  ReadResult r;
+  const int ready = wait_readable(fd, timeout_s);
+  if (ready == 0) return r;
+  if (ready == -2) {
+    r.status = ReadResult::gone;
+    return r;
+  }
+  errno = 0;
+  const long n = read_some();
+  r.host_time_s = host_monotonic_s();
+  if (n > 0) {
+    r.status = ReadResult::data;
+    r.bytes = static_cast<std::size_t>(n);
+  } else if (n == 0 || errno == EIO || errno == ENXIO || errno == ENODEV) {
+    // Readable with nothing to read, or EIO: the other end of the pty closed, or the device
+    // vanished (USB adapter unplugged).
+    r.status = ReadResult::gone;
+  } else if (errno == EAGAIN || errno == EINTR) {
+    r.status = ReadResult::timeout;
+  } else {
+    r.status = ReadResult::error;
+    r.message = std::string("read failed: ") + std::strerror(errno);
+  }
+  return r;
+}
+
 // Pseudo-terminals and tty devices through termios: raw, 8N1, no flow control.
 class TermiosPort final : public ByteSource {
  public:
@@ -79,27 +109,9 @@ class TermiosPort final : public ByteSource {
   ~TermiosPort() override { ::close(fd_); }
 
   ReadResult read(std::span<std::uint8_t> buffer, double timeout_s) override {
-    ReadResult r;
-    const int ready = wait_readable(fd_, timeout_s);
-    if (ready == 0) return r;
-    if (ready == -2) {
-      r.status = ReadResult::gone;
-      return r;
-    }
-    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
-    r.host_time_s = host_monotonic_s();
-    if (n > 0) {
-      r.status = ReadResult::data;
-      r.bytes = static_cast<std::size_t>(n);
-    } else if (n == 0 || errno == EIO || errno == ENXIO || errno == ENODEV) {
-      r.status = ReadResult::gone;  // the other end of the pty closed, or the device vanished
-    } else if (errno == EAGAIN || errno == EINTR) {
-      r.status = ReadResult::timeout;
-    } else {
-      r.status = ReadResult::error;
-      r.message = std::strerror(errno);
-    }
-    return r;
+    return read_when_ready(fd_, timeout_s, [&] {
+      return static_cast<long>(::read(fd_, buffer.data(), buffer.size()));
+    });
   }
   int poll_fd() const override { return fd_; }
   std::string describe() const override {
@@ -152,26 +164,11 @@ class LibSerialPort final : public ByteSource {
   }
 
   ReadResult read(std::span<std::uint8_t> buffer, double timeout_s) override {
-    ReadResult r;
-    const int ready = wait_readable(fd_, timeout_s);
-    if (ready == 0) return r;
-    if (ready == -2) {
-      r.status = ReadResult::gone;
-      return r;
-    }
-    const int n = sp_nonblocking_read(port_, buffer.data(), buffer.size());
-    r.host_time_s = host_monotonic_s();
-    if (n > 0) {
-      r.status = ReadResult::data;
-      r.bytes = static_cast<std::size_t>(n);
-    } else if (n == 0 || errno == EIO || errno == ENXIO || errno == ENODEV) {
-      // Readable but nothing to read: the device is gone (USB adapter unplugged, pty closed).
-      r.status = ReadResult::gone;
-    } else {
-      r.status = ReadResult::error;
-      r.message = sp_error("read failed");
-    }
-    return r;
+    // sp_nonblocking_read gives bytes, 0, or a negative sp_return with errno set.
+    return read_when_ready(fd_, timeout_s, [&] {
+      const int n = sp_nonblocking_read(port_, buffer.data(), buffer.size());
+      return n < 0 ? -1L : static_cast<long>(n);
+    });
   }
   int poll_fd() const override { return fd_; }
   std::string describe() const override {
