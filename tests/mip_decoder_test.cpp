@@ -57,6 +57,38 @@ TEST(MipDecoder, RealCaptureDecodesToExactly8384ValidPackets) {
   EXPECT_GT(eight_ms, static_cast<int>(times.size()) * 9 / 10);
 }
 
+TEST(MipDecoder, EveryDocumentedPacketPassesItsChecksum) {
+  // M4 (IMU with Euler), M5 (filter set), M6 (SDK example), M8 (3DM message format), M9 (ping),
+  // M10 (ping ACK), M11 (osgar 3DM command), M13 (GNSS set).
+  const char* packets[] = {
+      "75 65 80 4C 0A D5 00 00 00 41 DA 29 16 40 0A D6 00 00 00 00 00 7A 12 00 0E 04 3C 89 68 97 "
+      "BB D2 85 44 BF 7C 30 F9 0E 05 BB 4A A2 1F 3A 86 A4 3A BB 8F 03 13 0E 06 3D 7A FF D6 3E 91 "
+      "9F E8 3E 79 FF D6 0E 0C BC CC 20 78 3C B6 C5 13 BF 95 11 9D 7A C2",
+      "75 65 82 1A 0A D5 00 00 00 41 DD BC 9D 40 10 05 3B DE B6 FF 3C 8E DC 20 BF 93 B5 92 00 01 "
+      "4F 07",
+      "75 65 80 4C 0A D5 00 00 00 05 5E E6 7C C0 0A D6 00 00 00 01 4E 43 4A 00 0E 04 3D 9E E8 8D "
+      "38 7F DB 00 BF 7A AF 03 0E 05 BB 0C 1E 30 BB 57 2E 68 BB AA 24 AE 0E 07 BC 8A AC 80 BC 72 "
+      "C5 0E BC C4 E2 C1 0E 08 3E EE 3D 9F BD 66 DA DD C0 AF DE F5 91 96",
+      "75 65 0C 0E 0E 0F 01 80 03 D5 00 0A 04 00 0A 05 00 0A 91 CE",
+      "75 65 01 02 02 01 E0 C6",
+      "75 65 01 04 04 F1 01 00 D5 6A",
+      "75 65 0C 20 0D 08 01 03 12 00 0A 04 00 0A 05 00 0A 13 0A 01 05 11 00 0A 10 00 0A 01 00 0A "
+      "02 00 0A 03 00 0A D4 3D",
+      "75 65 81 43 2C 03 40 48 F4 AC 14 C6 60 A2 40 2C 66 41 0E BE 08 E4 40 71 A3 68 72 B0 20 C5 "
+      "40 6D B3 5C 28 F5 C2 90 40 08 E5 60 40 62 F1 AA 00 1F 0F 08 07 E3 06 10 09 0D 11 00 00 00 "
+      "00 00 03 08 0B 00 09 00 00 00 07 D7 16"};
+  mip::Decoder decoder;
+  CollectingSink sink;
+  for (const char* hex : packets) decoder.feed(hex_bytes(hex), 0.0, sink);
+  EXPECT_EQ(decoder.counters().frames, 8u);
+  EXPECT_EQ(decoder.counters().checksum_errors, 0u);
+  EXPECT_EQ(decoder.counters().unknown_messages, 6u);  // filter, commands, replies, GNSS
+  ASSERT_EQ(sink.samples.size(), 2u);                  // M4 and M6, the IMU sets
+  EXPECT_NEAR(sink.samples[0].imu.gyro_rad_s.x(), -0.00309193856, 1e-11);  // M4
+  EXPECT_EQ(*sink.samples[1].device_ticks, 23067000000u);                  // M6: 23.067 s
+  EXPECT_NEAR(sink.samples[1].imu.accel_m_s2->x(), 0.077592 * mip::kStandardGravity, 1e-6);
+}
+
 TEST(MipDecoder, DeltaThetaGivesTheRateWhenScaledGyroIsAbsent) {
   // M6 (SDK example) with the scaled gyro field removed: Δθ / Δt from 0x07 and 0xD6.
   std::vector<std::uint8_t> f = hex_bytes(

@@ -52,11 +52,16 @@ TEST(VectorNavDecoder, RegisterRepliesAreValidButUnknown) {
        {"$VNRRG,27,+006.380,+000.023,-001.953,+1.0640,-0.2531,+3.0614,+00.005,+00.344,-09.758,"
         "-0.001222,-0.000450,-0.001218*4F\r\n",
         "$VNRRG,8,+006.271,+000.031,-002.000*66\r\n", "$VNRRG,01,VN-200T-CR*31\r\n",
-        "$VNWRG,07,2*6F\r\n", "$VNERR,12*72\r\n"}) {
+        "$VNWRG,07,2*6F\r\n", "$VNERR,12*72\r\n", "$VNRRG,35,1,1,1,1*75\r\n",
+        "$VNWRG,35,1,0,1,1*71\r\n",
+        // VA4: a VN-300's reply in $VNQMR's layout (Safran VersaSync manual, table 5-5).
+        "$VNRRG,15,-0.017057,-0.000767,+0.056534,+0.998255,+1.0670,-0.2568,+3.0696,-00.019,"
+        "+00.320,-09.802,-0.002801,-0.001186,-0.001582*65\r\n"}) {
     decoder.feed(text(line), 0.0, sink);
   }
-  EXPECT_EQ(decoder.counters().frames, 5u);
-  EXPECT_EQ(decoder.counters().unknown_messages, 5u);
+  EXPECT_EQ(decoder.counters().frames, 8u);
+  EXPECT_EQ(decoder.counters().unknown_messages, 8u);
+  EXPECT_EQ(decoder.counters().checksum_errors, 0u);
   EXPECT_TRUE(sink.samples.empty());
 }
 

@@ -78,6 +78,17 @@ TEST(WitMotionDecoder, ElevenByteCyclesBecomeOneSampleEachWithoutWaiting) {
   EXPECT_NEAR(euler_yaw_deg(*sink.samples[1].orientation), 90.0, 1e-9);
 }
 
+TEST(WitMotionDecoder, RegisterRepliesAreValidButUnknown) {
+  // W7: WT901BLECL datasheet §6.1.2.1, a register read reply (HX = 360, HY = 105, HZ = 122).
+  witmotion::Decoder decoder;
+  CollectingSink sink;
+  decoder.feed(hex_bytes("55 71 3A 00 68 01 69 00 7A 00 00 00 00 00 00 00 00 00 00 00"), 0.0, sink);
+  EXPECT_EQ(decoder.counters().frames, 1u);
+  EXPECT_EQ(decoder.counters().unknown_messages, 1u);
+  EXPECT_EQ(decoder.counters().bytes_skipped, 0u);
+  EXPECT_TRUE(sink.samples.empty());
+}
+
 TEST(WitMotionDecoder, ABadChecksumLosesOnlyItsFrame) {
   auto bad = frame(0x52, 1, 2, 3, 0);
   bad[4] ^= 0x40;

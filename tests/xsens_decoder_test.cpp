@@ -117,6 +117,32 @@ TEST(XsensDecoder, FramesWithoutRateOfTurnCarryNoGyro) {
   EXPECT_DOUBLE_EQ(shake[0].imu.gyro_rad_s.y(), -10.333402633666992);
 }
 
+// X9: test_parse_mdata2_full, an MTi-300 at rest; then the 16 real MTi-300 test packets.
+TEST(XsensDecoder, FullPacketAtRestAndTheMti300TestPackets) {
+  const auto full = decode(
+      "FA FF 36 92 10 20 02 91 8D 10 60 04 01 36 3F A6 20 10 10 3F 35 E0 42 3F 31 CD 15 BD 9F 49 "
+      "DB BD A9 38 CF 40 20 0C BD 63 5A 90 41 1D 08 D4 3E 5F AA 50 40 10 0C B9 11 68 00 3C C9 01 "
+      "00 3A 0F 7D 00 40 30 0C BC 3B 29 80 3C 35 FC 00 3C A4 6E 00 80 20 0C 3C AE A2 41 BB 56 D8 "
+      "00 BA D5 AC 01 80 30 10 3F 80 00 00 37 DF 88 01 B6 89 80 00 B6 08 C0 00 C0 20 0C BE FB FB "
+      "F2 3F 33 C4 85 BF A0 A2 C1 08 10 04 42 16 80 00 30 10 04 00 01 86 E1 E0 20 04 00 40 00 03 "
+      "DD");
+  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(*full[0].packet_counter, 37261u);
+  EXPECT_DOUBLE_EQ(full[0].imu.gyro_rad_s.x(), 0.021317603066563606);
+  EXPECT_DOUBLE_EQ(full[0].imu.accel_m_s2->y(), 9.8146553039550781);
+  EXPECT_DOUBLE_EQ(full[0].orientation->w(), 0.71045315265655518);
+
+  const auto packets =
+      testing::read_binary(testing::test_data("protocols/xsens-mti_test_packets_concat.bin"));
+  xsens::Decoder decoder;
+  CollectingSink sink;
+  testing::feed_in_chunks(decoder, packets, 13, sink);
+  EXPECT_EQ(decoder.counters().frames, 16u);
+  EXPECT_EQ(decoder.counters().checksum_errors, 0u);
+  EXPECT_EQ(decoder.counters().bytes_skipped, 0u);
+  EXPECT_EQ(decoder.counters().frames, sink.samples.size() + decoder.counters().unknown_messages);
+}
+
 TEST(XsensDecoder, ControlMessagesAreValidButUnknown) {
   xsens::Decoder decoder;
   CollectingSink sink;

@@ -37,6 +37,7 @@ FrameLength Protocol::frame_length(const std::uint8_t* p, std::size_t available)
   if (available < 2) return FrameLength::more();
   const std::uint8_t type = p[1];
   if (type >= 0x50 && type <= 0x5F) return FrameLength::of(11, available);
+  if (type == kRegisterReply) return FrameLength::of(20, available);
   if (type != kCombined) return FrameLength::no_sync();
   if (available < 20) return FrameLength::more();
   bool header_inside = false;
@@ -55,6 +56,7 @@ bool Protocol::checksum_ok(const std::uint8_t* frame, std::size_t n) {
 
 FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double host_time_s,
                              DeviceSample& out) {
+  if (frame[1] == kRegisterReply) return FrameResult::unknown;  // a reply to a register read
   if (n == 20) {
     out.imu.t_s = host_time_s;
     out.imu.time_source = TimeSource::host;

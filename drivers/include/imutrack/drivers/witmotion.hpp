@@ -26,6 +26,7 @@ namespace imutrack::witmotion {
 
 inline constexpr std::uint8_t kHeader = 0x55;
 inline constexpr std::uint8_t kCombined = 0x61;
+inline constexpr std::uint8_t kRegisterReply = 0x71;  ///< 20 bytes, no checksum: counted as unknown
 inline constexpr double kStandardGravity = 9.80665;
 inline constexpr double kAccelFullScaleG = 16.0;
 inline constexpr double kGyroFullScaleDegS = 2000.0;
