@@ -42,6 +42,12 @@ target_link_libraries(imutrack_serial_tests PRIVATE imutrack::drivers GTest::gte
                                                     imutrack_warnings)
 target_compile_definitions(imutrack_serial_tests PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(imutrack_serial_tests libserialport_pty_shim)
+# Under AddressSanitizer its runtime must be the first library loaded: preload it before the shim.
+set(serial_tests_preload "$<TARGET_FILE:libserialport_pty_shim>")
+if(IMUTRACK_SANITIZE MATCHES "address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(serial_tests_preload "${asan_runtime}:${serial_tests_preload}")
+endif()
 gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT
-  "LD_PRELOAD=$<TARGET_FILE:libserialport_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=1")
+  PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}")

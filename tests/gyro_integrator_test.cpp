@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <random>
 
 #include "support/synthetic_motion.hpp"
@@ -39,6 +40,14 @@ TEST(GyroIntegrator, RatesAreInTheBodyFrame) {
   EXPECT_LT((q * Vector3d::UnitX() - Vector3d::UnitY()).norm(), 1e-12);
   EXPECT_LT((q * Vector3d::UnitY() - Vector3d::UnitZ()).norm(), 1e-12);
 }
+
+}  // namespace
+
+void PrintTo(IntegratorOrder o, std::ostream* os) {
+  *os << (o == IntegratorOrder::first ? "first" : "second");
+}
+
+namespace {
 
 class ConstantRate : public ::testing::TestWithParam<IntegratorOrder> {};
 

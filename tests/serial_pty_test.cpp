@@ -63,6 +63,14 @@ struct Reader {
   }
 };
 
+}  // namespace
+
+void PrintTo(SerialBackend b, std::ostream* os) {
+  *os << (b == SerialBackend::termios ? "termios" : "libserialport");
+}
+
+namespace {
+
 class SerialPty : public ::testing::TestWithParam<SerialBackend> {};
 
 TEST_P(SerialPty, EmulatorToDecoderLosesNothing) {

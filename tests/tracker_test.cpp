@@ -139,6 +139,23 @@ TEST(Tracker, DoesNotIntegrateAcrossAGapAndFlagsIt) {
             1e-12);
 }
 
+TEST(Tracker, ResumingAcceptsAClockThatRestartedAndKeepsTheOrientation) {
+  Tracker tracker;
+  const Vector3d omega(0.0, 0.0, 1.0);
+  tracker.update(gyro_sample(100.0, omega));
+  tracker.update(gyro_sample(100.5, omega));
+  const Quaterniond before = tracker.estimate().q;
+  tracker.resume();
+  const Estimate& e = tracker.update(gyro_sample(0.0, omega));  // the device restarted at 0
+  EXPECT_EQ(e.status, kStatusResumed);
+  EXPECT_EQ(e.q.coeffs(), before.coeffs());
+  const Estimate& next = tracker.update(gyro_sample(0.5, omega));
+  EXPECT_EQ(next.status, 0u);
+  EXPECT_LT(s3::rotation_angle(next.q, before * s3::exp<double>(omega * 0.25)), 1e-14);
+  tracker.set_gyro_bias(omega);
+  EXPECT_LT(tracker.update(gyro_sample(1.0, omega)).omega_rad_s.norm(), 1e-15);
+}
+
 TEST(Tracker, SecondOrderOptionReachesTheIntegrator) {
   const testing::ConingMotion motion{.half_cone_rad = 0.2, .cone_rate_rad_s = 2 * std::numbers::pi};
   const auto samples = testing::coning_samples(motion, 100.0, 5.0);

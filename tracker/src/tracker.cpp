@@ -35,6 +35,15 @@ const Estimate& Tracker::update(const ImuSample& sample) {
     estimate_.status = kStatusRejectedNonFinite;
     return estimate_;
   }
+  if (resuming_) {
+    resuming_ = false;
+    integrator_.forget_previous_interval();
+    estimate_.status = kStatusResumed;
+    estimate_.t_s = sample.t_s;
+    estimate_.omega_rad_s = params_.gyro_matrix * (sample.gyro_rad_s - params_.gyro_bias_rad_s);
+    estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+    return estimate_;
+  }
   if (started_ && !(sample.t_s > estimate_.t_s)) {
     ++counters_.rejected_time;
     estimate_.status = kStatusRejectedTime;

@@ -38,6 +38,13 @@ class Tracker {
   /// Sets the orientation from now on (body → world), e.g. a tare or a known pose.
   void set_orientation(const Eigen::Quaterniond& q);
 
+  /// Sets the gyro bias subtracted from now on, rad/s (a re-estimate at rest).
+  void set_gyro_bias(const Eigen::Vector3d& bias_rad_s) { params_.gyro_bias_rad_s = bias_rad_s; }
+
+  /// The stream restarts (a device reconnected, its clock perhaps reset): the next sample sets a
+  /// new time origin and is not integrated over (kStatusResumed); the orientation is kept.
+  void resume() { resuming_ = true; }
+
   const Estimate& estimate() const { return estimate_; }
   const TrackerCounters& counters() const { return counters_; }
   const TrackerParams& params() const { return params_; }
@@ -50,7 +57,8 @@ class Tracker {
   GyroIntegrator integrator_;
   Estimate estimate_;
   TrackerCounters counters_;
-  bool started_ = false;  ///< a first valid sample has set the time origin
+  bool started_ = false;   ///< a first valid sample has set the time origin
+  bool resuming_ = false;  ///< the next valid sample starts a new time origin
 };
 
 }  // namespace imutrack
