@@ -6,10 +6,16 @@ add_library(imutrack_commands
   decode_command.cpp
   emulate_command.cpp
   ports_command.cpp
-  capture_command.cpp)
+  capture_command.cpp
+  run_command.cpp
+  daemon/json_protocol.cpp
+  daemon/client_connection.cpp
+  daemon/stream_server.cpp
+  daemon/daemon.cpp)
 target_include_directories(imutrack_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imutrack_commands
-  PUBLIC imutrack::tracker imutrack::drivers imutrack::calibration CLI11::CLI11
+  PUBLIC imutrack::tracker imutrack::drivers imutrack::calibration CLI11::CLI11 spdlog::spdlog
+         nlohmann_json::nlohmann_json PkgConfig::tomlplusplus
   PRIVATE imutrack_warnings)
 
 add_executable(imutrack main.cpp)

@@ -12,6 +12,7 @@
 #include "imutrack/drivers/io_error.hpp"
 #include "ports_command.hpp"
 #include "replay_command.hpp"
+#include "run_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"imutrack: IMU orientation tracking on S³"};
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   actions["emulate"] = imutrack::add_emulate_command(app);
   actions["ports"] = imutrack::add_ports_command(app);
   actions["capture"] = imutrack::add_capture_command(app);
+  actions["run"] = imutrack::add_run_command(app);
 
   try {
     app.parse(argc, argv);

@@ -16,7 +16,8 @@ enum StatusFlag : std::uint32_t {
   kStatusRenormalized = 1u << 4,       ///< |q| neared its drift tolerance and was renormalised
   kStatusInterpolated = 1u << 5,       ///< resampled between two estimates at a query time (slerp)
   kStatusOutOfRange = 1u << 6,         ///< query time outside the estimates' span; q is NaN
-  kStatusResumed = 1u << 7,  ///< first sample after the stream resumed (a reconnect): not integrated
+  kStatusResumed =
+      1u << 7,  ///< first sample after the stream resumed (a reconnect): not integrated
 };
 
 inline constexpr std::uint32_t kStatusRejected = kStatusRejectedNonFinite | kStatusRejectedTime;

@@ -1,0 +1,356 @@
+#include "daemon/daemon.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+
+#include "daemon/json_protocol.hpp"
+#include "imutrack/drivers/csv_numbers.hpp"
+#include "imutrack/drivers/io_error.hpp"
+#include "imutrack/drivers/serial_port.hpp"
+
+namespace imutrack::daemon {
+
+namespace {
+
+std::string utc_now() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+std::string json_array(const double* v, int n, int decimals) {
+  std::string s = "[";
+  char buf[40];
+  for (int i = 0; i < n; ++i) {
+    if (i) s += ',';
+    s.append(buf, append_fixed(buf, v[i], decimals));
+  }
+  return s + "]";
+}
+
+std::string json_vector(const Eigen::Vector3d& v, int decimals) {
+  return json_array(v.data(), 3, decimals);
+}
+
+}  // namespace
+
+Daemon::Daemon(DaemonConfig config)
+    : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
+  if (!make_decoder(config_.protocol, config_.protocol_options)) {
+    throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
+  }
+  server_ = std::make_unique<StreamServer>(config_.listen);
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (!config_.capture_path.empty()) open_recordings();
+  spdlog::info("listening on {}", server_->bound_address());
+}
+
+Daemon::~Daemon() {
+  if (wake_fd_ >= 0) ::close(wake_fd_);
+}
+
+void Daemon::stop() {
+  stop_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Daemon::reopen_recordings() {
+  reopen_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Daemon::open_recordings() {
+  const std::vector<std::pair<std::string, std::string>> metadata{
+      {"device", config_.device},
+      {"protocol", config_.protocol},
+      {"baud", std::to_string(config_.baud)},
+      {"calibration", "none"},
+      {"start", utc_now()}};
+  if (!config_.capture_path.empty()) {
+    capture_ = std::make_unique<CaptureWriter>(config_.capture_path, metadata);
+  }
+  // The sample log opens at the next sample, which tells its columns.
+  record_.reset();
+}
+
+void Daemon::flush_recordings() {
+  try {
+    if (record_) record_->flush();
+    if (capture_) capture_->flush();
+  } catch (const IoError& e) {
+    spdlog::error("{}", e.what());
+  }
+}
+
+void Daemon::open_device() {
+  const double now = host_monotonic_s();
+  try {
+    device_ = open_serial_port(config_.device, config_.baud);
+    decoder_ = make_decoder(config_.protocol, config_.protocol_options);
+  } catch (const IoError& e) {
+    device_.reset();
+    if (last_open_error_ != e.what()) spdlog::warn("{} (retrying)", e.what());
+    last_open_error_ = e.what();
+    next_open_attempt_s_ = now + backoff_s_;
+    backoff_s_ = std::min(backoff_s_ * 2, config_.reconnect_max_s);
+    return;
+  }
+  spdlog::info("device connected: {}", device_->describe());
+  last_open_error_.clear();
+  backoff_s_ = 0.1;
+  if (ever_connected_) {
+    ++reconnects_;
+    resume_pending_ = true;
+    tracker_.resume();
+  }
+  ever_connected_ = true;
+}
+
+void Daemon::close_device(const char* why) {
+  const DecoderCounters& c = decoder_->counters();
+  past_counters_.frames += c.frames;
+  past_counters_.samples += c.samples;
+  past_counters_.checksum_errors += c.checksum_errors;
+  past_counters_.bytes_skipped += c.bytes_skipped;
+  past_counters_.unknown_messages += c.unknown_messages;
+  past_counters_.truncated_frames += c.truncated_frames;
+  spdlog::warn("device {}: {}; reconnecting", config_.device, why);
+  device_.reset();
+  decoder_.reset();
+  next_open_attempt_s_ = host_monotonic_s() + backoff_s_;
+}
+
+void Daemon::read_device() {
+  const ReadResult r = device_->read(chunk_, 0.0);
+  if (r.status == ReadResult::data) {
+    const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
+    if (capture_) capture_->write(bytes, r.host_time_s);
+    decoder_->feed(bytes, r.host_time_s, *this);
+  } else if (r.status == ReadResult::gone) {
+    close_device("went away");
+  } else if (r.status == ReadResult::error) {
+    close_device(r.message.c_str());
+  }
+}
+
+void Daemon::on_sample(const DeviceSample& s) {
+  if (!s.has_gyro) return;
+  if (have_previous_sample_ && !resume_pending_ && !(s.imu.t_s > previous_sample_t_s_)) {
+    ++out_of_order_;
+    return;
+  }
+  previous_sample_t_s_ = s.imu.t_s;
+  have_previous_sample_ = true;
+  if (!record_ && !config_.record_path.empty()) {
+    record_layout_ = {s.imu.accel_m_s2.has_value(), s.imu.mag_uT.has_value()};
+    try {
+      record_ = std::make_unique<SampleLogWriter>(
+          config_.record_path, record_layout_,
+          std::vector<std::pair<std::string, std::string>>{{"device", config_.device},
+                                                           {"protocol", config_.protocol},
+                                                           {"calibration", "none"},
+                                                           {"start", utc_now()}});
+    } catch (const IoError& e) {
+      spdlog::error("{}: not recording", e.what());
+      config_.record_path.clear();
+    }
+  }
+  if (record_) record_->write(s.imu);
+
+  const Estimate& e = tracker_.update(s.imu);
+  if (e.status & kStatusRejected) return;
+  resume_pending_ = false;
+  ++samples_;
+  latest_ = e;
+  latest_.q = tare_inverse_ * e.q;
+  have_estimate_ = true;
+
+  // Rate measured over the last second of host time.
+  const double now = host_monotonic_s();
+  ++rate_window_samples_;
+  if (now - rate_window_start_s_ >= 1.0) {
+    measured_rate_hz_ = static_cast<double>(rate_window_samples_) / (now - rate_window_start_s_);
+    rate_window_start_s_ = now;
+    rate_window_samples_ = 0;
+  }
+
+  if (bias_.pending_start) {
+    bias_.pending_start = false;
+    bias_.rest.emplace(TimeWindow{s.imu.t_s, s.imu.t_s + config_.bias_rest_s});
+  }
+  if (bias_.rest) {
+    bias_.rest->add(s.imu);
+    if (bias_.rest->past_window()) finish_bias();
+  }
+  broadcast();
+}
+
+void Daemon::broadcast() {
+  const std::size_t n = format_estimate(line_, "ATT", latest_);
+  const std::string_view line(line_, n);
+  for (auto& c : server_->clients()) {
+    if (!c->watching || latest_.t_s < c->next_due_t_s) continue;
+    c->enqueue(line);
+    c->next_due_t_s = c->watch_interval_s > 0 ? latest_.t_s + c->watch_interval_s : -1e300;
+  }
+}
+
+void Daemon::finish_bias() {
+  const RestBiasAccumulator& rest = *bias_.rest;
+  const Eigen::Vector3d mean = rest.mean_rad_s(), spread = rest.stddev_rad_s();
+  const bool still = rest.count() >= 10 && spread.maxCoeff() <= config_.bias_rest_max_stddev_rad_s;
+  if (still) tracker_.set_gyro_bias(mean);
+  std::string reply = "{\"class\":\"BIAS\",\"applied\":" + std::string(still ? "true" : "false") +
+                      ",\"bias\":" + json_vector(mean, 7) +
+                      ",\"stddev\":" + json_vector(spread, 7) +
+                      ",\"samples\":" + std::to_string(rest.count());
+  if (!still) {
+    reply += ",\"message\":" +
+             json_string(rest.count() < 10
+                             ? "too few samples"
+                             : "not at rest: the gyro varied more than " +
+                                   std::to_string(config_.bias_rest_max_stddev_rad_s) + " rad/s");
+  }
+  reply += "}\n";
+  for (auto& c : server_->clients()) {
+    if (std::find(bias_.waiting.begin(), bias_.waiting.end(), c->fd()) != bias_.waiting.end()) {
+      c->enqueue(reply);
+    }
+  }
+  spdlog::info("gyro bias re-estimate: {}", reply.substr(0, reply.size() - 1));
+  bias_ = BiasRequest{};
+}
+
+std::string Daemon::device_report() const {
+  DecoderCounters c = past_counters_;
+  if (decoder_) {
+    const DecoderCounters& d = decoder_->counters();
+    c.frames += d.frames, c.samples += d.samples, c.checksum_errors += d.checksum_errors;
+    c.bytes_skipped += d.bytes_skipped, c.unknown_messages += d.unknown_messages;
+    c.truncated_frames += d.truncated_frames;
+  }
+  const auto u = [](std::uint64_t v) { return std::to_string(v); };
+  const TrackerCounters& t = tracker_.counters();
+  return "{\"class\":\"DEVICE\",\"path\":" + json_string(config_.device) +
+         ",\"protocol\":" + json_string(config_.protocol) +
+         ",\"connected\":" + (device_ ? "true" : "false") +
+         ",\"backend\":" + json_string(device_ ? device_->describe() : "") +
+         ",\"rate_hz\":" + std::to_string(measured_rate_hz_) + ",\"samples\":" + u(samples_) +
+         ",\"reconnects\":" + u(reconnects_) + ",\"out_of_order\":" + u(out_of_order_) +
+         ",\"decoder\":{\"frames\":" + u(c.frames) +
+         ",\"checksum_errors\":" + u(c.checksum_errors) +
+         ",\"bytes_skipped\":" + u(c.bytes_skipped) +
+         ",\"unknown_messages\":" + u(c.unknown_messages) +
+         ",\"truncated_frames\":" + u(c.truncated_frames) +
+         "},\"tracker\":{\"rejected_non_finite\":" + u(t.rejected_non_finite) +
+         ",\"rejected_time\":" + u(t.rejected_time) + ",\"gaps\":" + u(t.gaps) +
+         "},\"clients\":" + u(server_->clients().size()) +
+         ",\"dropped_lines\":" + u(server_->dropped_lines()) +
+         (last_open_error_.empty() ? "" : ",\"error\":" + json_string(last_open_error_)) + "}\n";
+}
+
+void Daemon::handle_request(ClientConnection& client, std::string_view line) {
+  std::string error;
+  const auto request = parse_request(line, error);
+  if (!request) {
+    client.enqueue(format_error(error));
+    return;
+  }
+  switch (request->kind) {
+    case Request::watch: {
+      client.watching = request->watch_enable;
+      client.watch_interval_s = request->watch_rate_hz > 0 ? 1.0 / request->watch_rate_hz : 0.0;
+      client.next_due_t_s = -1e300;
+      char rate[40];
+      client.enqueue("{\"class\":\"WATCH\",\"enable\":" +
+                     std::string(request->watch_enable ? "true" : "false") + ",\"rate\":" +
+                     std::string(rate, append_fixed(rate, request->watch_rate_hz, 3)) + "}\n");
+      break;
+    }
+    case Request::poll:
+      if (have_estimate_) {
+        client.enqueue(std::string_view(line_, format_estimate(line_, "POLL", latest_)));
+      } else {
+        client.enqueue("{\"class\":\"POLL\",\"time\":null,\"message\":\"no estimate yet\"}\n");
+      }
+      break;
+    case Request::device:
+      client.enqueue(device_report());
+      break;
+    case Request::tare: {
+      tare_inverse_ = tracker_.estimate().q.conjugate();
+      const Eigen::Quaterniond& r = tracker_.estimate().q;
+      const double q[4] = {r.w(), r.x(), r.y(), r.z()};
+      client.enqueue("{\"class\":\"TARE\",\"reference\":" + json_array(q, 4, 9) + "}\n");
+      break;
+    }
+    case Request::bias:
+      if (!bias_.rest) bias_.pending_start = true;
+      bias_.waiting.push_back(client.fd());
+      break;
+  }
+}
+
+int Daemon::run() {
+  spdlog::info("opening {} ({} at {} baud)", config_.device, config_.protocol, config_.baud);
+  last_flush_s_ = rate_window_start_s_ = host_monotonic_s();
+  std::vector<pollfd> fds;
+  while (!stop_.load()) {
+    double now = host_monotonic_s();
+    if (!device_ && now >= next_open_attempt_s_) open_device();
+    if (reopen_.exchange(false)) {
+      flush_recordings();
+      spdlog::info("reopening recordings");
+      try {
+        open_recordings();
+      } catch (const IoError& e) {
+        spdlog::error("{}", e.what());
+      }
+    }
+    fds.clear();
+    fds.push_back({wake_fd_, POLLIN, 0});
+    const bool polling_device = device_ && device_->poll_fd() >= 0;
+    if (polling_device) fds.push_back({device_->poll_fd(), POLLIN, 0});
+    const std::size_t server_first = fds.size();
+    server_->add_pollfds(fds);
+    double wait_s = config_.flush_interval_s - (now - last_flush_s_);
+    if (!device_) wait_s = std::min(wait_s, next_open_attempt_s_ - now);
+    const int timeout_ms = static_cast<int>(std::clamp(wait_s, 0.0, 0.2) * 1000) + 1;
+    if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) {
+      spdlog::error("poll failed: {}", std::strerror(errno));
+      break;
+    }
+    if (fds[0].revents & POLLIN) {
+      std::uint64_t ignored;
+      [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &ignored, sizeof ignored);
+    }
+    if (polling_device && fds[1].revents) read_device();
+    server_->handle(fds, server_first, [this](ClientConnection& c, std::string_view line) {
+      handle_request(c, line);
+    });
+    for (auto& c : server_->clients()) {
+      if (c->has_output()) c->flush();  // estimates queued by this round's samples, sent now
+    }
+    now = host_monotonic_s();
+    if (now - last_flush_s_ >= config_.flush_interval_s) {
+      flush_recordings();
+      last_flush_s_ = now;
+    }
+  }
+  flush_recordings();
+  record_.reset();
+  capture_.reset();
+  spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
+  return 0;
+}
+
+}  // namespace imutrack::daemon

@@ -1,0 +1,99 @@
+// The daemon: serial device → decoder → tracker → stream server and recorders, in one poll()
+// loop. It owns the device the way gpsd does, and survives what real devices do:
+//   * unplugging: the status says disconnected, the port is reopened with backoff (capped at
+//     reconnect_max_s) on the same path or USB identity, and the first estimate after it is
+//     flagged `resumed`;
+//   * line noise: the decoder resynchronises and counts;
+//   * slow clients: their bounded buffers drop the oldest lines.
+// Recordings are flushed at least once a second and on exit, and reopened on request (SIGHUP, for
+// logrotate). stop() and reopen_recordings() may be called from a signal handler.
+// There is no allocation and no logging per sample.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "daemon/daemon_config.hpp"
+#include "daemon/stream_server.hpp"
+#include "imutrack/calibration/rest_bias.hpp"
+#include "imutrack/drivers/byte_source.hpp"
+#include "imutrack/drivers/decoder.hpp"
+#include "imutrack/drivers/raw_capture.hpp"
+#include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/tracker/tracker.hpp"
+
+namespace imutrack::daemon {
+
+class Daemon final : private SampleSink {
+ public:
+  /// Opens the listening socket and the recordings. The device is opened by run(), and reopened
+  /// as often as needed. Throws IoError (address in use, unwritable recording).
+  explicit Daemon(DaemonConfig config);
+  ~Daemon() override;
+
+  /// Runs until stop(). Returns 0.
+  int run();
+  /// Async-signal-safe: makes run() return after flushing and closing everything.
+  void stop();
+  /// Async-signal-safe: reopens the recordings at their paths (after logrotate moved them).
+  void reopen_recordings();
+
+  const std::string& listen_address() const { return server_->bound_address(); }
+
+ private:
+  void on_sample(const DeviceSample& s) override;
+  void open_device();
+  void close_device(const char* why);
+  void read_device();
+  void handle_request(ClientConnection& client, std::string_view line);
+  std::string device_report() const;
+  void open_recordings();
+  void flush_recordings();
+  void finish_bias();
+  void broadcast();
+
+  DaemonConfig config_;
+  std::unique_ptr<StreamServer> server_;
+  std::unique_ptr<ByteSource> device_;
+  std::unique_ptr<Decoder> decoder_;
+  DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
+  Tracker tracker_;
+  std::unique_ptr<SampleLogWriter> record_;  ///< opened at the first sample (its columns)
+  SampleLogLayout record_layout_;
+  std::unique_ptr<CaptureWriter> capture_;
+  int wake_fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> reopen_{false};
+
+  std::vector<std::uint8_t> chunk_;
+  char line_[1024];
+  Estimate latest_;
+  bool have_estimate_ = false;
+  Eigen::Quaterniond tare_inverse_ = Eigen::Quaterniond::Identity();
+  double previous_sample_t_s_ = 0.0;
+  bool have_previous_sample_ = false;
+  bool resume_pending_ = false;  ///< the next sample follows a reconnect
+  bool ever_connected_ = false;
+
+  std::uint64_t reconnects_ = 0;
+  std::uint64_t samples_ = 0;
+  std::uint64_t out_of_order_ = 0;
+  double next_open_attempt_s_ = 0.0;
+  double backoff_s_ = 0.1;
+  std::string last_open_error_;
+  double rate_window_start_s_ = 0.0;  ///< measured rate: samples over a sliding second
+  std::uint64_t rate_window_samples_ = 0;
+  double measured_rate_hz_ = 0.0;
+  double last_flush_s_ = 0.0;
+
+  struct BiasRequest {
+    std::optional<RestBiasAccumulator> rest;
+    bool pending_start = false;  ///< the window starts at the next sample
+    std::vector<int> waiting;    ///< descriptors of the clients waiting for the answer
+  } bias_;
+};
+
+}  // namespace imutrack::daemon

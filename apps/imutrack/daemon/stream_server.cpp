@@ -1,0 +1,142 @@
+#include "daemon/stream_server.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "daemon/json_protocol.hpp"
+#include "imutrack/drivers/io_error.hpp"
+
+namespace imutrack::daemon {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& address, const std::string& what) {
+  throw IoError(address + ": cannot listen: " + what + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+StreamServer::StreamServer(const std::string& address) {
+  if (address.rfind("unix:", 0) == 0) {
+    unix_path_ = address.substr(5);
+    sockaddr_un sa{};
+    sa.sun_family = AF_UNIX;
+    if (unix_path_.empty() || unix_path_.size() >= sizeof sa.sun_path) {
+      errno = ENAMETOOLONG;
+      fail(address, "bad socket path");
+    }
+    std::memcpy(sa.sun_path, unix_path_.c_str(), unix_path_.size() + 1);
+    listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (listen_fd_ < 0) fail(address, "socket");
+    ::unlink(unix_path_.c_str());
+    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0) fail(address, "bind");
+    bound_ = address;
+  } else {
+    const std::size_t colon = address.rfind(':');
+    if (colon == std::string::npos) {
+      errno = EINVAL;
+      fail(address, "expected HOST:PORT or unix:PATH");
+    }
+    std::string host = address.substr(0, colon);
+    const int port = std::atoi(address.c_str() + colon + 1);
+    const bool v6 = host.size() > 2 && host.front() == '[' && host.back() == ']';
+    if (v6) host = host.substr(1, host.size() - 2);
+    listen_fd_ = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (listen_fd_ < 0) fail(address, "socket");
+    const int one = 1;
+    ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_storage ss{};
+    socklen_t len = 0;
+    if (v6) {
+      auto* sa = reinterpret_cast<sockaddr_in6*>(&ss);
+      sa->sin6_family = AF_INET6;
+      sa->sin6_port = htons(static_cast<std::uint16_t>(port));
+      if (::inet_pton(AF_INET6, host.c_str(), &sa->sin6_addr) != 1) {
+        errno = EINVAL;
+        fail(address, "not an IPv6 address");
+      }
+      len = sizeof *sa;
+    } else {
+      auto* sa = reinterpret_cast<sockaddr_in*>(&ss);
+      sa->sin_family = AF_INET;
+      sa->sin_port = htons(static_cast<std::uint16_t>(port));
+      if (::inet_pton(AF_INET, host.c_str(), &sa->sin_addr) != 1) {
+        errno = EINVAL;
+        fail(address, "not an IPv4 address");
+      }
+      len = sizeof *sa;
+    }
+    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&ss), len) != 0) fail(address, "bind");
+    sockaddr_storage got{};
+    socklen_t got_len = sizeof got;
+    ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&got), &got_len);
+    port_ = ntohs(v6 ? reinterpret_cast<sockaddr_in6*>(&got)->sin6_port
+                     : reinterpret_cast<sockaddr_in*>(&got)->sin_port);
+    bound_ = (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port_);
+  }
+  if (::listen(listen_fd_, 16) != 0) fail(address, "listen");
+}
+
+StreamServer::~StreamServer() {
+  clients_.clear();
+  if (listen_fd_ >= 0) ::close(listen_fd_);
+  if (!unix_path_.empty()) ::unlink(unix_path_.c_str());
+}
+
+void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
+  fds.push_back({listen_fd_, POLLIN, 0});
+  for (const auto& c : clients_) {
+    fds.push_back({c->fd(), static_cast<short>(POLLIN | (c->has_output() ? POLLOUT : 0)), 0});
+  }
+}
+
+void StreamServer::accept_clients() {
+  for (;;) {
+    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) return;
+    auto client = std::make_unique<ClientConnection>(fd);
+    client->enqueue(format_version());
+    client->flush();
+    clients_.push_back(std::move(client));
+  }
+}
+
+void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
+                          const std::function<void(ClientConnection&, std::string_view)>& on_line) {
+  const bool listen_ready = fds[first].revents & POLLIN;
+  // Clients in the order add_pollfds listed them; closed ones are removed afterwards.
+  const std::size_t listed = fds.size() - first - 1;
+  std::vector<bool> gone(clients_.size(), false);
+  for (std::size_t i = 0; i < listed && i < clients_.size(); ++i) {
+    const short ev = fds[first + 1 + i].revents;
+    ClientConnection& c = *clients_[i];
+    if (ev & POLLIN) {
+      if (!c.receive([&](std::string_view line) { on_line(c, line); })) gone[i] = true;
+    } else if (ev & (POLLHUP | POLLERR | POLLNVAL)) {
+      gone[i] = true;
+    }
+    if (!gone[i] && !c.flush()) gone[i] = true;
+  }
+  for (std::size_t i = clients_.size(); i-- > 0;) {
+    if (gone[i]) {
+      dropped_by_past_clients_ += clients_[i]->dropped_lines();
+      clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+  }
+  if (listen_ready) accept_clients();
+}
+
+std::uint64_t StreamServer::dropped_lines() const {
+  std::uint64_t n = dropped_by_past_clients_;
+  for (const auto& c : clients_) n += c->dropped_lines();
+  return n;
+}
+
+}  // namespace imutrack::daemon

@@ -1,0 +1,52 @@
+// The stream server: listens on TCP (127.0.0.1 by default; other addresses only when asked) or a
+// Unix socket ("unix:/run/imutrack.sock"), accepts any number of clients, greets each with
+// VERSION, hands their request lines to the daemon and sends out what it queues. Non-blocking
+// throughout; the daemon's event loop polls the descriptors it lists.
+#pragma once
+
+#include <poll.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "daemon/client_connection.hpp"
+
+namespace imutrack::daemon {
+
+class StreamServer {
+ public:
+  /// Where to listen: "HOST:PORT" (IPv4 or [IPv6]; port 0 picks a free one) or "unix:PATH".
+  /// Throws IoError naming the address if it cannot listen.
+  explicit StreamServer(const std::string& address);
+  ~StreamServer();
+
+  /// The address actually bound, e.g. "127.0.0.1:40711" (with the port chosen for port 0).
+  const std::string& bound_address() const { return bound_; }
+  int port() const { return port_; }
+
+  /// Appends the descriptors to poll: the listening socket and every client.
+  void add_pollfds(std::vector<pollfd>& fds) const;
+  /// Handles poll's results for the descriptors add_pollfds listed (from fds[first] on).
+  /// on_line(client, line) is called for each request line.
+  void handle(const std::vector<pollfd>& fds, std::size_t first,
+              const std::function<void(ClientConnection&, std::string_view)>& on_line);
+
+  std::vector<std::unique_ptr<ClientConnection>>& clients() { return clients_; }
+  std::uint64_t dropped_lines() const;  ///< over all clients, current and past
+
+ private:
+  void accept_clients();
+
+  int listen_fd_ = -1;
+  std::string bound_;
+  std::string unix_path_;
+  int port_ = 0;
+  std::vector<std::unique_ptr<ClientConnection>> clients_;
+  std::uint64_t dropped_by_past_clients_ = 0;
+};
+
+}  // namespace imutrack::daemon

@@ -1,0 +1,133 @@
+#include "run_command.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <toml++/toml.h>
+#include <csignal>
+#include <memory>
+
+#include "cli_values.hpp"
+#include "daemon/daemon.hpp"
+
+namespace imutrack {
+
+namespace {
+
+daemon::Daemon* g_daemon = nullptr;
+void on_stop_signal(int) {
+  if (g_daemon) g_daemon->stop();
+}
+void on_hangup(int) {
+  if (g_daemon) g_daemon->reopen_recordings();
+}
+
+struct RunArguments {
+  daemon::DaemonConfig config;
+  std::string config_file;
+  std::string log_level = "info";
+  std::string bias;
+};
+
+// Keys of the TOML file: the long flags' names, with '_' or '-'.
+void apply_config_file(const std::string& path, CLI::App& cmd, RunArguments& a) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw cli::UsageError("--config: " + path + ":" + std::to_string(e.source().begin.line) + ": " +
+                          std::string(e.description()));
+  }
+  auto& c = a.config;
+  const auto set_string = [&](const char* key, const char* flag, std::string& target) {
+    if (auto v = t[key].value<std::string>(); v && cmd.count(flag) == 0) target = *v;
+  };
+  for (auto&& [key, value] : t) {
+    static const char* known[] = {"device",  "protocol", "baud",      "listen",
+                                  "record",  "capture",  "columns",   "log_level",
+                                  "max_gap", "bias",     "integrator"};
+    if (std::find_if(std::begin(known), std::end(known),
+                     [&](const char* k) { return key.str() == k; }) == std::end(known)) {
+      throw cli::UsageError("--config: " + path + ": unknown key \"" + std::string(key.str()) +
+                            "\" (expected the long names of run's flags)");
+    }
+    (void)value;
+  }
+  set_string("device", "--device", c.device);
+  set_string("protocol", "--protocol", c.protocol);
+  set_string("listen", "--listen", c.listen);
+  set_string("record", "--record", c.record_path);
+  set_string("capture", "--capture", c.capture_path);
+  set_string("columns", "--columns", c.protocol_options.ascii_columns);
+  set_string("log_level", "--log-level", a.log_level);
+  set_string("bias", "--bias", a.bias);
+  if (auto v = t["baud"].value<int64_t>(); v && cmd.count("--baud") == 0)
+    c.baud = static_cast<int>(*v);
+  if (auto v = t["max_gap"].value<double>(); v && cmd.count("--max-gap") == 0)
+    c.tracker.max_gap_s = *v;
+  if (auto v = t["integrator"].value<std::string>(); v && cmd.count("--integrator") == 0) {
+    if (*v != "first" && *v != "second") {
+      throw cli::UsageError("--config: " + path + ": integrator must be \"first\" or \"second\"");
+    }
+    c.tracker.integrator = *v == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+  }
+}
+
+}  // namespace
+
+std::function<int()> add_run_command(CLI::App& app) {
+  auto a = std::make_shared<RunArguments>();
+  auto& c = a->config;
+  auto integrator = std::make_shared<std::string>("first");
+  CLI::App* cmd = app.add_subcommand("run", "Run the daemon next to a serial IMU");
+  cmd->add_option("--device", c.device, "Serial port path or usb:VID:PID[:SERIAL]");
+  cmd->add_option("--protocol", c.protocol, "xsens, mip, vectornav, witmotion or ascii");
+  cmd->add_option("--baud", c.baud, "Baud rate")->default_val(115200);
+  cmd->add_option("--columns", c.protocol_options.ascii_columns, "ascii line layout");
+  cmd->add_option("--listen", c.listen,
+                  "Address for clients: HOST:PORT (default 127.0.0.1:2948) or unix:PATH");
+  cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
+  cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
+  cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s");
+  cmd->add_option("--integrator", *integrator, "first or second")
+      ->check(CLI::IsMember({"first", "second"}));
+  cmd->add_option("--max-gap", c.tracker.max_gap_s, "Longest interval integrated over, seconds")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--config", a->config_file, "TOML file with the same keys as these flags");
+  cmd->add_option("--log-level", a->log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  return [a, cmd, integrator]() {
+    if (cmd->count("--integrator")) {
+      a->config.tracker.integrator =
+          *integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+    }
+    if (!a->config_file.empty()) apply_config_file(a->config_file, *cmd, *a);
+    if (a->config.device.empty())
+      throw cli::UsageError("--device is required (or device in --config)");
+    if (a->config.protocol.empty()) {
+      throw cli::UsageError("--protocol is required (or protocol in --config)");
+    }
+    if (!a->bias.empty()) {
+      a->config.tracker.gyro_bias_rad_s =
+          cli::parse_vector3("--bias", a->bias, "three numbers bx,by,bz in rad/s");
+    }
+    // Logs to stderr, coloured only on a terminal.
+    auto logger = spdlog::stderr_color_mt("imutrack");
+    spdlog::set_default_logger(logger);
+    spdlog::set_level(spdlog::level::from_str(a->log_level));
+    spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+
+    daemon::Daemon d(a->config);
+    g_daemon = &d;
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    std::signal(SIGHUP, on_hangup);
+    std::signal(SIGPIPE, SIG_IGN);
+    const int status = d.run();
+    g_daemon = nullptr;
+    return status;
+  };
+}
+
+}  // namespace imutrack
