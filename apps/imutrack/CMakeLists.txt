@@ -8,11 +8,14 @@ add_library(imutrack_commands
   ports_command.cpp
   capture_command.cpp
   run_command.cpp
+  demo_command.cpp
   daemon/json_protocol.cpp
   daemon/client_connection.cpp
   daemon/stream_server.cpp
   daemon/daemon.cpp)
 target_include_directories(imutrack_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The demo plays a bundled recording from the source tree.
+target_compile_definitions(imutrack_commands PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(imutrack_commands
   PUBLIC imutrack::tracker imutrack::drivers imutrack::calibration CLI11::CLI11 spdlog::spdlog
          nlohmann_json::nlohmann_json PkgConfig::tomlplusplus

@@ -8,6 +8,7 @@
 #include "capture_command.hpp"
 #include "cli_values.hpp"
 #include "decode_command.hpp"
+#include "demo_command.hpp"
 #include "emulate_command.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "ports_command.hpp"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   actions["ports"] = imutrack::add_ports_command(app);
   actions["capture"] = imutrack::add_capture_command(app);
   actions["run"] = imutrack::add_run_command(app);
+  actions["demo"] = imutrack::add_demo_command(app);
 
   try {
     app.parse(argc, argv);
