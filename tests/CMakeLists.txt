@@ -15,6 +15,8 @@ add_executable(imutrack_tests
   ascii_decoder_test.cpp
   protocol_round_trip_test.cpp
   raw_capture_test.cpp
+  daemon_test.cpp
+  support/line_client.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)

@@ -288,6 +288,7 @@ void Daemon::handle_request(ClientConnection& client, std::string_view line) {
       break;
     case Request::tare: {
       tare_inverse_ = tracker_.estimate().q.conjugate();
+      latest_.q = tare_inverse_ * tracker_.estimate().q;  // a ?POLL now already sees the tare
       const Eigen::Quaterniond& r = tracker_.estimate().q;
       const double q[4] = {r.w(), r.x(), r.y(), r.z()};
       client.enqueue("{\"class\":\"TARE\",\"reference\":" + json_array(q, 4, 9) + "}\n");

@@ -1,0 +1,309 @@
+// The daemon end to end on pseudo-terminals with the emulated IMU, no mocks of the loop.
+#include "daemon/daemon.hpp"
+
+#include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <numbers>
+#include <thread>
+
+#include "imutrack/drivers/emulated_imu.hpp"
+#include "imutrack/drivers/encoder.hpp"
+#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/drivers/sample_log_writer.hpp"
+#include "support/decoder_harness.hpp"
+#include "support/line_client.hpp"
+#include "support/run_command.hpp"
+#include "support/synthetic_motion.hpp"
+#include "support/temp_dir.hpp"
+
+namespace imutrack {
+namespace {
+
+using nlohmann::json;
+using testing::LineClient;
+
+std::vector<ImuSample> coning(double rate_hz, double seconds) {
+  const testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 2.0};
+  auto s = testing::coning_samples(motion, rate_hz, seconds);
+  for (auto& x : s) x.accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
+  return s;
+}
+
+// An emulated IMU and the daemon on it, each in its own thread.
+struct Rig {
+  testing::TempDir dir;
+  std::unique_ptr<EmulatedImu> imu;
+  std::unique_ptr<daemon::Daemon> daemon;
+  std::atomic<bool> stop{false};
+  std::thread device, server;
+
+  Rig(EmulatorOptions emulator, std::vector<ImuSample> samples, daemon::DaemonConfig config = {}) {
+    spdlog::set_level(spdlog::level::warn);
+    emulator.link_path = dir.file("imu");
+    imu = std::make_unique<EmulatedImu>(emulator, std::move(samples));
+    config.device = emulator.link_path;
+    config.protocol = emulator.protocol;
+    if (config.listen == daemon::DaemonConfig{}.listen) config.listen = "127.0.0.1:0";
+    daemon = std::make_unique<daemon::Daemon>(config);
+    server = std::thread([this] { daemon->run(); });
+  }
+  void play() {
+    device = std::thread([this] { imu->run(stop); });
+  }
+  ~Rig() {
+    stop = true;
+    daemon->stop();
+    if (device.joinable()) device.join();
+    server.join();
+  }
+  const std::string& address() const { return daemon->listen_address(); }
+};
+
+// Reads lines until one of class `klass` (skipping others, e.g. ATT), or timeout.
+json wait_for(LineClient& c, const std::string& klass, double timeout_s = 3.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string line = c.line(0.2);
+    if (line.empty()) continue;
+    json j = json::parse(line);
+    if (j["class"] == klass) return j;
+  }
+  return json();
+}
+
+Eigen::Quaterniond q_of(const json& j) {
+  return {j["q"][0].get<double>(), j["q"][1].get<double>(), j["q"][2].get<double>(),
+          j["q"][3].get<double>()};
+}
+
+TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameSamples) {
+  const auto samples = coning(100.0, 3.0);
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 10.0;
+  Rig rig(e, samples);
+  LineClient client(rig.address());
+  EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
+  client.send("?WATCH={\"enable\":true};\n");
+  EXPECT_EQ(wait_for(client, "WATCH")["enable"], true);
+  rig.play();
+  std::vector<json> att;
+  while (att.size() < samples.size()) {
+    const std::string line = client.line(2.0);
+    if (line.empty()) break;
+    att.push_back(json::parse(line));
+  }
+  ASSERT_EQ(att.size(), samples.size());
+
+  // Offline: the same samples through the same encoding (float32) and the tracker.
+  auto encoder = make_encoder("mip");
+  auto decoder = make_decoder("mip");
+  testing::CollectingSink sink;
+  for (const auto& s : samples) {
+    std::vector<std::uint8_t> bytes;
+    encoder->encode(s, bytes);
+    decoder->feed(bytes, 0.0, sink);
+  }
+  Tracker offline;
+  for (std::size_t k = 0; k < sink.samples.size(); ++k) {
+    const Estimate& o = offline.update(sink.samples[k].imu);
+    const json& a = att[k];
+    ASSERT_EQ(a["class"], "ATT");
+    EXPECT_EQ(a["seq"].get<std::uint64_t>(), k);
+    EXPECT_NEAR(a["time"].get<double>(), o.t_s, 1e-6);
+    ASSERT_LT(s3::rotation_angle(q_of(a).normalized(), o.q), 1e-8) << "sample " << k;
+  }
+}
+
+TEST(Daemon, SurvivesCorruptionAndAReplugWithCountersThatMatch) {
+  const auto samples = coning(200.0, 3.0);
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 3.0;  // 1 s of playing
+  e.corrupt_rate = 0.001;
+  e.disconnect_after_s = 0.4;
+  e.reconnect_after_s = 0.3;
+  Rig rig(e, samples);
+  LineClient client(rig.address());
+  client.send("?WATCH={\"enable\":true};\n");
+  ASSERT_FALSE(wait_for(client, "WATCH").is_null());  // watching before the first sample
+  rig.play();
+  int resumed = 0;
+  std::size_t received = 0;
+  for (;;) {
+    const std::string line = client.line(1.5);
+    if (line.empty()) break;
+    const json j = json::parse(line);
+    if (j["class"] != "ATT") continue;
+    ++received;
+    if (j["status"].get<unsigned>() & kStatusResumed) ++resumed;
+  }
+  client.send("?DEVICE;\n");
+  const json device = wait_for(client, "DEVICE");
+  ASSERT_FALSE(device.is_null());
+  const auto& c = rig.imu->counters();
+  EXPECT_EQ(c.disconnects, 1u);
+  EXPECT_EQ(device["reconnects"], 1);
+  EXPECT_EQ(device["connected"], true);
+  EXPECT_EQ(resumed, 1);
+  EXPECT_GT(device["decoder"]["checksum_errors"].get<std::uint64_t>(), 0u);
+  // Every corrupted byte costs at most its frame; the unplug costs at most what was in flight.
+  EXPECT_GE(received + c.bytes_corrupted + 20, samples.size());
+  EXPECT_EQ(device["samples"].get<std::size_t>(), received);
+}
+
+TEST(Daemon, AClientThatNeverReadsDoesNotDelayAnother) {
+  const auto samples = coning(1000.0, 20.0);  // 20,001 samples, some 4.6 MB of ATT lines
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 20.0;
+  Rig rig(e, samples);
+  LineClient stalled(rig.address(), 4096);
+  stalled.send("?WATCH={\"enable\":true};\n");
+  LineClient reader(rig.address());
+  reader.send("?WATCH={\"enable\":true};\n");
+  ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
+  rig.play();
+  std::size_t received = 0;
+  for (;;) {
+    const std::string line = reader.line(1.5);
+    if (line.empty()) break;
+    received += line.find("\"ATT\"") != std::string::npos;
+  }
+  EXPECT_EQ(received, samples.size());
+  reader.send("?DEVICE;\n");
+  const json device = wait_for(reader, "DEVICE");
+  EXPECT_GT(device["dropped_lines"].get<std::uint64_t>(),
+            0u);  // the stalled client's, oldest first
+  EXPECT_EQ(device["clients"], 2);
+}
+
+TEST(Daemon, MalformedRequestsAndFloodsAreAnsweredAndContained) {
+  EmulatorOptions e;
+  e.protocol = "mip";
+  Rig rig(e, coning(100.0, 1.0));
+  LineClient client(rig.address(), 0);
+  client.line();  // VERSION
+  client.send("hello\n?WATCH={\"enable\":\"yes\"};\n?WATCH={\"rate\":-1}\n?POLL=1;\n" +
+              std::string(10000, 'x') + "\n?NOPE;\n");
+  for (int i = 0; i < 6; ++i) {
+    const json j = json::parse(client.line());
+    EXPECT_EQ(j["class"], "ERROR") << j.dump();
+    EXPECT_FALSE(j["message"].get<std::string>().empty());
+  }
+  // A flood of requests: every one answered, in order, and the connection stays up.
+  std::string flood;
+  for (int i = 0; i < 2000; ++i) flood += "?POLL;\n";
+  client.send(flood);
+  int answers = 0;
+  while (answers < 2000) {
+    const std::string line = client.line(2.0);
+    if (line.empty()) break;
+    answers += json::parse(line)["class"] == "POLL";
+  }
+  EXPECT_EQ(answers, 2000);
+  client.send("?DEVICE;\n");
+  EXPECT_EQ(wait_for(client, "DEVICE")["protocol"], "mip");
+}
+
+TEST(Daemon, TareMakesTheCurrentOrientationTheReferenceAndUnixSocketsWork) {
+  testing::TempDir sockets;
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 5.0;
+  daemon::DaemonConfig config;
+  config.listen = "unix:" + sockets.file("imutrack.sock");
+  Rig rig(e, coning(100.0, 2.0), config);
+  LineClient client(config.listen);
+  EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
+  rig.play();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  client.send("?TARE;\n?POLL;\n");
+  const json tare = wait_for(client, "TARE");
+  ASSERT_FALSE(tare.is_null());
+  const json poll = wait_for(client, "POLL");
+  // Right after the tare, the orientation reported is (about) the identity.
+  EXPECT_LT(s3::rotation_angle(q_of(poll).normalized()), 0.05);
+  const json& r = tare["reference"];
+  const Eigen::Quaterniond reference(r[0].get<double>(), r[1].get<double>(), r[2].get<double>(),
+                                     r[3].get<double>());
+  EXPECT_GT(s3::rotation_angle(reference.normalized()), 0.1);  // the coning pose it replaced
+}
+
+TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
+  std::vector<ImuSample> rest(600);
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    rest[k].t_s = 0.005 * static_cast<double>(k);
+    rest[k].gyro_rad_s = {0.003 + 1e-4 * std::sin(k), -0.002, 0.004};
+    rest[k].accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
+  }
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 4.0;
+  daemon::DaemonConfig config;
+  config.bias_rest_s = 0.5;
+  Rig rig(e, rest, config);
+  LineClient client(rig.address());
+  client.send("?BIAS;\n");
+  rig.play();
+  const json bias = wait_for(client, "BIAS", 3.0);
+  ASSERT_FALSE(bias.is_null());
+  EXPECT_EQ(bias["applied"], true);
+  EXPECT_NEAR(bias["bias"][0].get<double>(), 0.003, 1e-4);
+  EXPECT_NEAR(bias["bias"][2].get<double>(), 0.004, 1e-6);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // an estimate made with it
+  client.send("?POLL;\n");
+  const json after = wait_for(client, "POLL");
+  EXPECT_NEAR(after["bias"][1].get<double>(), -0.002, 1e-6);
+
+  EmulatorOptions moving = e;
+  Rig spinning(moving, coning(200.0, 3.0), config);
+  LineClient c2(spinning.address());
+  c2.send("?BIAS;\n");
+  spinning.play();
+  const json refused = wait_for(c2, "BIAS", 3.0);
+  EXPECT_EQ(refused["applied"], false);
+  EXPECT_NE(refused["message"].get<std::string>().find("not at rest"), std::string::npos);
+}
+
+TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
+  testing::TempDir dir;
+  const auto log = dir.file("play.csv");
+  {
+    SampleLogWriter w(log, {.accel = true});
+    for (const auto& s : coning(200.0, 20.0)) w.write(s);
+  }
+  const auto link = dir.file("imu"), record = dir.file("recorded.csv"),
+             capture = dir.file("recorded.imucap"), config = dir.file("imutrack.toml");
+  // The keys of the config file are the flags' names; a flag would win over them.
+  const std::string toml = "device = \"" + link +
+                           "\"\nprotocol = \"mip\"\nlisten = \"127.0.0.1:0\"\n"
+                           "record = \"" +
+                           record + "\"\ncapture = \"" + capture + "\"\n";
+  dir.write("imutrack.toml", toml);
+  const std::string bin = IMUTRACK_BINARY;
+  const std::string script =
+      bin + " emulate --protocol mip --from " + log + " --link " + link +
+      " >/dev/null 2>&1 & E=$!; " + "sleep 0.3; " + bin + " run --config " + config + " 2>" +
+      dir.file("run.err") +
+      " & D=$!; sleep 1.2; kill -TERM $D; wait $D; S=$?; kill $E; wait $E; exit $S";
+  ASSERT_EQ(std::system(script.c_str()), 0) << testing::read_file(dir.file("run.err"));
+  // Every row whole and readable, in order.
+  SampleLogReader reader(record);
+  ImuSample s;
+  std::size_t rows = 0;
+  while (reader.next(s)) ++rows;
+  EXPECT_GT(rows, 100u);
+  const std::string text = testing::read_file(record);
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_NE(text.find("# protocol: mip"), std::string::npos);
+  const auto decoded = testing::run_imutrack("decode --protocol mip " + capture);
+  EXPECT_EQ(decoded.exit_code, 0) << decoded.err;
+  EXPECT_NE(testing::read_file(dir.file("run.err")).find("stopped:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imutrack
