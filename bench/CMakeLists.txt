@@ -12,6 +12,10 @@ add_executable(decode_bench decode_bench.cpp)
 target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmark imutrack_warnings)
 target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_executable(daemon_latency daemon_latency.cpp ../tests/support/line_client.cpp)
+target_include_directories(daemon_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(daemon_latency PRIVATE imutrack_commands imutrack_warnings)
+
 if(IMUTRACK_BUILD_TESTS)
   # Not a measurement: checks that every benchmark still runs (a few iterations each).
   add_test(NAME bench_smoke_integrator

@@ -307,3 +307,33 @@ TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
 
 }  // namespace
 }  // namespace imutrack
+
+namespace imutrack {
+namespace {
+
+TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
+  testing::TempDir dir;
+  const auto bad = dir.write("bad.toml", "device = \"/dev/x\"\nprotocl = \"mip\"\n");
+  auto r = testing::run_imutrack("run --config " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown key \"protocl\""), std::string::npos) << r.err;
+  const auto broken = dir.write("broken.toml", "device = \n");
+  r = testing::run_imutrack("run --config " + broken);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(broken + ":1:"), std::string::npos) << r.err;
+  // The shipped example is valid: it gets as far as opening its (absent) device.
+  const std::string example =
+      std::string(IMUTRACK_SOURCE_DIR) + "/apps/imutrack/imutrack.example.toml";
+  const std::string err = dir.file("run.err");
+  const std::string script = std::string(IMUTRACK_BINARY) + " run --config " + example +
+                             " --listen 127.0.0.1:0 --record '' --capture '' --device "
+                             "/dev/imutrack-absent 2>" +
+                             err + " & sleep 0.5; kill -TERM $!; wait $!";
+  EXPECT_EQ(std::system(script.c_str()), 0);  // SIGTERM: a clean exit 0
+  const std::string log = testing::read_file(err);
+  EXPECT_NE(log.find("/dev/imutrack-absent: no such serial port"), std::string::npos) << log;
+  EXPECT_NE(log.find("retrying"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace imutrack
