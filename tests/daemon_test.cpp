@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <filesystem>
 #include <numbers>
 #include <thread>
 
@@ -333,6 +334,51 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
   const std::string log = testing::read_file(err);
   EXPECT_NE(log.find("/dev/imutrack-absent: no such serial port"), std::string::npos) << log;
   EXPECT_NE(log.find("retrying"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace imutrack
+
+namespace imutrack {
+namespace {
+
+TEST(Daemon, ReopeningRecordingsAfterARotationStartsFreshCompleteFiles) {
+  testing::TempDir dir;
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 2.0;
+  daemon::DaemonConfig config;
+  config.record_path = dir.file("samples.csv");
+  config.capture_path = dir.file("raw.imucap");
+  Rig rig(e, coning(200.0, 4.0), config);  // 2 s of playing
+  rig.play();
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // logrotate: move the files away, then SIGHUP (here: the call the handler makes).
+  std::filesystem::rename(config.record_path, dir.file("samples.csv.1"));
+  std::filesystem::rename(config.capture_path, dir.file("raw.imucap.1"));
+  rig.daemon->reopen_recordings();
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  rig.daemon->stop();
+  for (const char* name : {"samples.csv.1", "samples.csv"}) {
+    SampleLogReader reader(dir.file(name));
+    ImuSample s;
+    std::size_t rows = 0;
+    while (reader.next(s)) ++rows;
+    EXPECT_GT(rows, 50u) << name;
+    EXPECT_EQ(reader.table().metadata().front().first, "device") << name;
+  }
+  for (const char* name : {"raw.imucap.1", "raw.imucap"}) {
+    const auto r = testing::run_imutrack("decode --protocol mip " + dir.file(name) + " -o " +
+                                         dir.file(std::string(name) + ".csv"));
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+  }
+}
+
+TEST(DemoCli, ShowsALiveLineAndExitsZero) {
+  const auto r = testing::run_imutrack("demo --seconds 1.5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("emulated mip IMU on /dev/pts/"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" Hz  roll "), std::string::npos) << r.out;
 }
 
 }  // namespace
