@@ -8,6 +8,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -60,11 +61,15 @@ int wait_readable(int fd, double timeout_s) {
 template <typename ReadSome>
 ReadResult read_when_ready(int fd, double timeout_s, ReadSome&& read_some) {
   ReadResult r;
-  const int ready = wait_readable(fd, timeout_s);
-  if (ready == 0) return r;
-  if (ready == -2) {
-    r.status = ReadResult::gone;
-    return r;
+  // With no timeout the caller has polled already (the daemon's loop): read at once and save a
+  // system call per chunk. Only for read_some() that fails with EAGAIN when nothing is there.
+  if (timeout_s > 0) {
+    const int ready = wait_readable(fd, timeout_s);
+    if (ready == 0) return r;
+    if (ready == -2) {
+      r.status = ReadResult::gone;
+      return r;
+    }
   }
   errno = 0;
   const long n = read_some();
@@ -164,8 +169,9 @@ class LibSerialPort final : public ByteSource {
   }
 
   ReadResult read(std::span<std::uint8_t> buffer, double timeout_s) override {
-    // sp_nonblocking_read gives bytes, 0, or a negative sp_return with errno set.
-    return read_when_ready(fd_, timeout_s, [&] {
+    // sp_nonblocking_read gives bytes, 0 (also when nothing is there: so always wait for
+    // readiness first, if only for an instant), or a negative sp_return with errno set.
+    return read_when_ready(fd_, std::max(timeout_s, 1e-6), [&] {
       const int n = sp_nonblocking_read(port_, buffer.data(), buffer.size());
       return n < 0 ? -1L : static_cast<long>(n);
     });

@@ -120,16 +120,17 @@ void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
   const bool listen_ready = fds[first].revents & POLLIN;
   // Clients in the order add_pollfds listed them; closed ones are removed afterwards.
   const std::size_t listed = fds.size() - first - 1;
-  std::vector<bool> gone(clients_.size(), false);
+  std::vector<char>& gone = gone_;  // reused: no allocation per round of the loop
+  gone.assign(clients_.size(), 0);
   for (std::size_t i = 0; i < listed && i < clients_.size(); ++i) {
     const short ev = fds[first + 1 + i].revents;
     ClientConnection& c = *clients_[i];
     if (ev & POLLIN) {
-      if (!c.receive([&](std::string_view line) { on_line(c, line); })) gone[i] = true;
+      if (!c.receive([&](std::string_view line) { on_line(c, line); })) gone[i] = 1;
     } else if (ev & (POLLHUP | POLLERR | POLLNVAL)) {
-      gone[i] = true;
+      gone[i] = 1;
     }
-    if (!gone[i] && !c.flush()) gone[i] = true;
+    if (!gone[i] && !c.flush()) gone[i] = 1;
   }
   for (std::size_t i = clients_.size(); i-- > 0;) {
     if (gone[i]) {

@@ -47,6 +47,7 @@ class StreamServer {
   int port_ = 0;
   std::vector<std::unique_ptr<ClientConnection>> clients_;
   std::uint64_t dropped_by_past_clients_ = 0;
+  std::vector<char> gone_;  ///< per client, in handle(): closed this round
 };
 
 }  // namespace imutrack::daemon
