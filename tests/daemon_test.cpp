@@ -80,8 +80,17 @@ Eigen::Quaterniond q_of(const json& j) {
           j["q"][3].get<double>()};
 }
 
-TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameSamples) {
-  const auto samples = coning(100.0, 3.0);
+// The first 400 samples of the bundled x-io recording (real timestamp jitter), from t = 0.
+std::vector<ImuSample> xio_start() {
+  SampleLogReader reader(std::string(IMUTRACK_SOURCE_DIR) +
+                         "/recordings/xio_fusion/sensor_data.csv.gz");
+  std::vector<ImuSample> out;
+  for (ImuSample s; out.size() < 400 && reader.next(s);) out.push_back(s);
+  return out;
+}
+
+TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameRecording) {
+  const auto samples = xio_start();
   EmulatorOptions e;
   e.protocol = "mip";
   e.speed = 10.0;
