@@ -16,6 +16,7 @@ add_executable(imutrack_tests
   protocol_round_trip_test.cpp
   raw_capture_test.cpp
   daemon_test.cpp
+  allan_deviation_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp
   support/run_command.cpp

@@ -9,6 +9,7 @@ add_library(imutrack_commands
   capture_command.cpp
   run_command.cpp
   demo_command.cpp
+  allan_command.cpp
   daemon/json_protocol.cpp
   daemon/client_connection.cpp
   daemon/stream_server.cpp

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "allan_command.hpp"
 #include "capture_command.hpp"
 #include "cli_values.hpp"
 #include "decode_command.hpp"
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   actions["capture"] = imutrack::add_capture_command(app);
   actions["run"] = imutrack::add_run_command(app);
   actions["demo"] = imutrack::add_demo_command(app);
+  actions["allan"] = imutrack::add_allan_command(app);
 
   try {
     app.parse(argc, argv);

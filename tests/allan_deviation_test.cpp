@@ -1,0 +1,109 @@
+// Allan deviation against the closed forms of white noise and of a random walk.
+#include "imutrack/calibration/allan_deviation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace imutrack {
+namespace {
+
+TEST(AllanDeviation, WhiteNoiseFallsAsOneOverRootTauAndGivesItsDensity) {
+  const double tau0 = 0.01, sigma = 0.002;  // 100 Hz, rad/s per sample
+  std::mt19937 rng(1);
+  std::normal_distribution<double> white(0.3, sigma);  // with a bias: it must not matter
+  std::vector<double> rate(1'000'000);
+  for (auto& x : rate) x = white(rng);
+  const auto m = log_spaced_cluster_sizes(rate.size());
+  const AllanCurve c = overlapping_allan_deviation(rate, tau0, m);
+  ASSERT_GT(c.tau_s.size(), 40u);
+  // σ(τ) = σ √(τ0 / τ) for white rate noise.
+  for (std::size_t i = 0; i < c.tau_s.size(); ++i) {
+    if (c.tau_s[i] > 100.0) break;  // few independent clusters beyond: wide confidence
+    EXPECT_NEAR(c.adev[i] / (sigma * std::sqrt(tau0 / c.tau_s[i])), 1.0, 0.05) << c.tau_s[i];
+  }
+  const NoiseParameters p = fit_noise_parameters(c);
+  EXPECT_NEAR(p.angle_random_walk / (sigma * std::sqrt(tau0)), 1.0, 0.02);
+  EXPECT_TRUE(std::isnan(p.rate_random_walk));
+}
+
+TEST(AllanDeviation, RandomWalkRisesAsRootTauOverThreeAndGivesItsK) {
+  const double tau0 = 0.01, step = 1e-5;  // rate random walk: each sample moves by N(0, step)
+  std::mt19937 rng(2);
+  std::normal_distribution<double> w(0.0, step);
+  std::vector<double> rate(1'000'000);
+  double x = 0.0;
+  for (auto& r : rate) r = (x += w(rng));
+  const auto m = log_spaced_cluster_sizes(rate.size());
+  const AllanCurve c = overlapping_allan_deviation(rate, tau0, m);
+  const double k = step / std::sqrt(tau0);  // K, unit/s/√Hz
+  for (std::size_t i = 0; i < c.tau_s.size(); ++i) {
+    if (c.tau_s[i] < 1.0 || c.tau_s[i] > 100.0) continue;
+    EXPECT_NEAR(c.adev[i] / (k * std::sqrt(c.tau_s[i] / 3.0)), 1.0, 0.15) << c.tau_s[i];
+  }
+  const NoiseParameters p = fit_noise_parameters(c);
+  EXPECT_NEAR(p.rate_random_walk / k, 1.0, 0.15);
+}
+
+TEST(AllanDeviation, ClusterSizesAreLogSpacedAndBounded) {
+  const auto m = log_spaced_cluster_sizes(1001, 10);
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(m.front(), 1u);
+  EXPECT_LE(m.back(), 500u);
+  for (std::size_t i = 1; i < m.size(); ++i) EXPECT_GT(m[i], m[i - 1]);
+  EXPECT_TRUE(log_spaced_cluster_sizes(2).empty());
+}
+
+}  // namespace
+}  // namespace imutrack
+
+#include "imutrack/drivers/sample_log_writer.hpp"
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
+
+namespace imutrack {
+namespace {
+
+TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
+  testing::TempDir dir;
+  const auto log = dir.file("rest.csv");
+  const double sigma = 0.003;  // rad/s per sample at 200 Hz: N = σ √τ0
+  {
+    SampleLogWriter w(log, {.accel = true});
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, sigma);
+    for (int k = 0; k < 100000; ++k) {
+      ImuSample s;
+      s.t_s = k / 200.0;
+      s.gyro_rad_s = {n(rng), n(rng), n(rng)};
+      s.accel_m_s2 = Eigen::Vector3d(n(rng), n(rng), 9.81 + n(rng));
+      w.write(s);
+    }
+  }
+  const auto r = testing::run_imutrack("allan " + log + " -o " + dir.file("adev.csv") + " --svg " +
+                                       dir.file("adev.svg") + " --kalibr " + dir.file("imu.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("100000 samples at 200 Hz"), std::string::npos) << r.out;
+  const std::string csv = testing::read_file(dir.file("adev.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "tau_s,gx,gy,gz,ax,ay,az");
+  const std::string yaml = testing::read_file(dir.file("imu.yaml"));
+  const auto field = [&](const std::string& key) {
+    return std::stod(yaml.substr(yaml.find(key + ": ") + key.size() + 2));
+  };
+  EXPECT_NEAR(field("update_rate"), 200.0, 1e-9);
+  EXPECT_NEAR(field("gyroscope_noise_density") / (sigma * std::sqrt(1 / 200.0)), 1.0, 0.05);
+  EXPECT_NEAR(field("accelerometer_noise_density") / (sigma * std::sqrt(1 / 200.0)), 1.0, 0.05);
+  const std::string svg = testing::read_file(dir.file("adev.svg"));
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  // Too short a log is refused with the reason.
+  const auto short_log = dir.write("short.csv", "t_s,gx,gy,gz\n0,0,0,0\n1,0,0,0\n");
+  const auto s = testing::run_imutrack("allan " + short_log);
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_NE(s.err.find("needs a long rest"), std::string::npos) << s.err;
+}
+
+}  // namespace
+}  // namespace imutrack
