@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(imutrack VERSION 0.1.0 LANGUAGES CXX)
 
 # One library per top-level folder, each depending only downwards:
-#   tracker (Eigen only)  <-  drivers, calibration  <-  apps
+#   tracker (Eigen only)  <-  drivers  <-  calibration  <-  apps
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -51,6 +51,7 @@ pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport>=0.1.1)
 pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus>=3)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 
 add_subdirectory(tracker)
 add_subdirectory(drivers)

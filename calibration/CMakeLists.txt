@@ -1,6 +1,12 @@
-# Turning recorded samples into a calibration: for now the mean gyro over a rest window;
-# Ceres-based fits and Allan deviation arrive with their issue.
-add_library(imutrack_calibration src/rest_bias.cpp src/allan_deviation.cpp)
+# Turning recorded samples into a calibration: rest-window means, static intervals, the gyro bias
+# fitted with Ceres, Allan deviation, and the calibration file. Uses drivers for its I/O errors.
+add_library(imutrack_calibration
+  src/rest_bias.cpp
+  src/allan_deviation.cpp
+  src/calibration_file.cpp
+  src/static_intervals.cpp
+  src/gyro_bias_fit.cpp)
 add_library(imutrack::calibration ALIAS imutrack_calibration)
 target_include_directories(imutrack_calibration PUBLIC include)
-target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker PRIVATE imutrack_warnings)
+target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::drivers
+                      PRIVATE Ceres::ceres nlohmann_json::nlohmann_json imutrack_warnings)

@@ -17,6 +17,7 @@ add_executable(imutrack_tests
   raw_capture_test.cpp
   daemon_test.cpp
   allan_deviation_test.cpp
+  calibration_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp
   support/run_command.cpp

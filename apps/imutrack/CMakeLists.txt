@@ -10,6 +10,7 @@ add_library(imutrack_commands
   run_command.cpp
   demo_command.cpp
   allan_command.cpp
+  calibrate_command.cpp
   daemon/json_protocol.cpp
   daemon/client_connection.cpp
   daemon/stream_server.cpp

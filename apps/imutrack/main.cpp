@@ -6,6 +6,7 @@
 #include <string>
 
 #include "allan_command.hpp"
+#include "calibrate_command.hpp"
 #include "capture_command.hpp"
 #include "cli_values.hpp"
 #include "decode_command.hpp"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   actions["run"] = imutrack::add_run_command(app);
   actions["demo"] = imutrack::add_demo_command(app);
   actions["allan"] = imutrack::add_allan_command(app);
+  actions["calibrate"] = imutrack::add_calibrate_command(app);
 
   try {
     app.parse(argc, argv);

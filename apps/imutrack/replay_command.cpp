@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_values.hpp"
+#include "imutrack/calibration/calibration_file.hpp"
 #include "replay.hpp"
 
 namespace imutrack {
@@ -19,6 +20,7 @@ struct ReplayArguments {
   std::string init;
   std::string integrator = "first";
   std::string align = "first";
+  std::string calibration;
 };
 
 void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
@@ -75,9 +77,14 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "Write the orientation CSV here (- for stdout): "
                   "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status");
   auto* bias = cmd->add_option("--bias", args->bias, "Gyro bias bx,by,bz in rad/s (default 0)");
-  cmd->add_option("--bias-window", args->bias_window,
-                  "Gyro bias = mean gyro over T0:T1 s of the log (a rest)")
-      ->excludes(bias);
+  auto* window = cmd->add_option("--bias-window", args->bias_window,
+                                 "Gyro bias = mean gyro over T0:T1 s of the log (a rest)")
+                     ->excludes(bias);
+  cmd->add_option("--calibration", args->calibration,
+                  "Calibration file (imutrack calibrate): the gyro is corrected as "
+                  "matrix · (raw − bias)")
+      ->excludes(bias)
+      ->excludes(window);
   cmd->add_option("--integrator", args->integrator,
                   "first: exact exp-map step; second: with two-sample coning correction")
       ->check(CLI::IsMember({"first", "second"}))
@@ -114,6 +121,14 @@ std::function<int()> add_replay_command(CLI::App& app) {
     }
     if (!args->bias_window.empty()) {
       opt.bias_window = cli::parse_time_window("--bias-window", args->bias_window);
+    }
+    if (!args->calibration.empty()) {
+      const Calibration c = read_calibration_file(args->calibration);
+      if (!c.gyro) {
+        throw cli::UsageError("--calibration: " + args->calibration + " has no gyro section");
+      }
+      opt.tracker.gyro_bias_rad_s = c.gyro->bias;
+      opt.tracker.gyro_matrix = c.gyro->matrix;
     }
     if (!args->init.empty())
       opt.tracker.initial_orientation = cli::parse_quaternion("--init", args->init);

@@ -9,6 +9,7 @@
 
 #include "cli_values.hpp"
 #include "daemon/daemon.hpp"
+#include "imutrack/calibration/calibration_file.hpp"
 
 namespace imutrack {
 
@@ -27,6 +28,7 @@ struct RunArguments {
   std::string config_file;
   std::string log_level = "info";
   std::string bias;
+  std::string calibration;
 };
 
 // Keys of the TOML file: the long flags' names, with '_' or '-'.
@@ -61,6 +63,7 @@ void apply_config_file(const std::string& path, CLI::App& cmd, RunArguments& a) 
   set_string("columns", "--columns", c.protocol_options.ascii_columns);
   set_string("log_level", "--log-level", a.log_level);
   set_string("bias", "--bias", a.bias);
+  set_string("calibration", "--calibration", a.calibration);
   if (auto v = t["baud"].value<int64_t>(); v && cmd.count("--baud") == 0)
     c.baud = static_cast<int>(*v);
   if (auto v = t["max_gap"].value<double>(); v && cmd.count("--max-gap") == 0)
@@ -89,6 +92,8 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
   cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s");
+  cmd->add_option("--calibration", a->calibration,
+                  "Calibration file (imutrack calibrate): gyro = matrix · (raw − bias)");
   cmd->add_option("--integrator", *integrator, "first or second")
       ->check(CLI::IsMember({"first", "second"}));
   cmd->add_option("--max-gap", c.tracker.max_gap_s, "Longest interval integrated over, seconds")
@@ -111,6 +116,15 @@ std::function<int()> add_run_command(CLI::App& app) {
     if (!a->bias.empty()) {
       a->config.tracker.gyro_bias_rad_s =
           cli::parse_vector3("--bias", a->bias, "three numbers bx,by,bz in rad/s");
+    }
+    if (!a->calibration.empty()) {
+      const Calibration cal = read_calibration_file(a->calibration);
+      if (!cal.gyro) {
+        throw cli::UsageError("--calibration: " + a->calibration + " has no gyro section");
+      }
+      a->config.tracker.gyro_bias_rad_s = cal.gyro->bias;
+      a->config.tracker.gyro_matrix = cal.gyro->matrix;
+      a->config.calibration_path = a->calibration;
     }
     // Logs to stderr, coloured only on a terminal.
     auto logger = spdlog::stderr_color_mt("imutrack");

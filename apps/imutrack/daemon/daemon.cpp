@@ -73,7 +73,7 @@ void Daemon::open_recordings() {
       {"device", config_.device},
       {"protocol", config_.protocol},
       {"baud", std::to_string(config_.baud)},
-      {"calibration", "none"},
+      {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
       {"start", utc_now()}};
   if (!config_.capture_path.empty()) {
     capture_ = std::make_unique<CaptureWriter>(config_.capture_path, metadata);
@@ -155,10 +155,11 @@ void Daemon::on_sample(const DeviceSample& s) {
     try {
       record_ = std::make_unique<SampleLogWriter>(
           config_.record_path, record_layout_,
-          std::vector<std::pair<std::string, std::string>>{{"device", config_.device},
-                                                           {"protocol", config_.protocol},
-                                                           {"calibration", "none"},
-                                                           {"start", utc_now()}});
+          std::vector<std::pair<std::string, std::string>>{
+              {"device", config_.device},
+              {"protocol", config_.protocol},
+              {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
+              {"start", utc_now()}});
     } catch (const IoError& e) {
       spdlog::error("{}: not recording", e.what());
       config_.record_path.clear();

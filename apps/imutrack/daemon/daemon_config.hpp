@@ -20,6 +20,7 @@ struct DaemonConfig {
   std::string record_path;       ///< sample log of the decoded samples; empty: none
   std::string capture_path;      ///< raw capture of the received bytes; empty: none
   TrackerParams tracker;         ///< integrator, bias, gap limit
+  std::string calibration_path;  ///< the calibration file the tracker's bias and matrix came from
   double reconnect_max_s = 2.0;  ///< longest wait between reopen attempts, seconds (backoff cap)
   double bias_rest_s = 2.0;      ///< how long ?BIAS averages the gyro, seconds
   /// ?BIAS refuses the estimate if the gyro's standard deviation over the rest exceeds this,

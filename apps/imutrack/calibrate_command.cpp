@@ -1,0 +1,100 @@
+#include "calibrate_command.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+
+#include "cli_values.hpp"
+#include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/calibration/gyro_bias_fit.hpp"
+#include "imutrack/calibration/static_intervals.hpp"
+#include "imutrack/drivers/sample_log_reader.hpp"
+
+namespace imutrack {
+
+namespace {
+
+struct BiasArguments {
+  std::string log, output, window;
+};
+
+std::string utc_now() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+double median_interval(const std::vector<ImuSample>& s) {
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s[i].t_s - s[i - 1].t_s);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
+int calibrate_bias(const BiasArguments& a) {
+  std::vector<ImuSample> all;
+  SampleLogReader reader(a.log);
+  for (ImuSample s; reader.next(s);) all.push_back(s);
+  if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
+  std::vector<ImuSample> rest;
+  std::string where;
+  if (!a.window.empty()) {
+    const TimeWindow w = cli::parse_time_window("--window", a.window);
+    for (const auto& s : all) {
+      if (w.contains(s.t_s)) rest.push_back(s);
+    }
+    where = "in " + a.window + " s";
+  } else {
+    // The static intervals, with thresholds learned from the log's first 2 s (which must be still).
+    const auto intervals = detect_static_intervals(all);
+    for (const auto& iv : intervals) {
+      rest.insert(rest.end(), all.begin() + static_cast<std::ptrdiff_t>(iv.begin),
+                  all.begin() + static_cast<std::ptrdiff_t>(iv.end));
+    }
+    where = "in " + std::to_string(intervals.size()) + " static intervals";
+  }
+  if (rest.size() < 20) {
+    throw cli::UsageError(a.log + ": no rest found " + where +
+                          ": record at least 10 s without moving, or give --window T0:T1");
+  }
+  const GyroBiasFit fit = fit_gyro_bias(rest, median_interval(all));
+  const Eigen::Vector3d b = fit.bias_rad_s * 1e3, e = fit.standard_error_rad_s * 1e3;
+  std::printf("gyro bias: %.4f, %.4f, %.4f mrad/s (standard error %.4f, %.4f, %.4f)\n", b.x(),
+              b.y(), b.z(), e.x(), e.y(), e.z());
+  std::printf("noise: %.3e, %.3e, %.3e rad/s per sample; density %.3e, %.3e, %.3e rad/s/sqrt(Hz)\n",
+              fit.noise_stddev_rad_s.x(), fit.noise_stddev_rad_s.y(), fit.noise_stddev_rad_s.z(),
+              fit.noise_density_rad_s_sqrt_hz.x(), fit.noise_density_rad_s_sqrt_hz.y(),
+              fit.noise_density_rad_s_sqrt_hz.z());
+  std::printf("used %zu samples %s (%zu windows of 0.1 s, %zu down-weighted by the robust loss)\n",
+              fit.samples, where.c_str(), fit.windows, fit.windows_downweighted);
+  for (const auto& w : fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (!a.output.empty()) {
+    Calibration c;
+    c.gyro = SensorCalibration{fit.bias_rad_s, Eigen::Matrix3d::Identity()};
+    c.noise["gyro_noise_density"] = fit.noise_density_rad_s_sqrt_hz.maxCoeff();
+    c.source_input = a.log;
+    c.source_time = utc_now();
+    c.source_method = "bias";
+    write_calibration_file(a.output, c);
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_calibrate_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("calibrate", "Fit calibrations from recorded logs");
+  cmd->require_subcommand(1);
+  auto bias = std::make_shared<BiasArguments>();
+  CLI::App* b = cmd->add_subcommand(
+      "bias", "Gyro bias from the log's rest (robust Ceres fit), with its standard error");
+  b->add_option("LOG", bias->log, "Sample log with the sensor at rest (plain or .gz)")->required();
+  b->add_option("--window", bias->window,
+                "Use the samples in T0:T1 s (default: the static intervals found)");
+  b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
+  return [bias]() { return calibrate_bias(*bias); };
+}
+
+}  // namespace imutrack

@@ -1,0 +1,115 @@
+#include "imutrack/calibration/gyro_bias_fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace imutrack {
+
+namespace {
+
+constexpr double kWindowS = 0.1;
+constexpr double kCauchyScale = 3.0;  // in standard errors of a window mean
+
+// (window mean − b) / its standard error.
+struct WindowMeanResidual {
+  Eigen::Vector3d mean;
+  Eigen::Vector3d inverse_error;
+  template <typename T>
+  bool operator()(const T* bias, T* residual) const {
+    for (int i = 0; i < 3; ++i) residual[i] = (T(mean[i]) - bias[i]) * T(inverse_error[i]);
+    return true;
+  }
+};
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) {
+  GyroBiasFit fit;
+  fit.samples = samples.size();
+  if (samples.size() < 20) {
+    fit.warnings.push_back("only " + std::to_string(samples.size()) + " samples at rest");
+    return fit;
+  }
+  // Window means and the spread within each window.
+  std::vector<Eigen::Vector3d> means;
+  std::vector<std::size_t> counts;
+  std::vector<double> spreads[3];
+  for (std::size_t i = 0; i < samples.size();) {
+    std::size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
+    while (j < samples.size() && samples[j].t_s - samples[i].t_s < kWindowS) {
+      sum += samples[j].gyro_rad_s;
+      sum2 += samples[j].gyro_rad_s.cwiseProduct(samples[j].gyro_rad_s);
+      ++j;
+    }
+    const auto n = static_cast<double>(j - i);
+    if (j - i >= 4) {
+      means.push_back(sum / n);
+      counts.push_back(j - i);
+      const Eigen::Vector3d var = (sum2 / n - (sum / n).cwiseProduct(sum / n)) * (n / (n - 1));
+      for (int k = 0; k < 3; ++k) spreads[k].push_back(std::sqrt(std::max(var[k], 0.0)));
+    }
+    i = j;
+  }
+  if (means.size() < 3) {
+    fit.warnings.push_back("too short: fewer than 3 windows of 0.1 s");
+    return fit;
+  }
+  // The sensor's noise: the median spread within windows (a bump moves only a few windows).
+  for (int k = 0; k < 3; ++k) fit.noise_stddev_rad_s[k] = std::max(median(spreads[k]), 1e-12);
+  fit.noise_density_rad_s_sqrt_hz = fit.noise_stddev_rad_s * std::sqrt(tau0_s);
+
+  double bias[3] = {0, 0, 0};
+  for (const auto& m : means) {
+    for (int k = 0; k < 3; ++k) bias[k] += m[k] / static_cast<double>(means.size());
+  }
+  ceres::Problem problem;
+  for (std::size_t w = 0; w < means.size(); ++w) {
+    const Eigen::Vector3d inverse_error =
+        fit.noise_stddev_rad_s.cwiseInverse() * std::sqrt(static_cast<double>(counts[w]));
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowMeanResidual, 3, 3>(
+                                 new WindowMeanResidual{means[w], inverse_error}),
+                             new ceres::CauchyLoss(kCauchyScale), bias);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 50;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (!summary.IsSolutionUsable()) fit.warnings.push_back("the fit did not converge");
+  fit.bias_rad_s = Eigen::Vector3d(bias[0], bias[1], bias[2]);
+  fit.windows = means.size();
+
+  ceres::Covariance::Options covariance_options;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks{{bias, bias}};
+  double cov[9];
+  if (covariance.Compute(blocks, &problem) && covariance.GetCovarianceBlock(bias, bias, cov)) {
+    for (int k = 0; k < 3; ++k) fit.standard_error_rad_s[k] = std::sqrt(cov[4 * k]);
+  } else {
+    fit.warnings.push_back("the standard error could not be computed");
+  }
+  for (std::size_t w = 0; w < means.size(); ++w) {
+    const Eigen::Vector3d r = (means[w] - fit.bias_rad_s).cwiseQuotient(fit.noise_stddev_rad_s) *
+                              std::sqrt(static_cast<double>(counts[w]));
+    if (r.cwiseAbs().maxCoeff() > kCauchyScale) ++fit.windows_downweighted;
+  }
+  if (fit.windows_downweighted * 5 > fit.windows) {
+    fit.warnings.push_back(std::to_string(fit.windows_downweighted) + " of " +
+                           std::to_string(fit.windows) +
+                           " windows are far from the fit: the data is not static enough to trust");
+  }
+  if (samples.back().t_s - samples.front().t_s < 10.0) {
+    fit.warnings.push_back("less than 10 s at rest: record longer for a precise bias");
+  }
+  return fit;
+}
+
+}  // namespace imutrack
