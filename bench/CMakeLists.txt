@@ -16,6 +16,10 @@ add_executable(daemon_latency daemon_latency.cpp ../tests/support/line_client.cp
 target_include_directories(daemon_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(daemon_latency PRIVATE imutrack_commands imutrack_warnings)
 
+add_executable(calibration_bench calibration_bench.cpp)
+target_link_libraries(calibration_bench PRIVATE imutrack::calibration benchmark::benchmark
+                                                imutrack_warnings)
+
 add_executable(allan_bench allan_bench.cpp)
 target_link_libraries(allan_bench PRIVATE imutrack::calibration benchmark::benchmark imutrack_warnings)
 
