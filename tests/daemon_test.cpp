@@ -327,6 +327,9 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
   auto r = testing::run_imutrack("run --config " + bad);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown key \"protocl\""), std::string::npos) << r.err;
+  r = testing::run_imutrack("run --device /dev/x --protocol sbus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--protocol: unknown protocol \"sbus\""), std::string::npos) << r.err;
   const auto broken = dir.write("broken.toml", "device = \n");
   r = testing::run_imutrack("run --config " + broken);
   EXPECT_EQ(r.exit_code, 2);

@@ -47,5 +47,9 @@ int main(int argc, char** argv) {
   } catch (const imutrack::IoError& e) {
     std::fprintf(stderr, "imutrack %s: error: %s\n", name.c_str(), e.what());
     return 1;
+  } catch (const std::exception& e) {
+    // Anything else is a bug or the system (out of memory): still one line and a non-zero exit.
+    std::fprintf(stderr, "imutrack %s: internal error: %s\n", name.c_str(), e.what());
+    return 1;
   }
 }

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <csignal>
 #include <memory>
 
@@ -112,6 +113,11 @@ std::function<int()> add_run_command(CLI::App& app) {
       throw cli::UsageError("--device is required (or device in --config)");
     if (a->config.protocol.empty()) {
       throw cli::UsageError("--protocol is required (or protocol in --config)");
+    }
+    const auto& known = decoder_protocols();
+    if (std::find(known.begin(), known.end(), a->config.protocol) == known.end()) {
+      throw cli::UsageError("--protocol: unknown protocol \"" + a->config.protocol +
+                            "\": expected xsens, mip, vectornav, witmotion or ascii");
     }
     if (!a->bias.empty()) {
       a->config.tracker.gyro_bias_rad_s =
