@@ -144,10 +144,17 @@ std::function<int()> add_demo_command(CLI::App& app) {
         if (j["class"] == "DEVICE") rate_hz = j["rate_hz"].get<double>();
         if (j["class"] != "ATT") continue;
         const auto& b = j["bias"];
+        // The daemon measures its rate over whole seconds: "--" until the first one is done.
+        char rate[16];
+        if (rate_hz > 0) {
+          std::snprintf(rate, sizeof rate, "%6.1f", rate_hz);
+        } else {
+          std::snprintf(rate, sizeof rate, "    --");
+        }
         std::printf(
-            "t %7.2f s  %6.1f Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %.4f %.4f "
+            "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %.4f %.4f "
             "%.4f rad/s  status %d\n",
-            j["time"].get<double>(), rate_hz, j["roll"].get<double>(), j["pitch"].get<double>(),
+            j["time"].get<double>(), rate, j["roll"].get<double>(), j["pitch"].get<double>(),
             j["yaw"].get<double>(), b[0].get<double>(), b[1].get<double>(), b[2].get<double>(),
             j["status"].get<int>());
         std::fflush(stdout);
