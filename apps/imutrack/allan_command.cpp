@@ -10,6 +10,7 @@
 
 #include "cli_values.hpp"
 #include "imutrack/calibration/allan_deviation.hpp"
+#include "imutrack/calibration/median.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 
@@ -158,10 +159,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
                             " samples: the Allan deviation needs a long rest (hours for B and K)");
     }
     // The sample period is measured: the median interval. Allan deviation assumes it is uniform.
-    std::vector<double> sorted = dt;
-    std::nth_element(sorted.begin(),
-                     sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double tau0 = sorted[sorted.size() / 2];
+    const double tau0 = median(dt);
     const auto [lo, hi] = std::minmax_element(dt.begin(), dt.end());
     if (*hi > 1.5 * tau0 || *lo < 0.5 * tau0) {
       std::fprintf(stderr,

@@ -1,13 +1,14 @@
 #include "calibrate_command.hpp"
+#include "utc_time.hpp"
 
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <memory>
 
 #include "cli_values.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/gyro_bias_fit.hpp"
+#include "imutrack/calibration/median.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 
@@ -19,18 +20,11 @@ struct BiasArguments {
   std::string log, output, window;
 };
 
-std::string utc_now() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
+// The sample period is measured, never assumed: the median interval of the log.
 double median_interval(const std::vector<ImuSample>& s) {
   std::vector<double> dt;
   for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s[i].t_s - s[i - 1].t_s);
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  return dt[dt.size() / 2];
+  return median(std::move(dt));
 }
 
 int calibrate_bias(const BiasArguments& a) {
@@ -75,7 +69,7 @@ int calibrate_bias(const BiasArguments& a) {
     c.gyro = SensorCalibration{fit.bias_rad_s, Eigen::Matrix3d::Identity()};
     c.noise["gyro_noise_density"] = fit.noise_density_rad_s_sqrt_hz.maxCoeff();
     c.source_input = a.log;
-    c.source_time = utc_now();
+    c.source_time = utc_now_iso8601();
     c.source_method = "bias";
     write_calibration_file(a.output, c);
   }

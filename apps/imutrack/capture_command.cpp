@@ -1,9 +1,9 @@
 #include "capture_command.hpp"
+#include "utc_time.hpp"
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
 #include <memory>
 
 #include "imutrack/drivers/io_error.hpp"
@@ -18,12 +18,6 @@ void request_stop(int) {
   g_stop.store(true);
 }
 
-std::string utc_now() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
 }  // namespace
 
 struct CaptureArguments {
@@ -47,7 +41,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
     CaptureWriter writer(a->output, {{"device", a->device},
                                      {"baud", std::to_string(a->baud)},
                                      {"protocol", a->protocol},
-                                     {"start", utc_now()}});
+                                     {"start", utc_now_iso8601()}});
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
     std::fprintf(stderr, "capturing %s into %s\n", port->describe().c_str(), a->output.c_str());

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imutrack/calibration/median.hpp"
+
 namespace imutrack {
 
 namespace {
@@ -22,11 +24,6 @@ struct WindowMeanResidual {
     return true;
   }
 };
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "imutrack/calibration/static_intervals.hpp"
 
+#include "imutrack/calibration/median.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -57,8 +59,7 @@ std::vector<StaticInterval> detect_static_intervals(const std::vector<ImuSample>
   const auto rest_level = [&](const std::vector<double>& v) {
     std::vector<double> r;
     for (std::size_t i = 0; i < n && t[i] - t[0] <= p.initial_rest_s; ++i) r.push_back(v[i]);
-    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-    return r[r.size() / 2];
+    return median(std::move(r));
   };
   const double gyro_threshold = p.threshold_factor * std::max(rest_level(gyro_var), 1e-300);
   const double accel_threshold =

@@ -7,23 +7,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 
 #include "daemon/json_protocol.hpp"
 #include "imutrack/drivers/csv_numbers.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/serial_port.hpp"
+#include "utc_time.hpp"
 
 namespace imutrack::daemon {
 
 namespace {
-
-std::string utc_now() {
-  char buf[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
 
 std::string json_array(const double* v, int n, int decimals) {
   std::string s = "[";
@@ -74,7 +67,7 @@ void Daemon::open_recordings() {
       {"protocol", config_.protocol},
       {"baud", std::to_string(config_.baud)},
       {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
-      {"start", utc_now()}};
+      {"start", utc_now_iso8601()}};
   if (!config_.capture_path.empty()) {
     capture_ = std::make_unique<CaptureWriter>(config_.capture_path, metadata);
   }
@@ -116,13 +109,7 @@ void Daemon::open_device() {
 }
 
 void Daemon::close_device(const char* why) {
-  const DecoderCounters& c = decoder_->counters();
-  past_counters_.frames += c.frames;
-  past_counters_.samples += c.samples;
-  past_counters_.checksum_errors += c.checksum_errors;
-  past_counters_.bytes_skipped += c.bytes_skipped;
-  past_counters_.unknown_messages += c.unknown_messages;
-  past_counters_.truncated_frames += c.truncated_frames;
+  past_counters_ += decoder_->counters();
   spdlog::warn("device {}: {}; reconnecting", config_.device, why);
   device_.reset();
   decoder_.reset();
@@ -159,7 +146,7 @@ void Daemon::on_sample(const DeviceSample& s) {
               {"device", config_.device},
               {"protocol", config_.protocol},
               {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
-              {"start", utc_now()}});
+              {"start", utc_now_iso8601()}});
     } catch (const IoError& e) {
       spdlog::error("{}: not recording", e.what());
       config_.record_path.clear();
@@ -233,12 +220,7 @@ void Daemon::finish_bias() {
 
 std::string Daemon::device_report() const {
   DecoderCounters c = past_counters_;
-  if (decoder_) {
-    const DecoderCounters& d = decoder_->counters();
-    c.frames += d.frames, c.samples += d.samples, c.checksum_errors += d.checksum_errors;
-    c.bytes_skipped += d.bytes_skipped, c.unknown_messages += d.unknown_messages;
-    c.truncated_frames += d.truncated_frames;
-  }
+  if (decoder_) c += decoder_->counters();
   const auto u = [](std::uint64_t v) { return std::to_string(v); };
   const TrackerCounters& t = tracker_.counters();
   return "{\"class\":\"DEVICE\",\"path\":" + json_string(config_.device) +

@@ -23,8 +23,16 @@ struct DecoderCounters {
   std::uint64_t checksum_errors = 0;   ///< candidate frames whose checksum failed
   std::uint64_t bytes_skipped = 0;     ///< bytes discarded while looking for a frame
   std::uint64_t unknown_messages = 0;  ///< valid frames of a type the decoder does not use
-  std::uint64_t truncated_frames =
-      0;  ///< length field over its cap, or a field overrunning its frame
+  /// length field over its cap, or a field overrunning its frame
+  std::uint64_t truncated_frames = 0;
+
+  /// Adds another decoder's counts (the daemon sums them over reconnections).
+  DecoderCounters& operator+=(const DecoderCounters& o) {
+    frames += o.frames, samples += o.samples, checksum_errors += o.checksum_errors;
+    bytes_skipped += o.bytes_skipped, unknown_messages += o.unknown_messages;
+    truncated_frames += o.truncated_frames;
+    return *this;
+  }
 };
 
 class Decoder {
