@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "imutrack/tracker/orientation_error.hpp"
@@ -21,17 +22,17 @@ constexpr double kDeg = 180 / std::numbers::pi;
 const Vector3d kGravityWorld(0, 0, 9.81);
 const Vector3d kFieldWorld(0, 20, -40);  // µT: y magnetic north, dip 63°
 
-// A stream with truth: coning motion for `seconds` after `rest_s` at its start pose, at 100 Hz,
-// with a gyro bias and the readings an ideal accelerometer and magnetometer would give.
+// A stream with truth: coning motion for `seconds` after `rest_s` at its start pose, at `rate` Hz
+// (100 unless told), with a gyro bias and the readings an ideal accelerometer and magnetometer
+// would give.
 struct Stream {
   std::vector<ImuSample> samples;
   std::vector<Quaterniond> truth;
 };
 
-Stream coning_stream(double rest_s, double seconds, const Vector3d& bias) {
+Stream coning_stream(double rest_s, double seconds, const Vector3d& bias, double rate = 100) {
   testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 1.0};
   Stream s;
-  const double rate = 100;
   const auto n = static_cast<std::size_t>((rest_s + seconds) * rate);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) / rate;
@@ -228,6 +229,59 @@ TEST(DriftCorrection, ALastingNewFieldBecomesTheReference) {
   EXPECT_EQ(rejected_after_reset_s, 0);
   EXPECT_NEAR(tracker.drift_correction().state().mag_norm_reference, 1.5 * kFieldWorld.norm(),
               0.01 * kFieldWorld.norm());
+}
+
+// The correction runs once per correction_period_s on what the samples since gathered. That must
+// give the estimate a correction at every sample gives, at any sensor rate. Between corrections
+// the gyro's remaining bias drifts for one period more (here up to 0.02 rad/s × 20 ms = 0.02°).
+TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
+  for (const double rate : {100.0, 1000.0}) {
+    const Stream s = coning_stream(5, 60, Vector3d(0.01, -0.02, 0.005), rate);
+    for (const TrackingMode mode : {TrackingMode::six_d, TrackingMode::nine_d}) {
+      TrackerParams every_sample;
+      every_sample.mode = mode;
+      every_sample.drift.correction_period_s = 0;
+      TrackerParams periodic = every_sample;
+      periodic.drift.correction_period_s = DriftCorrectionParams{}.correction_period_s;
+      Tracker a(every_sample), b(periodic);
+      double worst_apart = 0, worst_a = 0, worst_b = 0;
+      for (std::size_t k = 0; k < s.samples.size(); ++k) {
+        const Estimate& ea = a.update(s.samples[k]);
+        const Estimate& eb = b.update(s.samples[k]);
+        if (s.samples[k].t_s < 10) continue;  // converged, and the bias learned at rest
+        worst_apart = std::max(worst_apart, 2 * s3::dist(ea.q, eb.q) * kDeg);
+        worst_a = std::max(worst_a, orientation_error(ea.q, s.truth[k]).total_rad * kDeg);
+        worst_b = std::max(worst_b, orientation_error(eb.q, s.truth[k]).total_rad * kDeg);
+      }
+      const std::string name =
+          std::to_string(rate) + " Hz " + (mode == TrackingMode::six_d ? "6d" : "9d");
+      EXPECT_LT(worst_apart, 0.04) << name;  // measured: 0.020 and 0.026 at 100 Hz, 0.004 at 1 kHz
+      EXPECT_NEAR(worst_b, worst_a, 0.02) << name;
+      EXPECT_LT(worst_b, 0.5) << name;
+      EXPECT_LT((a.params().gyro_bias_rad_s - b.params().gyro_bias_rad_s).norm(), 1e-4) << name;
+    }
+  }
+}
+
+TEST(DriftCorrection, AGapForgetsTheReadingsGatheredBeforeIt) {
+  Stream s = coning_stream(2, 3, Vector3d::Zero());
+  for (std::size_t k = 150; k < s.samples.size(); ++k) s.samples[k].t_s += 1;  // 1 s dropout
+  TrackerParams params;
+  params.mode = TrackingMode::nine_d;
+  params.drift.correction_period_s = 0.045;  // closed by every fifth sample
+  Tracker tracker(params);
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const Estimate& e = tracker.update(s.samples[k]);
+    const unsigned gathered = tracker.drift_correction().state().block.samples;
+    if (k == 150) {
+      ASSERT_TRUE(e.status & kStatusGap);
+      EXPECT_EQ(gathered, 0u);
+    }
+    if (k == 151) {
+      EXPECT_EQ(gathered, 1u);
+    }
+    EXPECT_LT(gathered, 5u) << "sample " << k;  // the fifth closes the block
+  }
 }
 
 TEST(ForwardBackwardSmoother, NeedsNoConvergenceTimeAtTheStart) {

@@ -37,9 +37,10 @@ struct DriftField {
   double DriftCorrectionParams::*field;
 };
 
-constexpr std::array<DriftField, 19> kDriftFields{{
+constexpr std::array<DriftField, 20> kDriftFields{{
     {"tau_accel_s", &DriftCorrectionParams::tau_accel_s},
     {"tau_mag_s", &DriftCorrectionParams::tau_mag_s},
+    {"correction_period_s", &DriftCorrectionParams::correction_period_s},
     {"gravity_m_s2", &DriftCorrectionParams::gravity_m_s2},
     {"accel_reject_m_s2", &DriftCorrectionParams::accel_reject_m_s2},
     {"accel_reject_max_s", &DriftCorrectionParams::accel_reject_max_s},

@@ -19,8 +19,9 @@ double lowpass_gain(double dt, double tau) {
   return tau > 0 ? -std::expm1(-dt / tau) : 1.0;
 }
 
-// atan2 with a series for the small angles the corrections almost always see (|y| ≤ x/4: the
-// first term left out, t¹¹/11, is below 1e-7 rad), libm otherwise.
+// atan2 with a series for the small angles the heading correction almost always sees (|y| ≤
+// x/4: the first term left out, t¹¹/11, is below 1e-7 rad), libm (a hundred instructions, a
+// tenth of the correction) otherwise.
 double small_angle_atan2(double y, double x) {
   if (x > 0 && std::abs(y) <= 0.25 * x) [[likely]] {
     const double t = y / x, t2 = t * t;
@@ -29,9 +30,9 @@ double small_angle_atan2(double y, double x) {
   return std::atan2(y, x);
 }
 
-// exp(v) (eq. 2.7) for the corrections' half-angle vectors, micro-radians once converged: below
-// |v|² = 1e-8 the first terms left out of cos and sin/θ, θ⁴/24 and θ⁴/120, are under half an ulp
-// of 1, so two terms are exact to rounding and the next sample waits less for them.
+// exp(v) (eq. 2.7) for the corrections' half-angle vectors, tens of micro-radians once converged:
+// below |v|² = 1e-8 the first terms left out of cos and sin/θ, θ⁴/24 and θ⁴/120, are under half
+// an ulp of 1, so two terms are exact to rounding.
 [[gnu::always_inline]] inline Eigen::Quaterniond small_rotation(const Eigen::Vector3d& v) {
   const double t2 = v.squaredNorm();
   if (t2 < 1e-8) [[likely]] {
@@ -59,7 +60,9 @@ DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
                                  const Eigen::Matrix3d& gyro_matrix_inverse)
     : params_(params),
       gyro_matrix_inverse_(gyro_matrix_inverse),
-      gyro_matrix_is_identity_(gyro_matrix_inverse == Eigen::Matrix3d::Identity()) {
+      gyro_matrix_is_identity_(gyro_matrix_inverse == Eigen::Matrix3d::Identity()),
+      rest_gyro_deviation2_(params.rest_gyro_deviation_rad_s * params.rest_gyro_deviation_rad_s),
+      rest_accel_deviation2_(params.rest_accel_deviation_m_s2 * params.rest_accel_deviation_m_s2) {
   state_.bias_variance = params.bias_sigma_init_rad_s * params.bias_sigma_init_rad_s;
   state_.gyro_noise_variance = params.gyro_noise_floor_rad_s * params.gyro_noise_floor_rad_s;
 }
@@ -72,38 +75,33 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
   return s3::compose(s3::exp<double>(Eigen::Vector3d(0, 0, psi / 2)), q);
 }
 
-[[gnu::always_inline]] inline void DriftCorrection::detect_rest(const Eigen::Vector3d& omega,
-                                                                const Eigen::Vector3d* accel,
-                                                                double dt) {
+void DriftCorrection::start_filters(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel) {
+  state_.gyro_lowpass_rad_s = omega;
+  if (accel) state_.accel_lowpass_m_s2 = *accel;
+  state_.filters_started = true;
+}
+
+void DriftCorrection::detect_rest(const CorrectionBlock& block) {
   auto& s = state_;
-  if (!s.filters_started) {
-    s.gyro_lowpass_rad_s = omega;
-    if (accel) s.accel_lowpass_m_s2 = *accel;
-    s.filters_started = true;
-  }
   const double k = coefficients_.rest_filter_gain;
-  s.gyro_lowpass_rad_s += k * (omega - s.gyro_lowpass_rad_s);
-  const double gyro_dev2 = (omega - s.gyro_lowpass_rad_s).squaredNorm();
-  bool steady =
-      s.gyro_lowpass_rad_s.squaredNorm() < params_.rest_gyro_rad_s * params_.rest_gyro_rad_s &&
-      gyro_dev2 < params_.rest_gyro_deviation_rad_s * params_.rest_gyro_deviation_rad_s;
-  if (accel) {
-    s.accel_lowpass_m_s2 += k * (*accel - s.accel_lowpass_m_s2);
-    steady = steady && (*accel - s.accel_lowpass_m_s2).squaredNorm() <
-                           params_.rest_accel_deviation_m_s2 * params_.rest_accel_deviation_m_s2;
+  s.gyro_lowpass_rad_s += k * (block.gyro_sum_rad_s / block.samples - s.gyro_lowpass_rad_s);
+  bool steady = block.steady && s.gyro_lowpass_rad_s.squaredNorm() <
+                                    params_.rest_gyro_rad_s * params_.rest_gyro_rad_s;
+  if (block.accel_samples > 0) {
+    s.accel_lowpass_m_s2 += k * (block.accel_sum_m_s2 / block.accel_samples - s.accel_lowpass_m_s2);
   }
-  s.steady_s = steady ? s.steady_s + dt : 0.0;
+  s.steady_s = steady ? s.steady_s + block.duration_s : 0.0;
   s.at_rest = s.steady_s >= params_.rest_min_s;
   if (s.at_rest) {
     // The noise around the low-passed rate: what a single rate says about the bias.
     const double floor2 = params_.gyro_noise_floor_rad_s * params_.gyro_noise_floor_rad_s;
-    s.gyro_noise_variance += k * (std::max(gyro_dev2 / 3.0, floor2) - s.gyro_noise_variance);
+    const double per_axis = block.gyro_deviation2_sum / (3.0 * block.samples);
+    s.gyro_noise_variance += k * (std::max(per_axis, floor2) - s.gyro_noise_variance);
   }
 }
 
-[[gnu::always_inline]] inline Eigen::Vector3d DriftCorrection::accel_correction(
-    const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& accel, double dt,
-    std::uint32_t& status) {
+Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to_world,
+                                                  const Eigen::Vector3d& accel, double dt) {
   const Eigen::Vector3d world = detail::times(body_to_world, accel);
   // Accelerations that come and go are filtered out. One that lasts (a vehicle braking, a
   // turn) moves the short-term mean away from gravity, in norm or direction: then the
@@ -115,30 +113,24 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
       params_.accel_reject_m_s2 * params_.accel_reject_m_s2) {
     if (state_.accel_rejected_s < params_.accel_reject_max_s) {
       state_.accel_rejected_s += dt;
-      status |= kStatusAccelRejected;
+      state_.flags |= kStatusAccelRejected;
       return Eigen::Vector3d::Zero();
     }
   } else {
     state_.accel_rejected_s = 0;
   }
-  const Eigen::Vector3d f = state_.accel_world.filter(world, dt, params_.tau_accel_s);
+  const Eigen::Vector3d f = state_.accel_world.filter(world);
   // δ_a = θ û turns the filtered up f onto +z: û θ = (f_y, −f_x, 0) θ/ρ, ρ = |f_xy|, which is
-  // horizontal, so the correction cannot touch heading. With θ = atan(ρ / f_z) and r = ρ²/f_z² =
-  // tan²θ, θ/ρ = (1/f_z)(1 − r/3 + r²/5 − r³/7 + r⁴/9 …): one division and no sqrt on the path
-  // that feeds the next sample. Once converged θ is the correction of one sample, micro-radians,
-  // so the short tier (left out: r³/7 < 2e-19 below θ = 1 mrad) is the one taken; the long one
-  // (left out: r⁵/11 < 1e-11 below θ ≈ 5.7°) serves the first seconds; libm beyond.
+  // horizontal, so the correction cannot touch heading. θ = atan2(ρ, f_z); below 1 mrad (once
+  // converged, θ is the correction of one block, tens of micro-radians) the series
+  // θ/ρ = (1/f_z)(1 − r/3 + r²/5), r = ρ²/f_z² = tan²θ, is exact to rounding (left out:
+  // r³/7 < 2e-19) and saves the sqrt.
   const double rho2 = f.x() * f.x() + f.y() * f.y();
-  const double fz2 = f.z() * f.z();
   double theta_over_rho;
-  if (f.z() > 0 && rho2 < 1e-6 * fz2) [[likely]] {
+  if (f.z() > 0 && rho2 < 1e-6 * f.z() * f.z()) [[likely]] {
     const double inv_fz = 1 / f.z();
     const double r = rho2 * (inv_fz * inv_fz);
     theta_over_rho = inv_fz * (1 + r * (-1.0 / 3 + r * (1.0 / 5)));
-  } else if (f.z() > 0 && rho2 < 0.01 * fz2) {
-    const double inv_fz = 1 / f.z();
-    const double r = rho2 * (inv_fz * inv_fz);
-    theta_over_rho = inv_fz * (1 + r * (-1.0 / 3 + r * (1.0 / 5 + r * (-1.0 / 7 + r * (1.0 / 9)))));
   } else if (rho2 > 0) {
     const double rho = std::sqrt(rho2);
     theta_over_rho = std::atan2(rho, f.z()) / rho;
@@ -149,15 +141,15 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
   return state_.inclination_correction_rad;
 }
 
-[[gnu::always_inline]] inline Eigen::Vector3d DriftCorrection::mag_correction(
-    const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag, double dt,
-    std::uint32_t& status) {
+Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_world,
+                                                const Eigen::Vector3d& mag, double dt,
+                                                std::uint32_t& events) {
   const Eigen::Vector3d m = detail::times(body_to_world, mag);
   const double norm = mag.norm();
   if (!(m.x() * m.x() + m.y() * m.y() > 0))
     return Eigen::Vector3d::Zero();  // a vertical field has no heading in it
   // The dip is compared through its sine, −m_z/|m|: to first order a dip change Δ moves it by
-  // cos(dip) Δ, which saves an atan2 per sample.
+  // cos(dip) Δ.
   const double sin_dip = -m.z() / norm;
   const double psi = small_angle_atan2(m.x(), m.y());
   auto& s = state_;
@@ -176,13 +168,13 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
   if (disturbed) {
     s.mag_rejected_s += dt;
     if (s.mag_rejected_s < params_.mag_reject_max_s) {
-      status |= kStatusMagRejected;
+      s.flags |= kStatusMagRejected;
       return Eigen::Vector3d::Zero();
     }
     // Disturbed for too long: this is the field here now.
     s.mag_norm_reference = norm;
     s.mag_sin_dip_reference = sin_dip;
-    status |= kStatusMagReferenceReset;
+    events |= kStatusMagReferenceReset;
   }
   s.mag_rejected_s = 0;
   const double k_ref = coefficients_.mag_reference_gain;
@@ -191,45 +183,27 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
   return Eigen::Vector3d(0, 0, coefficients_.mag_gain * psi);
 }
 
-void DriftCorrection::step(Eigen::Quaterniond& q, const Eigen::Vector3d& omega_rad_s,
-                           const Eigen::Vector3d* accel_m_s2, const Eigen::Vector3d* mag_uT,
-                           double dt_s, const Eigen::Vector3d& bias_seed_raw,
-                           Eigen::Vector3d& bias_raw, std::uint32_t& status) {
+void DriftCorrection::learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
+                                 const CorrectionBlock& block) {
   auto& s = state_;
-  if (std::abs(dt_s - coefficients_.dt_s) > 1e-3 * coefficients_.dt_s) [[unlikely]] {
-    coefficients_ = DriftCorrectionCoefficients::make(params_, dt_s);
-  }
-  detect_rest(omega_rad_s, accel_m_s2, dt_s);
-  if (s.at_rest) status |= kStatusAtRest;
-
-  // One rotation matrix serves every rotation of this sample (eq. 2.4 as R v): cheaper than a
-  // quaternion rotation each. R⁻¹ δ below is the same before and after the correction, which
-  // turns about δ itself.
-  const Eigen::Matrix3d body_to_world = q.toRotationMatrix();
-  Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // world-frame rotation vector, rad
-  if (accel_m_s2) delta += accel_correction(body_to_world, *accel_m_s2, dt_s, status);
-  if (mag_uT) delta += mag_correction(body_to_world, *mag_uT, dt_s, status);
-  const Eigen::Quaterniond correction = small_rotation(0.5 * delta);
-  q = s3::compose(correction, q);  // exp(δ/2) ⊗ q (eq. 2.7)
-  // The filtered specific force turns with the world frame's correction (δ is a few µrad: to
-  // first order, v ← v + δ × v).
-  if (s.accel_world.started) s.accel_world.rotate_small(delta);
-
-  if (!params_.estimate_bias) return;
   const double walk = params_.bias_random_walk_rad_s_sqrt_s;
-  s.bias_variance += walk * walk * dt_s;
+  s.bias_variance += walk * walk * block.duration_s;
   Eigen::Vector3d bias_step = Eigen::Vector3d::Zero();  // rad/s, added to the learned offset
   if (s.at_rest) {
-    // Kalman update with the rate as a measurement of the remaining bias. A low-passed rate far
-    // beyond what the variance allows means the bias has changed (a step, a warm-up): the
-    // variance is raised to what is seen, so it is learned within seconds, not minutes.
+    // Kalman update with the block's mean rate as a measurement of the remaining bias (the
+    // same as one update per sample: the mean of n rates has 1/n of a rate's variance). A
+    // low-passed rate far beyond what the variance allows means the bias has changed (a step,
+    // a warm-up): the variance is raised to what is seen, so it is learned within seconds.
+    const double n = block.samples;
     const double seen = s.gyro_lowpass_rad_s.squaredNorm() / 3;
-    const double mean_noise = s.gyro_noise_variance * dt_s / params_.tau_rest_filter_s;
+    const double mean_noise =
+        s.gyro_noise_variance * (block.duration_s / n) / params_.tau_rest_filter_s;
     if (seen > 9 * (s.bias_variance + mean_noise)) s.bias_variance = seen;
-    const double gain = s.bias_variance / (s.bias_variance + s.gyro_noise_variance);
-    bias_step = gain * omega_rad_s;
+    const double mean_variance = s.gyro_noise_variance / n;
+    const double gain = s.bias_variance / (s.bias_variance + mean_variance);
+    bias_step = gain * (block.gyro_sum_rad_s / n);
     s.bias_variance *= 1 - gain;
-  } else if (params_.tau_motion_bias_s > 0 && !(status & kStatusAccelRejected)) {
+  } else if (params_.tau_motion_bias_s > 0 && !(s.flags & kStatusAccelRejected)) {
     // The correction's rate in the body frame is minus the bias it compensates.
     bias_step = -coefficients_.motion_bias_rate_hz * detail::transpose_times(body_to_world, delta);
   }
@@ -238,10 +212,46 @@ void DriftCorrection::step(Eigen::Quaterniond& q, const Eigen::Vector3d& omega_r
                             .cwiseMin(params_.bias_limit_rad_s);
   s.bias_variance =
       std::min(s.bias_variance, params_.bias_sigma_init_rad_s * params_.bias_sigma_init_rad_s);
-  // Uncalibrated and bias-only calibrated gyros (the usual case) skip the product.
-  bias_raw = bias_seed_raw + (gyro_matrix_is_identity_
-                                  ? s.bias_offset_rad_s
-                                  : detail::times(gyro_matrix_inverse_, s.bias_offset_rad_s));
+}
+
+std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vector3d& bias_seed_raw,
+                                       Eigen::Vector3d& bias_raw) {
+  auto& s = state_;
+  const CorrectionBlock& block = s.block;
+  const double dt = block.duration_s;
+  if (!coefficients_.fits(dt)) [[unlikely]] {
+    coefficients_ = DriftCorrectionCoefficients::make(params_, dt);
+    s.accel_world.set_interval(dt, params_.tau_accel_s);
+  }
+  s.flags = 0;
+  std::uint32_t events = 0;
+  detect_rest(block);
+  if (s.at_rest) s.flags |= kStatusAtRest;
+
+  // One rotation matrix serves every rotation of the block (eq. 2.4 as R v). R⁻¹ δ below is the
+  // same before and after the correction, which turns about δ itself.
+  const Eigen::Matrix3d body_to_world = q.toRotationMatrix();
+  Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // world-frame rotation vector, rad
+  if (block.accel_samples > 0) {
+    delta += accel_correction(body_to_world, block.accel_sum_m_s2 / block.accel_samples, dt);
+  }
+  if (block.mag_samples > 0) {
+    delta += mag_correction(body_to_world, block.mag_sum_uT / block.mag_samples, dt, events);
+  }
+  q = s3::compose(small_rotation(0.5 * delta), q);  // exp(δ/2) ⊗ q (eq. 2.7)
+  // The filtered specific force turns with the world frame's correction (δ is tens of µrad:
+  // to first order, v ← v + δ × v).
+  if (s.accel_world.started) s.accel_world.rotate_small(delta);
+
+  if (params_.estimate_bias) {
+    learn_bias(body_to_world, delta, block);
+    // Uncalibrated and bias-only calibrated gyros (the usual case) skip the product.
+    bias_raw = bias_seed_raw + (gyro_matrix_is_identity_
+                                    ? s.bias_offset_rad_s
+                                    : detail::times(gyro_matrix_inverse_, s.bias_offset_rad_s));
+  }
+  s.block.clear();
+  return events;
 }
 
 }  // namespace imutrack

@@ -88,8 +88,10 @@ void Tracker::start(const ImuSample& sample) {
     mag_used = &*sample.mag_uT;
   }
   Eigen::Quaterniond q = integrator_.orientation();
-  correction_.step(q, omega, accel_used, mag_used, dt, bias_seed_, params_.gyro_bias_rad_s,
-                   estimate_.status);
+  if (!correction_.step(q, omega, accel_used, mag_used, dt, bias_seed_, params_.gyro_bias_rad_s,
+                        estimate_.status)) {
+    return;  // gathered for the next correction; the estimate's correction fields stand
+  }
   integrator_.correct(q);
   const DriftCorrectionState& c = correction_.state();
   estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
@@ -109,6 +111,7 @@ const Estimate& Tracker::update(const ImuSample& sample) {
   if (resuming_) {
     resuming_ = false;
     integrator_.forget_previous_interval();
+    correction_.restart_block();
     estimate_.status = kStatusResumed;
     estimate_.t_s = sample.t_s;
     estimate_.omega_rad_s = gyro_rate(sample.gyro_rad_s);
@@ -128,6 +131,7 @@ const Estimate& Tracker::update(const ImuSample& sample) {
   } else if (const double dt = sample.t_s - estimate_.t_s; dt > params_.max_gap_s) {
     ++counters_.gaps;
     integrator_.forget_previous_interval();
+    correction_.restart_block();
     estimate_.status = kStatusGap;
   } else {
     ++counters_.integrated;

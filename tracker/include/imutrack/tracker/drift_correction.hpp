@@ -1,21 +1,23 @@
-// The drift correction that follows each gyro step of the tracker. It is a complementary filter
-// on S³: the gyro integration is left exactly as it is, and after each step the orientation is
-// turned by a small world-frame rotation, q ← exp(δ/2) ⊗ q (eq. 2.7), never an additive update
-// that leaves the sphere.
+// The drift correction that follows the tracker's gyro steps. It is a complementary filter on
+// S³: the gyro integration is left exactly as it is, and every correction_period_s (20 ms by
+// default, every sample at 0) the orientation is turned by a small world-frame rotation,
+// q ← exp(δ/2) ⊗ q (eq. 2.7), never an additive update that leaves the sphere. Between
+// corrections each sample only adds to a CorrectionBlock (correction_block.hpp), so the cost per
+// sample hardly depends on the sensor's rate; the correction uses the block's means.
 //
-//   inclination  the specific force is seen in the world frame (q a q⁻¹, eq. 2.4), where gravity
-//                is constant, and low-passed there (second-order Butterworth, cut-off √2/(2π τ_a),
+//   inclination  the specific force is seen in the world frame (R a, eq. 2.4), where gravity is
+//                constant, and low-passed there (second-order Butterworth, cut-off √2/(2π τ_a),
 //                so accelerations that come and go are attenuated 40 dB per decade). δ_a = θ û is
 //                the rotation taking the filtered direction onto +z; the filter's state turns
 //                with each correction, so it works as if in the gyro's own (inertial) frame.
 //                û is horizontal: heading is left alone.
-//   heading      δ_m = (Δt/τ_m) ψ ẑ,  ψ the angle of the field's horizontal part from +y (the
-//                world frame is x east, y magnetic north, z up). About the vertical only, so the
-//                magnetometer cannot tilt the estimate.
+//   heading      δ_m = (T/τ_m) ψ ẑ,  T the block's duration, ψ the angle of the field's
+//                horizontal part from +y (the world frame is x east, y magnetic north, z up).
+//                About the vertical only, so the magnetometer cannot tilt the estimate.
 //   gyro bias    at rest (gyro and accelerometer steady for rest_min_s) a scalar Kalman filter
-//                takes each rate as a measurement of the remaining bias; while moving, the
-//                correction rate seen in the body frame, −q⁻¹ δ / Δt, is what the remaining bias
-//                costs, and feeds the bias with time constant τ_b (the integral term).
+//                takes the block's mean rate as a measurement of the remaining bias; while
+//                moving, the correction seen in the body frame, −R⁻¹ δ, is what the remaining
+//                bias costs, and feeds the bias with time constant τ_b (the integral term).
 //   rejection    accelerometer readings far from |g| and magnetometer readings whose norm or dip
 //                depart from the learned field are not used, for a bounded time; flags say so.
 //
@@ -26,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "imutrack/tracker/correction_block.hpp"
 #include "imutrack/tracker/drift_correction_params.hpp"
 #include "imutrack/tracker/vector_lowpass.hpp"
 
@@ -37,9 +40,10 @@ struct DriftCorrectionState {
   VectorLowpass accel_world;  ///< the specific force in the world frame, low-passed (τ_a)
   /// The same, first order over tau_rest_filter_s: what the rejection compares with gravity.
   Eigen::Vector3d accel_world_short = Eigen::Vector3d::Zero();
+  CorrectionBlock block;  ///< the readings since the last correction
   Eigen::Vector3d gyro_lowpass_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected rate, LPF
   Eigen::Vector3d accel_lowpass_m_s2 = Eigen::Vector3d::Zero();  ///< body frame, LPF
-  bool filters_started = false;
+  bool filters_started = false;    ///< the rest filters have their first sample
   double steady_s = 0;             ///< how long the rest conditions have held, s
   bool at_rest = false;            ///< steady for at least rest_min_s
   double gyro_noise_variance = 0;  ///< per-sample rate variance measured at rest, (rad/s)²
@@ -52,15 +56,23 @@ struct DriftCorrectionState {
   double mag_rejected_s = 0;         ///< how long magnetometer readings have been rejected, s
   /// The last inclination correction δ_a = θ û, rad (world frame, horizontal).
   Eigen::Vector3d inclination_correction_rad = Eigen::Vector3d::Zero();
-  /// θ, rad: the angle between the filtered measured up and the estimated up, last sample.
+  /// θ, rad: the angle between the filtered measured up and the estimated up before the last
+  /// correction.
   double inclination_error_rad() const { return inclination_correction_rad.norm(); }
-  double heading_error_rad = 0;  ///< ψ of the last magnetometer reading used or checked
+  double heading_error_rad = 0;  ///< ψ of the last block's mean field, used or checked
+  /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected as the last correction found
+  /// them: every sample until the next correction carries them.
+  std::uint32_t flags = 0;
 };
 
-/// What the parameters and the sample interval give, computed once per interval (VQF keeps its
+/// What the parameters and the correction interval give, computed once per interval (VQF keeps its
 /// derived coefficients apart the same way).
 struct DriftCorrectionCoefficients {
-  double dt_s = 0;                 ///< the interval these are for, s
+  /// Block durations within this fraction of the one the coefficients were made for use them
+  /// as they are (a 1% error in a time constant is far below what tuning can tell): a jittery
+  /// clock does not recompute them every block.
+  static constexpr double kIntervalTolerance = 0.01;
+  double dt_s = 0;                 ///< the block duration these are for, s
   double rest_filter_gain = 0;     ///< first-order gain over tau_rest_filter_s
   double mag_reference_gain = 0;   ///< ... over tau_mag_reference_s
   double mag_gain = 0;             ///< ... over tau_mag_s
@@ -68,20 +80,41 @@ struct DriftCorrectionCoefficients {
   double motion_bias_rate_hz = 0;  ///< 1 / tau_motion_bias_s (0: not learned while moving), 1/s
 
   static DriftCorrectionCoefficients make(const DriftCorrectionParams& params, double dt_s);
+  bool fits(double duration_s) const {
+    return std::abs(duration_s - dt_s) <= kIntervalTolerance * dt_s;
+  }
 };
 
 class DriftCorrection {
  public:
-  DriftCorrection() = default;
+  DriftCorrection() : DriftCorrection(DriftCorrectionParams{}, Eigen::Matrix3d::Identity()) {}
   /// gyro_matrix_inverse maps a rate correction (rad/s) back to raw gyro units.
   DriftCorrection(const DriftCorrectionParams& params, const Eigen::Matrix3d& gyro_matrix_inverse);
 
-  /// One sample, after the gyro step: `q` is corrected in place, `bias_raw` (the tracker's gyro
-  /// bias, raw units, seeded with `bias_seed_raw`) updated, status bits added. accel and mag are
-  /// the calibrated readings, finite, or nullptr when absent, not finite or not used by the mode.
-  void step(Eigen::Quaterniond& q, const Eigen::Vector3d& omega_rad_s,
-            const Eigen::Vector3d* accel_m_s2, const Eigen::Vector3d* mag_uT, double dt_s,
-            const Eigen::Vector3d& bias_seed_raw, Eigen::Vector3d& bias_raw, std::uint32_t& status);
+  /// One sample, after the gyro step: ω (rad/s) held for dt_s, and the calibrated readings,
+  /// finite, or nullptr when absent, not finite or not used by the mode. Once the block covers
+  /// correction_period_s, `q` is corrected in place, `bias_raw` (the tracker's gyro bias, raw
+  /// units, seeded with `bias_seed_raw`) updated, and true returned. Every sample gets the
+  /// status bits of the last correction.
+  [[gnu::always_inline]] bool step(Eigen::Quaterniond& q, const Eigen::Vector3d& omega_rad_s,
+                                   const Eigen::Vector3d* accel_m_s2, const Eigen::Vector3d* mag_uT,
+                                   double dt_s, const Eigen::Vector3d& bias_seed_raw,
+                                   Eigen::Vector3d& bias_raw, std::uint32_t& status) {
+    auto& s = state_;
+    if (!s.filters_started) [[unlikely]]
+      start_filters(omega_rad_s, accel_m_s2);
+    s.block.add(omega_rad_s, dt_s, accel_m_s2, mag_uT,
+                {s.gyro_lowpass_rad_s, s.accel_lowpass_m_s2, rest_gyro_deviation2_,
+                 rest_accel_deviation2_});
+    const bool due = s.block.duration_s >= params_.correction_period_s;
+    if (due) status |= correct(q, bias_seed_raw, bias_raw);
+    status |= s.flags;
+    return due;
+  }
+
+  /// Forgets the readings since the last correction (after a gap or a resume: the body may have
+  /// turned by an unknown rotation since they were summed).
+  void restart_block() { state_.block.clear(); }
 
   /// The heading that puts the field's horizontal part on +y (used for the initial orientation).
   static Eigen::Quaterniond align_heading(const Eigen::Quaterniond& q, const Eigen::Vector3d& mag);
@@ -91,16 +124,25 @@ class DriftCorrection {
   double bias_sigma_rad_s() const { return std::sqrt(state_.bias_variance); }
 
  private:
-  void detect_rest(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel, double dt);
+  void start_filters(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel);
+  /// The correction over the block; returns the status bits only its sample gets.
+  [[gnu::noinline]] std::uint32_t correct(Eigen::Quaterniond& q,
+                                          const Eigen::Vector3d& bias_seed_raw,
+                                          Eigen::Vector3d& bias_raw);
+  void detect_rest(const CorrectionBlock& block);
   Eigen::Vector3d accel_correction(const Eigen::Matrix3d& body_to_world,
-                                   const Eigen::Vector3d& accel, double dt, std::uint32_t& status);
+                                   const Eigen::Vector3d& accel, double dt);
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
-                                 double dt, std::uint32_t& status);
+                                 double dt, std::uint32_t& events);
+  void learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
+                  const CorrectionBlock& block);
 
   DriftCorrectionParams params_;
   DriftCorrectionCoefficients coefficients_;
   Eigen::Matrix3d gyro_matrix_inverse_ = Eigen::Matrix3d::Identity();
   bool gyro_matrix_is_identity_ = true;
+  double rest_gyro_deviation2_ = 0;   ///< rest_gyro_deviation_rad_s², (rad/s)²
+  double rest_accel_deviation2_ = 0;  ///< rest_accel_deviation_m_s2², (m/s²)²
   DriftCorrectionState state_;
 };
 

@@ -23,6 +23,12 @@ struct DriftCorrectionParams {
   /// the gyro more and local field distortions less. Default 20 s.
   double tau_mag_s = 20.0;
 
+  /// The correction runs once per this long, s, on the means of the readings since it last
+  /// ran; the gyro is integrated at every sample regardless. Far shorter than the time constants
+  /// above, so the estimate is the same as with a correction at every sample (0, which costs
+  /// several times more per sample at high rates). Default 0.02 s.
+  double correction_period_s = 0.02;
+
   /// |g|, m/s², the norm the accelerometer should read when not accelerating. Default 9.81.
   double gravity_m_s2 = 9.81;
   /// While the specific force in the world frame, low-passed over tau_rest_filter_s, is further

@@ -17,7 +17,10 @@ enum StatusFlag : std::uint32_t {
   kStatusInterpolated = 1u << 5,       ///< resampled between two estimates at a query time (slerp)
   kStatusOutOfRange = 1u << 6,         ///< query time outside the estimates' span; q is NaN
   kStatusResumed =
-      1u << 7,              ///< first sample after the stream resumed (a reconnect): not integrated
+      1u << 7,  ///< first sample after the stream resumed (a reconnect): not integrated
+  // The drift correction's flags. They are what its latest correction found, and every sample
+  // until the next one (DriftCorrectionParams::correction_period_s) carries them, except
+  // kStatusMagReferenceReset, which only the sample that made the correction does.
   kStatusAtRest = 1u << 8,  ///< rest detected (gyro and accel steady): the bias is being learned
   kStatusAccelRejected = 1u << 9,  ///< accelerometer not used: a sustained acceleration
   kStatusMagRejected = 1u << 10,  ///< magnetometer not used: norm or dip far from the learned field
@@ -33,10 +36,12 @@ struct Estimate {
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected body rate, rad/s
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();   ///< gyro bias subtracted, rad/s
   double bias_sigma_rad_s = 0;  ///< 1σ uncertainty of the learned bias per axis, rad/s (0: fixed)
-  /// Angle between the low-passed measured up direction and the estimated one before this
-  /// sample's correction, degrees (6D, 9D; 0 otherwise): what the accelerometer disagrees with.
+  /// Angle between the low-passed measured up direction and the estimated one before the latest
+  /// correction (they run every DriftCorrectionParams::correction_period_s), degrees (6D, 9D;
+  /// 0 otherwise): what the accelerometer disagrees with.
   double inclination_error_deg = 0;
-  /// Heading disagreement with the magnetometer, degrees (9D; 0 otherwise).
+  /// Heading disagreement with the magnetometer at the latest correction, degrees (9D; 0
+  /// otherwise).
   double heading_error_deg = 0;
   std::uint32_t status = 0;    ///< StatusFlag bits
   std::uint64_t sequence = 0;  ///< 0-based index of the sample among all fed, refused ones included

@@ -2,7 +2,8 @@
 //
 //   ω_k = T (raw_k − b)                      calibration (TrackerParams)
 //   q_k = q_{k−1} ⊗ exp(φ_k / 2)             integration on S³ (gyro_integrator.hpp)
-//   q_k ← exp(δ_k / 2) ⊗ q_k                  6D/9D drift correction (drift_correction.hpp)
+//   q_k ← exp(δ_k / 2) ⊗ q_k                  6D/9D drift correction, every correction_period_s
+//                                            (drift_correction.hpp)
 //
 // Bad samples never corrupt the state: a non-finite time or rate, or a time not after the previous
 // sample's, is refused (the estimate keeps the previous orientation and says why in its status);

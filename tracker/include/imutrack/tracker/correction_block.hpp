@@ -1,0 +1,69 @@
+// The readings since the drift correction last ran. They are gathered sample by sample, and the
+// correction runs once per DriftCorrectionParams::correction_period_s on what was gathered,
+// whatever the sensor's rate: its time constants are seconds long, so a correction every 20 ms
+// loses nothing, and the per-sample path is a few additions instead of a correction.
+//
+// Accelerometer and magnetometer readings are summed in the body frame of the latest sample. A
+// gyro step φ = ω Δt turns the body by exp(φ) (eq. 2.7 with φ/2), so a sum of world-fixed vectors
+// seen from the body turns the other way: S ← exp(−φ) S + v ≈ S + S × φ + v, to first order in
+// φ. At the end of the block R S / n (R the orientation's rotation matrix, eq. 2.4) is the
+// readings' mean in the world frame, without one rotation per sample.
+//
+// The rest detection's per-sample tests are made here too: each rate and each specific force
+// must stay within a threshold of its low-passed value for the block to count as steady.
+#pragma once
+
+#include <Eigen/Geometry>
+
+namespace imutrack {
+
+struct CorrectionBlock {
+  double duration_s = 0;  ///< time the block covers, s (the sum of its samples' intervals)
+  unsigned samples = 0;   ///< samples in it
+  Eigen::Vector3d gyro_sum_rad_s = Eigen::Vector3d::Zero();  ///< Σ ω, rad/s (body frame, unturned)
+  double gyro_deviation2_sum = 0;  ///< Σ |ω − ω̄|², (rad/s)²: ω̄ the low-passed rate
+  bool steady = true;  ///< every sample's ω and specific force near their low-passed values
+  Eigen::Vector3d accel_sum_m_s2 = Eigen::Vector3d::Zero();  ///< S for the accelerometer, m/s²
+  unsigned accel_samples = 0;                                ///< readings in accel_sum_m_s2
+  Eigen::Vector3d mag_sum_uT = Eigen::Vector3d::Zero();      ///< S for the magnetometer, µT
+  unsigned mag_samples = 0;                                  ///< readings in mag_sum_uT
+
+  /// What the rest tests compare each sample with: the low-passed rate and specific force (body
+  /// frame) and the squared thresholds on their deviations.
+  struct RestReference {
+    const Eigen::Vector3d& gyro_rad_s;
+    const Eigen::Vector3d& accel_m_s2;
+    double gyro_deviation2;   ///< (rad/s)²
+    double accel_deviation2;  ///< (m/s²)²
+  };
+
+  /// Adds one sample held for dt_s: its calibrated rate, and its specific force and field when
+  /// there are (nullptr otherwise).
+  [[gnu::always_inline]] void add(const Eigen::Vector3d& omega_rad_s, double dt_s,
+                                  const Eigen::Vector3d* accel_m_s2, const Eigen::Vector3d* mag_uT,
+                                  const RestReference& rest) {
+    const Eigen::Vector3d phi = omega_rad_s * dt_s;
+    duration_s += dt_s;
+    ++samples;
+    gyro_sum_rad_s += omega_rad_s;
+    const double gyro_deviation2 = (omega_rad_s - rest.gyro_rad_s).squaredNorm();
+    gyro_deviation2_sum += gyro_deviation2;
+    steady &= gyro_deviation2 < rest.gyro_deviation2;
+    // The sums turn with every step, with or without a reading in this sample.
+    accel_sum_m_s2 += accel_sum_m_s2.cross(phi);
+    mag_sum_uT += mag_sum_uT.cross(phi);
+    if (accel_m_s2) {
+      accel_sum_m_s2 += *accel_m_s2;
+      ++accel_samples;
+      steady &= (*accel_m_s2 - rest.accel_m_s2).squaredNorm() < rest.accel_deviation2;
+    }
+    if (mag_uT) {
+      mag_sum_uT += *mag_uT;
+      ++mag_samples;
+    }
+  }
+
+  void clear() { *this = CorrectionBlock{}; }
+};
+
+}  // namespace imutrack
