@@ -1,6 +1,6 @@
 // ns per sample of the whole Tracker::update in each mode (gyro, 6D, 9D), over BROAD 07's real
-// readings (fast rotation, accel and mag every sample), looped. Each update depends on the one
-// before, as in a stream.
+// readings (fast rotation, accel and mag every sample, 286 Hz), looped, and with host-clock
+// timestamps. Each update depends on the one before, as in a stream.
 //   taskset -c 1 build/bench/tracker_modes_bench
 #include <benchmark/benchmark.h>
 
@@ -19,35 +19,57 @@ const std::vector<imutrack::ImuSample>& broad07() {
   return samples;
 }
 
+// The same readings with host-clock timestamps: each interval off by up to ±30% (a fixed
+// pseudo-random sequence), as a daemon that stamps samples on arrival sees them.
+const std::vector<imutrack::ImuSample>& broad07_jittered() {
+  static const auto samples = [] {
+    auto s = broad07();
+    std::uint32_t lcg = 12345;
+    double t = s.front().t_s;
+    for (std::size_t k = 1; k < s.size(); ++k) {
+      lcg = lcg * 1664525u + 1013904223u;
+      const double jitter = (static_cast<double>(lcg >> 8) / (1u << 24) - 0.5) * 0.6;
+      const double dt = broad07()[k].t_s - broad07()[k - 1].t_s;
+      t += dt * (1 + jitter);
+      s[k].t_s = t;
+    }
+    return s;
+  }();
+  return samples;
+}
+
 void BM_TrackerUpdate(benchmark::State& state) {
-  const auto& samples = broad07();
+  // A copy whose times move on by the recording's span at each pass, outside the timing (once per
+  // 52,518 samples), so that only update() is timed.
+  auto samples = state.range(1) ? broad07_jittered() : broad07();
   imutrack::TrackerParams params;
   params.mode = static_cast<imutrack::TrackingMode>(state.range(0));
   imutrack::Tracker tracker(params);
   const double span_s = samples.back().t_s - samples.front().t_s + 0.0035;
-  double offset_s = 0;
   std::size_t k = 0;
-  imutrack::ImuSample sample;
   for (auto _ : state) {
-    sample = samples[k];
-    sample.t_s += offset_s;
-    benchmark::DoNotOptimize(tracker.update(sample));
+    benchmark::DoNotOptimize(tracker.update(samples[k]));
     if (++k == samples.size()) {
+      state.PauseTiming();
+      for (auto& sample : samples) sample.t_s += span_s;
       k = 0;
-      offset_s += span_s;
+      state.ResumeTiming();
     }
   }
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_TrackerUpdate)
     ->Name("tracker_update_gyro")
-    ->Arg(static_cast<int>(imutrack::TrackingMode::gyro));
+    ->Args({static_cast<int>(imutrack::TrackingMode::gyro), 0});
 BENCHMARK(BM_TrackerUpdate)
     ->Name("tracker_update_6d")
-    ->Arg(static_cast<int>(imutrack::TrackingMode::six_d));
+    ->Args({static_cast<int>(imutrack::TrackingMode::six_d), 0});
 BENCHMARK(BM_TrackerUpdate)
     ->Name("tracker_update_9d")
-    ->Arg(static_cast<int>(imutrack::TrackingMode::nine_d));
+    ->Args({static_cast<int>(imutrack::TrackingMode::nine_d), 0});
+BENCHMARK(BM_TrackerUpdate)
+    ->Name("tracker_update_9d_host_clock")
+    ->Args({static_cast<int>(imutrack::TrackingMode::nine_d), 1});
 
 // replay --offline's two passes and the averaging, per sample.
 void BM_ForwardBackward9d(benchmark::State& state) {

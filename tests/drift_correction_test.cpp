@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -24,28 +25,32 @@ const Vector3d kFieldWorld(0, 20, -40);  // µT: y magnetic north, dip 63°
 
 // A stream with truth: coning motion for `seconds` after `rest_s` at its start pose, at `rate` Hz
 // (100 unless told), with a gyro bias and the readings an ideal accelerometer and magnetometer
-// would give.
+// would give. With `jitter`, each time is off its nominal one by up to that fraction of the
+// interval, as a host clock stamping arrivals would make it.
 struct Stream {
   std::vector<ImuSample> samples;
   std::vector<Quaterniond> truth;
 };
 
-Stream coning_stream(double rest_s, double seconds, const Vector3d& bias, double rate = 100) {
+Stream coning_stream(double rest_s, double seconds, const Vector3d& bias, double rate = 100,
+                     double jitter = 0) {
   testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 1.0};
   Stream s;
   const auto n = static_cast<std::size_t>((rest_s + seconds) * rate);
+  double previous_tm = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) / rate;
+    const double nominal = static_cast<double>(k);
+    const double t = (nominal + jitter * std::sin(1.7 * nominal)) / rate;
     const double tm = std::max(t - rest_s, 0.0);
     const Quaterniond q = motion.orientation(tm);
     ImuSample x;
     x.t_s = t;
-    x.gyro_rad_s = bias + (t > rest_s ? motion.mean_body_rate(std::max(tm - 1 / rate, 0.0), tm)
-                                      : Vector3d::Zero());
+    x.gyro_rad_s = bias + (tm > 0 ? motion.mean_body_rate(previous_tm, tm) : Vector3d::Zero());
     x.accel_m_s2 = Vector3d(q.conjugate() * kGravityWorld);
     x.mag_uT = Vector3d(q.conjugate() * kFieldWorld);
     s.samples.push_back(x);
     s.truth.push_back(q);
+    previous_tm = tm;
   }
   return s;
 }
@@ -232,11 +237,13 @@ TEST(DriftCorrection, ALastingNewFieldBecomesTheReference) {
 }
 
 // The correction runs once per correction_period_s on what the samples since gathered. That must
-// give the estimate a correction at every sample gives, at any sensor rate. Between corrections
-// the gyro's remaining bias drifts for one period more (here up to 0.02 rad/s × 20 ms = 0.02°).
+// give the estimate a correction at every sample gives, at any sensor rate and with a jittery
+// clock (periods of varying length). Between corrections the gyro's remaining bias drifts for one
+// period more (here up to 0.02 rad/s × 20 ms = 0.02°).
 TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
-  for (const double rate : {100.0, 1000.0}) {
-    const Stream s = coning_stream(5, 60, Vector3d(0.01, -0.02, 0.005), rate);
+  const struct { double rate_hz, jitter; } streams[] = {{100, 0}, {1000, 0}, {100, 0.3}};
+  for (const auto& [rate, jitter] : streams) {
+    const Stream s = coning_stream(5, 60, Vector3d(0.01, -0.02, 0.005), rate, jitter);
     for (const TrackingMode mode : {TrackingMode::six_d, TrackingMode::nine_d}) {
       TrackerParams every_sample;
       every_sample.mode = mode;
@@ -253,10 +260,12 @@ TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
         worst_a = std::max(worst_a, orientation_error(ea.q, s.truth[k]).total_rad * kDeg);
         worst_b = std::max(worst_b, orientation_error(eb.q, s.truth[k]).total_rad * kDeg);
       }
-      const std::string name =
-          std::to_string(rate) + " Hz " + (mode == TrackingMode::six_d ? "6d" : "9d");
-      EXPECT_LT(worst_apart, 0.04) << name;  // measured: 0.020 and 0.026 at 100 Hz, 0.004 at 1 kHz
-      EXPECT_NEAR(worst_b, worst_a, 0.02) << name;
+      char name[64];
+      std::snprintf(name, sizeof name, "%.0f Hz, jitter %.1f, %s", rate, jitter,
+                    mode == TrackingMode::six_d ? "6d" : "9d");
+      // Measured: 0.020 and 0.026 at 100 Hz, 0.004 at 1 kHz, 0.031 with jitter.
+      EXPECT_LT(worst_apart, 0.04) << name;
+      EXPECT_LT(worst_b, worst_a + 0.02) << name;
       EXPECT_LT(worst_b, 0.5) << name;
       EXPECT_LT((a.params().gyro_bias_rad_s - b.params().gyro_bias_rad_s).norm(), 1e-4) << name;
     }

@@ -171,6 +171,16 @@ TEST(ReplayCli, ModesAndOfflineOnABundledRecording) {
   EXPECT_NE(nine.out.find("gyro bias: 3.4"), std::string::npos) << nine.out;
   EXPECT_NE(pinned.out.find("gyro bias: 0.0000, 0.0000, 0.0000"), std::string::npos)
       << pinned.out << pinned.err;
+  // The correction period too: a correction at every sample moves the score by thousandths.
+  const auto every_sample =
+      run_imutrack("replay --drift correction_period_s=0 " + base + ".csv.gz" + scored);
+  const auto rms_line = [](const std::string& out) {
+    const auto at = out.find("RMS error");
+    return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+  };
+  EXPECT_NE(rms_line(every_sample.out).find("RMS error: total 1.27"), std::string::npos)
+      << every_sample.out << every_sample.err;
+  EXPECT_NE(rms_line(every_sample.out), rms_line(nine.out));
 }
 
 TEST(ReplayCli, TruthErrorsNameTheTruthFile) {

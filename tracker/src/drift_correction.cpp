@@ -14,9 +14,14 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-// First-order low-pass gain for a step of dt under time constant tau (exact for a held input).
+// First-order low-pass gain for a step of dt under time constant tau, −expm1(−dt/τ) (exact for a
+// held input). Below dt/τ = 0.05, which the defaults always are, a series (left out: x⁵/120, a
+// relative 5e-8) costs far less than libm: a jittery clock makes the gains anew every period.
 double lowpass_gain(double dt, double tau) {
-  return tau > 0 ? -std::expm1(-dt / tau) : 1.0;
+  if (!(tau > 0)) return 1.0;
+  const double x = dt / tau;
+  if (x < 0.05) return x * (1 - x * (1.0 / 2 - x * (1.0 / 6 - x * (1.0 / 24))));
+  return -std::expm1(-x);
 }
 
 // atan2 with a series for the small angles the heading correction almost always sees (|y| ≤
@@ -44,21 +49,21 @@ double small_angle_atan2(double y, double x) {
 
 }  // namespace
 
-DriftCorrectionCoefficients DriftCorrectionCoefficients::make(const DriftCorrectionParams& p,
-                                                              double dt_s) {
-  DriftCorrectionCoefficients c;
-  c.dt_s = dt_s;
-  c.rest_filter_gain = lowpass_gain(dt_s, p.tau_rest_filter_s);
-  c.mag_reference_gain = lowpass_gain(dt_s, p.tau_mag_reference_s);
-  c.mag_gain = lowpass_gain(dt_s, p.tau_mag_s);
-  c.sin_dip_reject = std::sin(p.mag_dip_reject_deg * kDegToRad);
-  c.motion_bias_rate_hz = p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0;
-  return c;
+DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionParams& p)
+    : sin_dip_reject(std::sin(p.mag_dip_reject_deg * kDegToRad)),
+      motion_bias_rate_hz(p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0) {}
+
+void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
+  dt_s = interval_s;
+  rest_filter_gain = lowpass_gain(interval_s, p.tau_rest_filter_s);
+  mag_reference_gain = lowpass_gain(interval_s, p.tau_mag_reference_s);
+  mag_gain = lowpass_gain(interval_s, p.tau_mag_s);
 }
 
 DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
                                  const Eigen::Matrix3d& gyro_matrix_inverse)
     : params_(params),
+      coefficients_(params),
       gyro_matrix_inverse_(gyro_matrix_inverse),
       gyro_matrix_is_identity_(gyro_matrix_inverse == Eigen::Matrix3d::Identity()),
       rest_gyro_deviation2_(params.rest_gyro_deviation_rad_s * params.rest_gyro_deviation_rad_s),
@@ -220,7 +225,7 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   const CorrectionBlock& block = s.block;
   const double dt = block.duration_s;
   if (!coefficients_.fits(dt)) [[unlikely]] {
-    coefficients_ = DriftCorrectionCoefficients::make(params_, dt);
+    coefficients_.set_interval(params_, dt);
     s.accel_world.set_interval(dt, params_.tau_accel_s);
   }
   s.flags = 0;

@@ -87,16 +87,16 @@ void Tracker::start(const ImuSample& sample) {
   if (mode_ == TrackingMode::nine_d && sample.mag_uT && sample.mag_uT->allFinite()) {
     mag_used = &*sample.mag_uT;
   }
-  Eigen::Quaterniond q = integrator_.orientation();
-  if (!correction_.step(q, omega, accel_used, mag_used, dt, bias_seed_, params_.gyro_bias_rad_s,
-                        estimate_.status)) {
-    return;  // gathered for the next correction; the estimate's correction fields stand
+  if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]] {
+    Eigen::Quaterniond q = integrator_.orientation();
+    estimate_.status |= correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
+    integrator_.correct(q);
+    const DriftCorrectionState& c = correction_.state();
+    estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
+    estimate_.inclination_error_deg = c.inclination_error_rad() * kRadToDeg;
+    estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
   }
-  integrator_.correct(q);
-  const DriftCorrectionState& c = correction_.state();
-  estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
-  estimate_.inclination_error_deg = c.inclination_error_rad() * kRadToDeg;
-  estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
+  estimate_.status |= correction_.flags();
 }
 
 const Estimate& Tracker::update(const ImuSample& sample) {

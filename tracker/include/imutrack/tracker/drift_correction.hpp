@@ -21,7 +21,7 @@
 //   rejection    accelerometer readings far from |g| and magnetometer readings whose norm or dip
 //                depart from the learned field are not used, for a bounded time; flags say so.
 //
-// step() does not allocate, throw or log.
+// gather() and correct() do not allocate, throw or log.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -65,23 +65,26 @@ struct DriftCorrectionState {
   std::uint32_t flags = 0;
 };
 
-/// What the parameters and the correction interval give, computed once per interval (VQF keeps its
-/// derived coefficients apart the same way).
+/// What the parameters and the correction interval give (VQF keeps its derived coefficients apart
+/// the same way). The interval's are made anew only when the interval changes.
 struct DriftCorrectionCoefficients {
-  /// Block durations within this fraction of the one the coefficients were made for use them
-  /// as they are (a 1% error in a time constant is far below what tuning can tell): a jittery
-  /// clock does not recompute them every block.
+  /// Intervals within this fraction of the one the coefficients were made for use them as they
+  /// are (a 1% error in a time constant is far below what tuning can tell).
   static constexpr double kIntervalTolerance = 0.01;
-  double dt_s = 0;                 ///< the block duration these are for, s
-  double rest_filter_gain = 0;     ///< first-order gain over tau_rest_filter_s
-  double mag_reference_gain = 0;   ///< ... over tau_mag_reference_s
-  double mag_gain = 0;             ///< ... over tau_mag_s
+
   double sin_dip_reject = 0;       ///< sin(mag_dip_reject_deg)
   double motion_bias_rate_hz = 0;  ///< 1 / tau_motion_bias_s (0: not learned while moving), 1/s
 
-  static DriftCorrectionCoefficients make(const DriftCorrectionParams& params, double dt_s);
-  bool fits(double duration_s) const {
-    return std::abs(duration_s - dt_s) <= kIntervalTolerance * dt_s;
+  double dt_s = 0;                ///< the interval the gains below are for, s (0: none yet)
+  double rest_filter_gain = 0;    ///< first-order gain over tau_rest_filter_s
+  double mag_reference_gain = 0;  ///< ... over tau_mag_reference_s
+  double mag_gain = 0;            ///< ... over tau_mag_s
+
+  DriftCorrectionCoefficients() = default;
+  explicit DriftCorrectionCoefficients(const DriftCorrectionParams& params);
+  void set_interval(const DriftCorrectionParams& params, double interval_s);
+  bool fits(double interval_s) const {
+    return std::abs(interval_s - dt_s) <= kIntervalTolerance * dt_s;
   }
 };
 
@@ -92,25 +95,29 @@ class DriftCorrection {
   DriftCorrection(const DriftCorrectionParams& params, const Eigen::Matrix3d& gyro_matrix_inverse);
 
   /// One sample, after the gyro step: ω (rad/s) held for dt_s, and the calibrated readings,
-  /// finite, or nullptr when absent, not finite or not used by the mode. Once the block covers
-  /// correction_period_s, `q` is corrected in place, `bias_raw` (the tracker's gyro bias, raw
-  /// units, seeded with `bias_seed_raw`) updated, and true returned. Every sample gets the
-  /// status bits of the last correction.
-  [[gnu::always_inline]] bool step(Eigen::Quaterniond& q, const Eigen::Vector3d& omega_rad_s,
-                                   const Eigen::Vector3d* accel_m_s2, const Eigen::Vector3d* mag_uT,
-                                   double dt_s, const Eigen::Vector3d& bias_seed_raw,
-                                   Eigen::Vector3d& bias_raw, std::uint32_t& status) {
+  /// finite, or nullptr when absent, not finite or not used by the mode. Returns true when the
+  /// readings gathered cover correction_period_s: correct() is due.
+  [[gnu::always_inline]] bool gather(const Eigen::Vector3d& omega_rad_s,
+                                     const Eigen::Vector3d* accel_m_s2,
+                                     const Eigen::Vector3d* mag_uT, double dt_s) {
     auto& s = state_;
     if (!s.filters_started) [[unlikely]]
       start_filters(omega_rad_s, accel_m_s2);
     s.block.add(omega_rad_s, dt_s, accel_m_s2, mag_uT,
                 {s.gyro_lowpass_rad_s, s.accel_lowpass_m_s2, rest_gyro_deviation2_,
                  rest_accel_deviation2_});
-    const bool due = s.block.duration_s >= params_.correction_period_s;
-    if (due) status |= correct(q, bias_seed_raw, bias_raw);
-    status |= s.flags;
-    return due;
+    return s.block.duration_s >= params_.correction_period_s;
   }
+
+  /// The correction over what was gathered: `q` is turned in place, `bias_raw` (the tracker's
+  /// gyro bias, raw units, seeded with `bias_seed_raw`) updated. Returns the status bits only
+  /// this sample gets (kStatusMagReferenceReset); flags() has those every sample until the next
+  /// correction carries.
+  std::uint32_t correct(Eigen::Quaterniond& q, const Eigen::Vector3d& bias_seed_raw,
+                        Eigen::Vector3d& bias_raw);
+
+  /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected, as the last correction found them.
+  std::uint32_t flags() const { return state_.flags; }
 
   /// Forgets the readings since the last correction (after a gap or a resume: the body may have
   /// turned by an unknown rotation since they were summed).
@@ -125,10 +132,6 @@ class DriftCorrection {
 
  private:
   void start_filters(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel);
-  /// The correction over the block; returns the status bits only its sample gets.
-  [[gnu::noinline]] std::uint32_t correct(Eigen::Quaterniond& q,
-                                          const Eigen::Vector3d& bias_seed_raw,
-                                          Eigen::Vector3d& bias_raw);
   void detect_rest(const CorrectionBlock& block);
   Eigen::Vector3d accel_correction(const Eigen::Matrix3d& body_to_world,
                                    const Eigen::Vector3d& accel, double dt);
