@@ -15,8 +15,9 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // First-order low-pass gain for a step of dt under time constant tau, −expm1(−dt/τ) (exact for a
-// held input). Below dt/τ = 0.05, which the defaults always are, a series (left out: x⁵/120, a
-// relative 5e-8) costs far less than libm: a jittery clock makes the gains anew every period.
+// held input). Below dt/τ = 0.05 (the default period over the shortest default τ is 0.04) a
+// series (left out: x⁵/120, a relative 5e-8) costs far less than libm: a jittery clock makes the
+// gains anew at most corrections.
 double lowpass_gain(double dt, double tau) {
   if (!(tau > 0)) return 1.0;
   const double x = dt / tau;
