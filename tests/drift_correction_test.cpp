@@ -165,22 +165,34 @@ TEST(DriftCorrection, SustainedAccelerationIsRejectedForABoundedTimeAndFlagged) 
     if (!rejection) params.drift.accel_reject_m_s2 = 1e9;
     Tracker tracker(params);
     double worst = 0, rejected_s = 0, run_s = 0, longest_run_s = 0;
+    double worst_reported_before = 0, least_reported_during = 90;  // inclination_error_deg
     for (std::size_t k = 0; k < s.samples.size(); ++k) {
       const Estimate& e = tracker.update(s.samples[k]);
+      const double t = s.samples[k].t_s;
       const bool rejected = (e.status & kStatusAccelRejected) != 0;
       if (rejected) rejected_s += 0.01;
       run_s = rejected ? run_s + 0.01 : 0;
       longest_run_s = std::max(longest_run_s, run_s);
-      if (s.samples[k].t_s >= 20 && s.samples[k].t_s < 30) {
-        worst = std::max(worst, orientation_error(e.q, s.truth[k]).inclination_rad * kDeg);
+      const double inclination = orientation_error(e.q, s.truth[k]).inclination_rad * kDeg;
+      if (t >= 20 && t < 30) worst = std::max(worst, inclination);
+      // What the estimate reports: with no acceleration, the estimate's own tilt error (the
+      // readings are ideal); during it, the 22° by which the specific force leans.
+      if (t >= 10 && t < 20) {
+        worst_reported_before =
+            std::max(worst_reported_before, std::abs(e.inclination_error_deg - inclination));
+      }
+      if (t >= 20.1 && t < 30) {
+        least_reported_during = std::min(least_reported_during, e.inclination_error_deg);
       }
     }
+    EXPECT_LT(worst_reported_before, 0.01);
     if (rejection) {
       // Rejected from shortly after it starts, for at most accel_reject_max_s (10 s) at a time
       // (and again when it ends, while the estimate is tilted towards it).
       EXPECT_GT(rejected_s, 8.0);
       EXPECT_LE(longest_run_s, params.drift.accel_reject_max_s + 0.02);
       EXPECT_LT(worst, 5.0);
+      EXPECT_GT(least_reported_during, 22.2 - 5.0);
     } else {
       EXPECT_EQ(rejected_s, 0);
       EXPECT_GT(worst, 10.0);  // atan(4 / 9.81) = 22°, approached with τ = 3 s

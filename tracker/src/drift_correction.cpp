@@ -25,9 +25,9 @@ double lowpass_gain(double dt, double tau) {
   return -std::expm1(-x);
 }
 
-// atan2 with a series for the small angles the heading correction almost always sees (|y| ≤
-// x/4: the first term left out, t¹¹/11, is below 1e-7 rad), libm (a hundred instructions, a
-// tenth of the correction) otherwise.
+// atan2 with a series for the small angles the heading and inclination errors almost always are
+// (|y| ≤ x/4: the first term left out, t¹¹/11, is below 1e-7 rad), libm (a hundred instructions,
+// a tenth of the correction) otherwise.
 double small_angle_atan2(double y, double x) {
   if (x > 0 && std::abs(y) <= 0.25 * x) [[likely]] {
     const double t = y / x, t2 = t * t;
@@ -109,6 +109,8 @@ void DriftCorrection::detect_rest(const CorrectionBlock& block) {
 Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to_world,
                                                   const Eigen::Vector3d& accel, double dt) {
   const Eigen::Vector3d world = detail::times(body_to_world, accel);
+  state_.inclination_error_rad =
+      small_angle_atan2(std::sqrt(world.x() * world.x() + world.y() * world.y()), world.z());
   // Accelerations that come and go are filtered out. One that lasts (a vehicle braking, a
   // turn) moves the short-term mean away from gravity, in norm or direction: then the
   // correction waits, and the filter does not take it in, for at most accel_reject_max_s.

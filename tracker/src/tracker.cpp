@@ -93,7 +93,7 @@ void Tracker::start(const ImuSample& sample) {
     integrator_.correct(q);
     const DriftCorrectionState& c = correction_.state();
     estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
-    estimate_.inclination_error_deg = c.inclination_error_rad() * kRadToDeg;
+    estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
     estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
   }
   estimate_.status |= correction_.flags();

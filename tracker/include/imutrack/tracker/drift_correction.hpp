@@ -54,11 +54,13 @@ struct DriftCorrectionState {
   double mag_norm_reference = 0;     ///< learned field norm, the magnetometer's unit (µT)
   double mag_sin_dip_reference = 0;  ///< sine of the learned dip angle (positive: field down)
   double mag_rejected_s = 0;         ///< how long magnetometer readings have been rejected, s
-  /// The last inclination correction δ_a = θ û, rad (world frame, horizontal).
+  /// The last inclination correction δ_a = θ û, rad (world frame, horizontal): the angle from the
+  /// filtered measured up to the estimated one, which the correction closes.
   Eigen::Vector3d inclination_correction_rad = Eigen::Vector3d::Zero();
-  /// θ, rad: the angle between the filtered measured up and the estimated up before the last
-  /// correction.
-  double inclination_error_rad() const { return inclination_correction_rad.norm(); }
+  /// The angle of the last block's mean specific force, in the world frame, from the vertical,
+  /// rad: what the accelerometer disagrees with, linear accelerations included (x-io Fusion's
+  /// acceleration error). Set whether or not the reading was used.
+  double inclination_error_rad = 0;
   double heading_error_rad = 0;  ///< ψ of the last block's mean field, used or checked
   /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected as the last correction found
   /// them: every sample until the next correction carries them.

@@ -36,12 +36,13 @@ struct Estimate {
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected body rate, rad/s
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();   ///< gyro bias subtracted, rad/s
   double bias_sigma_rad_s = 0;  ///< 1σ uncertainty of the learned bias per axis, rad/s (0: fixed)
-  /// Angle between the low-passed measured up direction and the estimated one before the latest
-  /// correction (they run every DriftCorrectionParams::correction_period_s), degrees (6D, 9D;
-  /// 0 otherwise): what the accelerometer disagrees with.
+  /// Angle between the up direction the accelerometer measured (its mean over the latest
+  /// correction period, DriftCorrectionParams::correction_period_s) and the estimated one,
+  /// degrees (6D, 9D; 0 otherwise): what the accelerometer disagrees with, linear accelerations
+  /// included (x-io Fusion's acceleration error).
   double inclination_error_deg = 0;
-  /// Heading disagreement with the magnetometer at the latest correction, degrees (9D; 0
-  /// otherwise).
+  /// The same for heading: the angle of the magnetometer's horizontal part from magnetic north,
+  /// degrees, signed (9D; 0 otherwise).
   double heading_error_deg = 0;
   std::uint32_t status = 0;    ///< StatusFlag bits
   std::uint64_t sequence = 0;  ///< 0-based index of the sample among all fed, refused ones included
