@@ -4,6 +4,7 @@
 //   taskset -c 1 build/bench/tracker_modes_bench
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
