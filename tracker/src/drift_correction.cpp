@@ -87,15 +87,14 @@ void DriftCorrection::start_filters(const Eigen::Vector3d& omega, const Eigen::V
   state_.filters_started = true;
 }
 
-void DriftCorrection::detect_rest(const CorrectionBlock& block) {
+void DriftCorrection::detect_rest(const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean,
+                                  const Eigen::Vector3d* accel_mean) {
   auto& s = state_;
   const double k = coefficients_.rest_filter_gain;
-  s.gyro_lowpass_rad_s += k * (block.gyro_sum_rad_s / block.samples - s.gyro_lowpass_rad_s);
+  s.gyro_lowpass_rad_s += k * (gyro_mean - s.gyro_lowpass_rad_s);
   bool steady = block.steady && s.gyro_lowpass_rad_s.squaredNorm() <
                                     params_.rest_gyro_rad_s * params_.rest_gyro_rad_s;
-  if (block.accel_samples > 0) {
-    s.accel_lowpass_m_s2 += k * (block.accel_sum_m_s2 / block.accel_samples - s.accel_lowpass_m_s2);
-  }
+  if (accel_mean) s.accel_lowpass_m_s2 += k * (*accel_mean - s.accel_lowpass_m_s2);
   s.steady_s = steady ? s.steady_s + block.duration_s : 0.0;
   s.at_rest = s.steady_s >= params_.rest_min_s;
   if (s.at_rest) {
@@ -192,7 +191,7 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
 }
 
 void DriftCorrection::learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
-                                 const CorrectionBlock& block) {
+                                 const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean) {
   auto& s = state_;
   const double walk = params_.bias_random_walk_rad_s_sqrt_s;
   s.bias_variance += walk * walk * block.duration_s;
@@ -209,7 +208,7 @@ void DriftCorrection::learn_bias(const Eigen::Matrix3d& body_to_world, const Eig
     if (seen > 9 * (s.bias_variance + mean_noise)) s.bias_variance = seen;
     const double mean_variance = s.gyro_noise_variance / n;
     const double gain = s.bias_variance / (s.bias_variance + mean_variance);
-    bias_step = gain * (block.gyro_sum_rad_s / n);
+    bias_step = gain * gyro_mean;
     s.bias_variance *= 1 - gain;
   } else if (params_.tau_motion_bias_s > 0 && !(s.flags & kStatusAccelRejected)) {
     // The correction's rate in the body frame is minus the bias it compensates.
@@ -233,26 +232,29 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   }
   s.flags = 0;
   std::uint32_t events = 0;
-  detect_rest(block);
+  // The block's means (accel and mag: in the body frame of its last sample).
+  const bool has_accel = block.accel_samples > 0, has_mag = block.mag_samples > 0;
+  const Eigen::Vector3d gyro_mean = block.gyro_sum_rad_s / block.samples;
+  const Eigen::Vector3d accel_mean =
+      has_accel ? Eigen::Vector3d(block.accel_sum_m_s2 / block.accel_samples) : Eigen::Vector3d();
+  const Eigen::Vector3d mag_mean =
+      has_mag ? Eigen::Vector3d(block.mag_sum_uT / block.mag_samples) : Eigen::Vector3d();
+  detect_rest(block, gyro_mean, has_accel ? &accel_mean : nullptr);
   if (s.at_rest) s.flags |= kStatusAtRest;
 
   // One rotation matrix serves every rotation of the block (eq. 2.4 as R v). R⁻¹ δ below is the
   // same before and after the correction, which turns about δ itself.
   const Eigen::Matrix3d body_to_world = q.toRotationMatrix();
   Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // world-frame rotation vector, rad
-  if (block.accel_samples > 0) {
-    delta += accel_correction(body_to_world, block.accel_sum_m_s2 / block.accel_samples, dt);
-  }
-  if (block.mag_samples > 0) {
-    delta += mag_correction(body_to_world, block.mag_sum_uT / block.mag_samples, dt, events);
-  }
+  if (has_accel) delta += accel_correction(body_to_world, accel_mean, dt);
+  if (has_mag) delta += mag_correction(body_to_world, mag_mean, dt, events);
   q = s3::compose(small_rotation(0.5 * delta), q);  // exp(δ/2) ⊗ q (eq. 2.7)
   // The filtered specific force turns with the world frame's correction (δ is tens of µrad:
   // to first order, v ← v + δ × v).
   if (s.accel_world.started) s.accel_world.rotate_small(delta);
 
   if (params_.estimate_bias) {
-    learn_bias(body_to_world, delta, block);
+    learn_bias(body_to_world, delta, block, gyro_mean);
     // Uncalibrated and bias-only calibrated gyros (the usual case) skip the product.
     bias_raw = bias_seed_raw + (gyro_matrix_is_identity_
                                     ? s.bias_offset_rad_s

@@ -82,7 +82,6 @@ struct DriftCorrectionCoefficients {
   double mag_reference_gain = 0;  ///< ... over tau_mag_reference_s
   double mag_gain = 0;            ///< ... over tau_mag_s
 
-  DriftCorrectionCoefficients() = default;
   explicit DriftCorrectionCoefficients(const DriftCorrectionParams& params);
   void set_interval(const DriftCorrectionParams& params, double interval_s);
   bool fits(double interval_s) const {
@@ -134,13 +133,14 @@ class DriftCorrection {
 
  private:
   void start_filters(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel);
-  void detect_rest(const CorrectionBlock& block);
+  void detect_rest(const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean,
+                   const Eigen::Vector3d* accel_mean);
   Eigen::Vector3d accel_correction(const Eigen::Matrix3d& body_to_world,
                                    const Eigen::Vector3d& accel, double dt);
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
                                  double dt, std::uint32_t& events);
   void learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
-                  const CorrectionBlock& block);
+                  const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean);
 
   DriftCorrectionParams params_;
   DriftCorrectionCoefficients coefficients_;
