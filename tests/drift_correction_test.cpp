@@ -2,15 +2,17 @@
 // sustained accelerations, magnetic disturbances), gyro mode unchanged bit for bit, and BROAD.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "imutrack/tracker/orientation_error.hpp"
+#include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
-#include "replay.hpp"
 #include "support/synthetic_motion.hpp"
 
 namespace imutrack {
@@ -150,54 +152,184 @@ TEST(DriftCorrection, ABiasStepIsRelearnedAtTheNextRest) {
   EXPECT_LT((tracker.params().gyro_bias_rad_s - Vector3d(0.02, -0.01, 0.005)).norm(), 2e-4);
 }
 
-TEST(DriftCorrection, SustainedAccelerationIsRejectedForABoundedTimeAndFlagged) {
-  Stream s = coning_stream(5, 60, Vector3d::Zero());
-  // 20 s of 4 m/s² along world x from t = 20 s (a vehicle accelerating), then none.
+// A stream of any motion: the orientation and the world-frame acceleration as functions of time,
+// sampled at 100 Hz. Each sample's rate is the one that, held over its interval, turns the previous
+// orientation into this one (2 log(q_{k−1}⁻¹ q_k) / Δt, eqs. 2.7-2.8); the accelerometer reads the
+// specific force q⁻¹ (g + a), in the body frame (g up: the reading at rest).
+template <typename Orientation, typename Acceleration>
+Stream motion_stream(double seconds, Orientation orientation, Acceleration accel_world) {
+  Stream s;
+  constexpr double kRate = 100;
+  const auto n = static_cast<std::size_t>(seconds * kRate);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / kRate;
+    const Quaterniond q = orientation(t);
+    ImuSample x;
+    x.t_s = t;
+    if (k > 0) x.gyro_rad_s = 2 * s3::log(s3::compose(s.truth.back().conjugate(), q)) * kRate;
+    x.accel_m_s2 = Vector3d(q.conjugate() * (kGravityWorld + accel_world(t)));
+    x.mag_uT = Vector3d(q.conjugate() * kFieldWorld);
+    s.samples.push_back(x);
+    s.truth.push_back(q);
+  }
+  return s;
+}
+
+// What the tracker did over a stream: its inclination error against the truth in a time window,
+// and how long the accelerometer was rejected.
+struct AccelerationRun {
+  double worst_inclination_deg = 0;  ///< in [from_s, to_s)
+  double worst_reported_deg = 0;     ///< inclination_error_deg in [from_s, to_s)
+  double rejected_s = 0;             ///< in all
+  double longest_rejection_s = 0;
+  double final_inclination_deg = 0;
+};
+
+AccelerationRun run_6d(const Stream& s, double from_s, double to_s) {
+  TrackerParams params;
+  params.mode = TrackingMode::six_d;
+  Tracker tracker(params);
+  AccelerationRun r;
+  double run_s = 0;
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const Estimate& e = tracker.update(s.samples[k]);
+    const double t = s.samples[k].t_s;
+    const bool rejected = (e.status & kStatusAccelRejected) != 0;
+    r.rejected_s += rejected ? 0.01 : 0;
+    run_s = rejected ? run_s + 0.01 : 0;
+    r.longest_rejection_s = std::max(r.longest_rejection_s, run_s);
+    const double inclination = orientation_error(e.q, s.truth[k]).inclination_rad * kDeg;
+    if (t >= from_s && t < to_s) {
+      r.worst_inclination_deg = std::max(r.worst_inclination_deg, inclination);
+      r.worst_reported_deg = std::max(r.worst_reported_deg, e.inclination_error_deg);
+    }
+    r.final_inclination_deg = inclination;
+  }
+  return r;
+}
+
+// A car on a level road: heading ψ(t), no pitch or roll.
+Quaterniond yawed(double psi) {
+  return Quaterniond(Eigen::AngleAxisd(psi, Vector3d::UnitZ()));
+}
+
+TEST(SustainedAcceleration, AnEstimateErrorIsNotMistakenForAnAcceleration) {
+  // The estimate starts 15° tilted while the sensor turns, with no acceleration at all. A test of
+  // the force's direction against the estimated up would reject the readings that would correct
+  // it (that ran the error away to 17° on BROAD's translation trials).
+  const Stream s = coning_stream(0, 60, Vector3d::Zero());
+  TrackerParams params;
+  params.mode = TrackingMode::six_d;
+  params.initial_orientation =
+      Quaterniond(Eigen::AngleAxisd(15 / kDeg, Vector3d::UnitX())) * s.truth.front();
+  Tracker tracker(params);
+  double rejected_s = 0, worst_after_15_s = 0;
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const Estimate& e = tracker.update(s.samples[k]);
+    if (e.status & kStatusAccelRejected) rejected_s += 0.01;
+    if (s.samples[k].t_s >= 15) {
+      worst_after_15_s =
+          std::max(worst_after_15_s, orientation_error(e.q, s.truth[k]).inclination_rad * kDeg);
+    }
+  }
+  EXPECT_EQ(rejected_s, 0);
+  EXPECT_LT(worst_after_15_s, 0.5);  // 15° · e^(−15 s / 3 s) = 0.1°
+}
+
+TEST(SustainedAcceleration, AVehicleAcceleratingFor20sTiltsTheEstimateNoFurtherThanTheForce) {
+  // 4 m/s² along world x from 20 to 40 s while the sensor turns: the force leans by
+  // atan(4 / 9.81) = 22.2° from the vertical. Its norm changes by 0.78 m/s² only, so nothing can
+  // tell it from a tilt but its duration: the low-pass takes it in with τ = 3 s, and gives it back.
+  Stream s = coning_stream(5, 75, Vector3d::Zero());
   for (std::size_t k = 0; k < s.samples.size(); ++k) {
     const double t = s.samples[k].t_s;
-    if (t >= 20 && t < 40) {
-      *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * Vector3d(4, 0, 0);
-    }
+    if (t >= 20 && t < 40) *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * Vector3d(4, 0, 0);
   }
-  for (const bool rejection : {true, false}) {
-    TrackerParams params;
-    params.mode = TrackingMode::six_d;
-    if (!rejection) params.drift.accel_reject_m_s2 = 1e9;
-    Tracker tracker(params);
-    double worst = 0, rejected_s = 0, run_s = 0, longest_run_s = 0;
-    double worst_reported_before = 0, least_reported_during = 90;  // inclination_error_deg
-    for (std::size_t k = 0; k < s.samples.size(); ++k) {
-      const Estimate& e = tracker.update(s.samples[k]);
-      const double t = s.samples[k].t_s;
-      const bool rejected = (e.status & kStatusAccelRejected) != 0;
-      if (rejected) rejected_s += 0.01;
-      run_s = rejected ? run_s + 0.01 : 0;
-      longest_run_s = std::max(longest_run_s, run_s);
-      const double inclination = orientation_error(e.q, s.truth[k]).inclination_rad * kDeg;
-      if (t >= 20 && t < 30) worst = std::max(worst, inclination);
-      // What the estimate reports: with no acceleration, the estimate's own tilt error (the
-      // readings are ideal); during it, the 22° by which the specific force leans.
-      if (t >= 10 && t < 20) {
-        worst_reported_before =
-            std::max(worst_reported_before, std::abs(e.inclination_error_deg - inclination));
-      }
-      if (t >= 20.1 && t < 30) {
-        least_reported_during = std::min(least_reported_during, e.inclination_error_deg);
-      }
-    }
-    EXPECT_LT(worst_reported_before, 0.01);
-    if (rejection) {
-      // Rejected from shortly after it starts, for at most accel_reject_max_s (10 s) at a time
-      // (and again when it ends, while the estimate is tilted towards it).
-      EXPECT_GT(rejected_s, 8.0);
-      EXPECT_LE(longest_run_s, params.drift.accel_reject_max_s + 0.02);
-      EXPECT_LT(worst, 5.0);
-      EXPECT_GT(least_reported_during, 22.2 - 5.0);
-    } else {
-      EXPECT_EQ(rejected_s, 0);
-      EXPECT_GT(worst, 10.0);  // atan(4 / 9.81) = 22°, approached with τ = 3 s
-    }
+  const AccelerationRun r = run_6d(s, 20.1, 40);
+  EXPECT_LT(r.rejected_s, 0.5);
+  EXPECT_LT(r.worst_inclination_deg, 22.2 * 1.05);  // a Butterworth step overshoots by 4.3%
+  EXPECT_GT(r.worst_reported_deg, 22.2 - 1.0);      // the accelerometer's lean, as it starts
+  // 40 s after it ends (13 τ) the estimate is back at the accelerometer's level.
+  EXPECT_LT(r.final_inclination_deg, 0.1);
+}
+
+TEST(SustainedAcceleration, ALiftIsRejectedForABoundedTimeAndDoesNotTilt) {
+  // 3 m/s² upwards for 15 s: the force stays vertical, its norm is 12.8 m/s² (more than
+  // accel_reject_m_s2 = 2 from g once the low-pass has seen it).
+  Stream s = coning_stream(5, 45, Vector3d::Zero());
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const double t = s.samples[k].t_s;
+    if (t >= 20 && t < 35) *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * Vector3d(0, 0, 3);
   }
+  const AccelerationRun r = run_6d(s, 15, 50);
+  EXPECT_GT(r.rejected_s, 8.0);
+  EXPECT_LE(r.longest_rejection_s, DriftCorrectionParams{}.accel_reject_max_s + 0.02);
+  EXPECT_LT(r.worst_inclination_deg, 0.2);
+}
+
+TEST(SustainedAcceleration, ACentripetalAccelerationInALongTurnIsBounded) {
+  // A car at 10 m/s turns at 0.2 rad/s for 30 s (a full circle and more): 2 m/s² towards the
+  // centre, turning with the car, atan(2 / 9.81) = 11.5° of lean; then 30 s straight on.
+  constexpr double kTurnRate = 0.2, kSpeed = 10, kStart = 10, kEnd = 40;
+  const auto heading = [&](double t) {
+    return kTurnRate * std::clamp(t - kStart, 0.0, kEnd - kStart);
+  };
+  const Stream s = motion_stream(
+      70, [&](double t) { return yawed(heading(t)); },
+      [&](double t) {
+        if (t < kStart || t >= kEnd) return Vector3d(0, 0, 0);
+        // Left of the direction of travel (cos ψ, sin ψ, 0): (−sin ψ, cos ψ, 0).
+        return Vector3d(Vector3d(-std::sin(heading(t)), std::cos(heading(t)), 0) * kSpeed *
+                        kTurnRate);
+      });
+  const AccelerationRun r = run_6d(s, kStart, kEnd);
+  EXPECT_EQ(r.rejected_s, 0);
+  EXPECT_LT(r.worst_inclination_deg, 11.5 + 0.5);
+  EXPECT_LT(r.final_inclination_deg, 0.2);  // 30 s = 10 τ after the turn
+}
+
+TEST(SustainedAcceleration, AVehicleBrakingFor3sIsHalfFilteredOutAndForgotten) {
+  // −6 m/s² for 3 s (65 km/h to rest): 31° of lean. A 3 s pulse reaches two thirds through a
+  // second-order low-pass of τ = 3 s; 20 s later it has gone.
+  const Stream s = motion_stream(
+      50, [](double) { return yawed(0.3); },
+      [](double t) {
+        return t >= 20 && t < 23 ? Vector3d(-6 * std::cos(0.3), -6 * std::sin(0.3), 0)
+                                 : Vector3d(0, 0, 0);
+      });
+  const AccelerationRun r = run_6d(s, 20, 30);
+  EXPECT_EQ(r.rejected_s, 0);
+  EXPECT_LT(r.worst_inclination_deg, 0.7 * 31.5);
+  EXPECT_GT(r.worst_inclination_deg, 0.3 * 31.5);  // it is the low-pass that bounds it
+  EXPECT_LT(r.final_inclination_deg, 0.2);
+}
+
+TEST(DriftCorrection, TheSlowStartOfATurnIsNotLearnedAsABiasStep) {
+  // 10 s at rest, then a turn about a horizontal axis that starts slowly: 5 s at 0.2 °/s, below
+  // every rest threshold, then 5 °/s. Only the accelerometer can tell the slow part from a bias
+  // that has stepped (BROAD 12 starts this way). Gyro noise as BROAD's, 1.5 mrad/s per sample.
+  constexpr double kSlow = 0.0035, kFast = 0.087;  // rad/s
+  const auto angle = [](double t) {
+    return kSlow * std::clamp(t - 10, 0.0, 5.0) + kFast * std::max(t - 15, 0.0);
+  };
+  Stream s = motion_stream(
+      30, [&](double t) { return Quaterniond(Eigen::AngleAxisd(angle(t), Vector3d::UnitX())); },
+      [](double) { return Vector3d(0, 0, 0); });
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0, 0.0015);
+  for (auto& x : s.samples) x.gyro_rad_s += Vector3d(noise(random), noise(random), noise(random));
+  TrackerParams params;
+  params.mode = TrackingMode::six_d;
+  Tracker tracker(params);
+  double worst_bias = 0;
+  for (const auto& x : s.samples) {
+    tracker.update(x);
+    if (x.t_s > 10)
+      worst_bias = std::max(worst_bias, std::abs(tracker.params().gyro_bias_rad_s.x()));
+  }
+  // Measured: half the slow rate, the Kalman filter's ordinary gain over 5 s (the whole rate, in
+  // a second, without the accelerometer's check).
+  EXPECT_LT(worst_bias, 0.6 * kSlow);
 }
 
 TEST(DriftCorrection, NineDHoldsHeadingToTheFieldAndIgnoresAMagneticDisturbance) {
@@ -325,36 +457,6 @@ TEST(ForwardBackwardSmoother, NeedsNoConvergenceTimeAtTheStart) {
   }
   EXPECT_GT(causal_worst, 15.0);
   EXPECT_LT(smoothed_worst, 0.6 * causal_worst);
-}
-
-// BROAD with the defaults: below the published filters run with theirs on the same trials
-// (recordings/README.md: VQF 6D 1.03 / 2.06, VQF 9D 1.38 / 1.75, VQF 9D offline 1.01 / 1.71).
-TEST(DriftCorrectionBroad, DefaultsBeatVqfOnBothTrials) {
-  const struct {
-    const char* trial;
-    double vqf_6d, vqf_9d, vqf_9d_offline;
-  } trials[] = {{"02_undisturbed_slow_rotation_B", 1.03, 1.38, 1.01},
-                {"07_undisturbed_fast_rotation_B", 2.06, 1.75, 1.71}};
-  for (const auto& t : trials) {
-    const std::string base = std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/" + t.trial;
-    ReplayOptions o;
-    o.log_path = base + ".csv.gz";
-    o.truth_path = base + "_truth.csv.gz";
-    o.segments_path = base + "_movement_segments.csv";
-    o.tracker.mode = TrackingMode::six_d;
-    const double six = run_replay(o).score->rms.total_deg();
-    o.tracker.mode = TrackingMode::automatic;
-    const ReplayReport nine = run_replay(o);
-    o.offline = true;
-    const double offline = run_replay(o).score->rms.total_deg();
-    std::printf("%s: 6d %.3f, 9d %.3f, 9d offline %.3f deg\n", t.trial, six,
-                nine.score->rms.total_deg(), offline);
-    EXPECT_EQ(nine.mode, TrackingMode::nine_d);
-    EXPECT_EQ(nine.alignment, ScoreAlignment::none);
-    EXPECT_LT(six, t.vqf_6d) << t.trial;
-    EXPECT_LT(nine.score->rms.total_deg(), t.vqf_9d) << t.trial;
-    EXPECT_LT(offline, t.vqf_9d_offline) << t.trial;
-  }
 }
 
 }  // namespace

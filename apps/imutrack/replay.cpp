@@ -99,6 +99,9 @@ class TruthScorer {
       }
     }
     score_.rms.add(orientation_error(score_.world_alignment * e.q, row_.q));
+    score_.at_rest_rows += (e.status & kStatusAtRest) != 0;
+    score_.accel_rejected_rows += (e.status & kStatusAccelRejected) != 0;
+    score_.mag_rejected_rows += (e.status & kStatusMagRejected) != 0;
   }
 
   TruthLogReader truth_;

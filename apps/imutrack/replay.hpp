@@ -53,6 +53,11 @@ struct ReplayScore {
   std::uint64_t truth_rows = 0;        ///< rows read from the truth log
   std::uint64_t truth_valid_rows = 0;  ///< of those, without nan
   std::uint64_t segments = 0;          ///< segments given (0: none, every valid row is scored)
+  /// Of the scored rows, how many had each of the drift correction's flags: why a recording
+  /// scores as it does (a rest the bias was learned in, readings the filter did not use).
+  std::uint64_t at_rest_rows = 0;
+  std::uint64_t accel_rejected_rows = 0;
+  std::uint64_t mag_rejected_rows = 0;
   std::optional<double> aligned_at_s;  ///< time of the row the world frames were aligned at
   Eigen::Quaterniond world_alignment = Eigen::Quaterniond::Identity();  ///< applied to estimates
 };

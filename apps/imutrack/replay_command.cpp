@@ -65,6 +65,15 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
   std::fprintf(out, "\n");
   std::fprintf(out, "RMS error: total %.3f deg, heading %.3f deg, inclination %.3f deg\n",
                s.rms.total_deg(), s.rms.heading_deg(), s.rms.inclination_deg());
+  if (r.mode == TrackingMode::gyro || s.rms.count() == 0) return;
+  const auto percent = [&](std::uint64_t rows) {
+    return 100.0 * static_cast<double>(rows) / static_cast<double>(s.rms.count());
+  };
+  std::fprintf(out, "of the scored rows: at rest %.1f%%, accel rejected %.1f%%",
+               percent(s.at_rest_rows), percent(s.accel_rejected_rows));
+  if (r.mode == TrackingMode::nine_d)
+    std::fprintf(out, ", mag rejected %.1f%%", percent(s.mag_rejected_rows));
+  std::fprintf(out, "\n");
 }
 
 }  // namespace

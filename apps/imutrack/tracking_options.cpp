@@ -22,8 +22,8 @@ constexpr std::array<NumericOption, 6> kNumericOptions{{
     {"--tau-bias", &DriftCorrectionParams::tau_motion_bias_s,
      "Time constant of bias learning while moving, s (0: only at rest)"},
     {"--accel-reject", &DriftCorrectionParams::accel_reject_m_s2,
-     "Pause the inclination correction while the 0.5 s mean specific force, in the world frame, is "
-     "this far from gravity, m/s^2"},
+     "Pause the inclination correction while the norm of the specific force, low-passed over "
+     "tau-accel, is this far from gravity, m/s^2"},
     {"--mag-reject", &DriftCorrectionParams::mag_norm_reject,
      "Ignore magnetometer readings whose norm departs this fraction from the learned one"},
     {"--mag-dip-reject", &DriftCorrectionParams::mag_dip_reject_deg,

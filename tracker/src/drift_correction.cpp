@@ -7,23 +7,13 @@
 #include "fixed_size_products.hpp"
 #include "imutrack/tracker/estimate.hpp"
 #include "imutrack/tracker/s3.hpp"
+#include "lowpass_gain.hpp"
 
 namespace imutrack {
 
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-// First-order low-pass gain for a step of dt under time constant tau, −expm1(−dt/τ) (exact for a
-// held input). Below dt/τ = 0.05 (the default period over the shortest default τ is 0.04) a
-// series (left out: x⁵/120, a relative 5e-8) costs far less than libm: a jittery clock makes the
-// gains anew at most corrections.
-double lowpass_gain(double dt, double tau) {
-  if (!(tau > 0)) return 1.0;
-  const double x = dt / tau;
-  if (x < 0.05) return x * (1 - x * (1.0 / 2 - x * (1.0 / 6 - x * (1.0 / 24))));
-  return -std::expm1(-x);
-}
 
 // atan2 with a series for the small angles the heading and inclination errors almost always are
 // (|y| ≤ x/4: the first term left out, t¹¹/11, is below 1e-7 rad), libm (a hundred instructions,
@@ -56,9 +46,9 @@ DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionPa
 
 void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
   dt_s = interval_s;
-  rest_filter_gain = lowpass_gain(interval_s, p.tau_rest_filter_s);
-  mag_reference_gain = lowpass_gain(interval_s, p.tau_mag_reference_s);
-  mag_gain = lowpass_gain(interval_s, p.tau_mag_s);
+  rest_filter_gain = detail::lowpass_gain(interval_s, p.tau_rest_filter_s);
+  mag_reference_gain = detail::lowpass_gain(interval_s, p.tau_mag_reference_s);
+  mag_gain = detail::lowpass_gain(interval_s, p.tau_mag_s);
 }
 
 DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
@@ -95,6 +85,13 @@ void DriftCorrection::detect_rest(const CorrectionBlock& block, const Eigen::Vec
   bool steady = block.steady && s.gyro_lowpass_rad_s.squaredNorm() <
                                     params_.rest_gyro_rad_s * params_.rest_gyro_rad_s;
   if (accel_mean) s.accel_lowpass_m_s2 += k * (*accel_mean - s.accel_lowpass_m_s2);
+  if (steady && s.steady_s == 0 && accel_mean) {
+    s.rest_up_measured = s.accel_lowpass_m_s2.normalized();
+    s.rest_up_predicted = s.rest_up_measured;
+  } else if (steady) {
+    // A body-frame vector that is fixed in the world turns as dv/dt = v × ω.
+    s.rest_up_predicted += s.rest_up_predicted.cross(gyro_mean) * block.duration_s;
+  }
   s.steady_s = steady ? s.steady_s + block.duration_s : 0.0;
   s.at_rest = s.steady_s >= params_.rest_min_s;
   if (s.at_rest) {
@@ -110,14 +107,16 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
   const Eigen::Vector3d world = detail::times(body_to_world, accel);
   state_.inclination_error_rad =
       small_angle_atan2(std::sqrt(world.x() * world.x() + world.y() * world.y()), world.z());
-  // Accelerations that come and go are filtered out. One that lasts (a vehicle braking, a
-  // turn) moves the short-term mean away from gravity, in norm or direction: then the
-  // correction waits, and the filter does not take it in, for at most accel_reject_max_s.
-  if (!state_.accel_world.started) state_.accel_world_short = world;
-  state_.accel_world_short += coefficients_.rest_filter_gain * (world - state_.accel_world_short);
-  const Eigen::Vector3d gravity(0, 0, params_.gravity_m_s2);
-  if ((state_.accel_world_short - gravity).squaredNorm() >
-      params_.accel_reject_m_s2 * params_.accel_reject_m_s2) {
+  // Accelerations that come and go are filtered out by the low-pass. One that lasts through it
+  // and changes the force's norm (a lift, a launch, a centrifuge) is rejected, for at most
+  // accel_reject_max_s. The norm is the same in every frame, so no error of the estimate can
+  // look like an acceleration here (a test of the force's direction against the estimated up
+  // would see the estimate's own tilt, reject, let it grow and keep rejecting). A horizontal
+  // acceleration leaves the norm almost as it is (4 m/s² adds 0.78): the low-pass alone answers
+  // it, and the estimate returns to the accelerometer's up within a few τ_accel after it.
+  const Eigen::Vector3d f = state_.accel_world.filter(world);
+  const double norm_excess = f.norm() - params_.gravity_m_s2;
+  if (std::abs(norm_excess) > params_.accel_reject_m_s2) {
     if (state_.accel_rejected_s < params_.accel_reject_max_s) {
       state_.accel_rejected_s += dt;
       state_.flags |= kStatusAccelRejected;
@@ -126,7 +125,6 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
   } else {
     state_.accel_rejected_s = 0;
   }
-  const Eigen::Vector3d f = state_.accel_world.filter(world);
   // δ_a = θ û turns the filtered up f onto +z: û θ = (f_y, −f_x, 0) θ/ρ, ρ = |f_xy|, which is
   // horizontal, so the correction cannot touch heading. θ = atan2(ρ, f_z); below 1 mrad (once
   // converged, θ is the correction of one block, tens of micro-radians) the series
@@ -190,6 +188,20 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
   return Eigen::Vector3d(0, 0, coefficients_.mag_gain * psi);
 }
 
+bool DriftCorrection::bias_has_stepped() const {
+  // A rate that is left after the bias is either a bias that changed or a slow real turn (a
+  // rest detector cannot tell them apart below its threshold). The accelerometer can, for every
+  // axis but the vertical: a real turn tilts gravity in the body frame as the gyro predicts, a
+  // bias only tilts the prediction. The rate is a bias when the gyro's prediction has moved
+  // clearly (kMinTurnRad, ten times the 0.5 s mean's direction noise of a 0.02 m/s² sensor) and
+  // the measured up has not followed it halfway.
+  constexpr double kMinTurnRad = 3e-3;
+  const auto& s = state_;
+  const Eigen::Vector3d up = s.accel_lowpass_m_s2.normalized();
+  const double predicted = (s.rest_up_predicted - s.rest_up_measured).norm();
+  return predicted > kMinTurnRad && (up - s.rest_up_measured).norm() < 0.5 * predicted;
+}
+
 void DriftCorrection::learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
                                  const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean) {
   auto& s = state_;
@@ -199,13 +211,18 @@ void DriftCorrection::learn_bias(const Eigen::Matrix3d& body_to_world, const Eig
   if (s.at_rest) {
     // Kalman update with the block's mean rate as a measurement of the remaining bias (the
     // same as one update per sample: the mean of n rates has 1/n of a rate's variance). A
-    // low-passed rate far beyond what the variance allows means the bias has changed (a step,
-    // a warm-up): the variance is raised to what is seen, so it is learned within seconds.
+    // low-passed rate far beyond what the variance allows, which the accelerometer shows is no
+    // real turn (bias_has_stepped), means the bias has changed (a step, a warm-up): the variance
+    // is raised to what is seen, so it is learned within seconds.
     const double n = block.samples;
     const double seen = s.gyro_lowpass_rad_s.squaredNorm() / 3;
     const double mean_noise =
         s.gyro_noise_variance * (block.duration_s / n) / params_.tau_rest_filter_s;
-    if (seen > 9 * (s.bias_variance + mean_noise)) s.bias_variance = seen;
+    if (seen > 9 * (s.bias_variance + mean_noise) && bias_has_stepped()) {
+      s.bias_variance = seen;
+      s.rest_up_measured = s.accel_lowpass_m_s2.normalized();
+      s.rest_up_predicted = s.rest_up_measured;
+    }
     const double mean_variance = s.gyro_noise_variance / n;
     const double gain = s.bias_variance / (s.bias_variance + mean_variance);
     bias_step = gain * gyro_mean;

@@ -18,8 +18,9 @@
 //                takes the block's mean rate as a measurement of the remaining bias; while
 //                moving, the correction seen in the body frame, −R⁻¹ δ, is what the remaining
 //                bias costs, and feeds the bias with time constant τ_b (the integral term).
-//   rejection    accelerometer readings far from |g| and magnetometer readings whose norm or dip
-//                depart from the learned field are not used, for a bounded time; flags say so.
+//   rejection    while the low-passed specific force's norm is far from |g|, and while the field's
+//                norm or dip depart from the learned ones, that sensor is not used, for a bounded
+//                time; flags say so.
 //
 // gather() and correct() do not allocate, throw or log.
 #pragma once
@@ -37,14 +38,18 @@ namespace imutrack {
 /// The correction's internal state, exposed for tests and for users who want to see what the
 /// filter is doing (as x-io Fusion exposes its own).
 struct DriftCorrectionState {
-  VectorLowpass accel_world;  ///< the specific force in the world frame, low-passed (τ_a)
-  /// The same, first order over tau_rest_filter_s: what the rejection compares with gravity.
-  Eigen::Vector3d accel_world_short = Eigen::Vector3d::Zero();
+  /// The specific force in the world frame, low-passed (τ_a): what the inclination is corrected
+  /// towards, and whose norm the rejection compares with gravity.
+  VectorLowpass accel_world;
   CorrectionBlock block;  ///< the readings since the last correction
   Eigen::Vector3d gyro_lowpass_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected rate, LPF
   Eigen::Vector3d accel_lowpass_m_s2 = Eigen::Vector3d::Zero();  ///< body frame, LPF
-  bool filters_started = false;    ///< the rest filters have their first sample
-  double steady_s = 0;             ///< how long the rest conditions have held, s
+  bool filters_started = false;  ///< the rest filters have their first sample
+  double steady_s = 0;           ///< how long the rest conditions have held, s
+  /// Up (unit, body frame) as the accelerometer measured it when the rest conditions began ...
+  Eigen::Vector3d rest_up_measured = Eigen::Vector3d::UnitZ();
+  /// ... and as the bias-corrected gyro has turned it since: the two part when a bias changed.
+  Eigen::Vector3d rest_up_predicted = Eigen::Vector3d::UnitZ();
   bool at_rest = false;            ///< steady for at least rest_min_s
   double gyro_noise_variance = 0;  ///< per-sample rate variance measured at rest, (rad/s)²
   Eigen::Vector3d bias_offset_rad_s = Eigen::Vector3d::Zero();  ///< learned, on top of the seed
@@ -139,6 +144,7 @@ class DriftCorrection {
                                    const Eigen::Vector3d& accel, double dt);
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
                                  double dt, std::uint32_t& events);
+  bool bias_has_stepped() const;
   void learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
                   const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean);
 

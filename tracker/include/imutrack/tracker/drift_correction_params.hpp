@@ -31,10 +31,12 @@ struct DriftCorrectionParams {
 
   /// |g|, m/s², the norm the accelerometer should read when not accelerating. Default 9.81.
   double gravity_m_s2 = 9.81;
-  /// While the specific force in the world frame, low-passed over tau_rest_filter_s, is further
-  /// than this from gravity (m/s², as a vector: norm or direction), the inclination is not
-  /// corrected: the sensor is in a sustained acceleration (brief ones are filtered out anyway).
-  /// Default 2 m/s² (0.2 g).
+  /// While the norm of the specific force low-passed over tau_accel_s (the force the inclination
+  /// is corrected towards) is further than this from gravity_m_s2, m/s², the inclination is not
+  /// corrected: a sustained acceleration with a vertical part (a lift, a launch) would tilt it.
+  /// The norm does not depend on the estimate, so an estimate's own error never triggers it.
+  /// Default 2 m/s² (0.2 g): well above the 0.2 m/s² of a 2% scale error and the 0.45 m/s² that
+  /// a 3 m/s² horizontal acceleration adds to the norm.
   double accel_reject_m_s2 = 2.0;
   /// Rejection lasts at most this long, s; then readings are used again whatever their norm
   /// (a scale error must not switch the correction off for good). Default 10 s.
