@@ -41,7 +41,9 @@ double small_angle_atan2(double y, double x) {
 }  // namespace
 
 DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionParams& p)
-    : sin_dip_reject(std::sin(p.mag_dip_reject_deg * kDegToRad)),
+    : accel_norm2_min(std::pow(std::max(p.gravity_m_s2 - p.accel_reject_m_s2, 0.0), 2)),
+      accel_norm2_max(std::pow(p.gravity_m_s2 + p.accel_reject_m_s2, 2)),
+      sin_dip_reject(std::sin(p.mag_dip_reject_deg * kDegToRad)),
       motion_bias_rate_hz(p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0) {}
 
 void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
@@ -115,8 +117,8 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
   // acceleration leaves the norm almost as it is (4 m/s² adds 0.78): the low-pass alone answers
   // it, and the estimate returns to the accelerometer's up within a few τ_accel after it.
   const Eigen::Vector3d f = state_.accel_world.filter(world);
-  const double norm_excess = f.norm() - params_.gravity_m_s2;
-  if (std::abs(norm_excess) > params_.accel_reject_m_s2) {
+  if (const double n2 = f.squaredNorm();
+      n2 > coefficients_.accel_norm2_max || n2 < coefficients_.accel_norm2_min) {
     if (state_.accel_rejected_s < params_.accel_reject_max_s) {
       state_.accel_rejected_s += dt;
       state_.flags |= kStatusAccelRejected;

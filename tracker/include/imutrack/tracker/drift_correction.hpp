@@ -41,15 +41,13 @@ struct DriftCorrectionState {
   /// The specific force in the world frame, low-passed (τ_a): what the inclination is corrected
   /// towards, and whose norm the rejection compares with gravity.
   VectorLowpass accel_world;
-  CorrectionBlock block;  ///< the readings since the last correction
+  /// The readings since the last correction. Every sample adds to it: it starts a cache line
+  /// (measured: straddling two cost a tenth of a 9D update, with the same instructions).
+  alignas(64) CorrectionBlock block;
   Eigen::Vector3d gyro_lowpass_rad_s = Eigen::Vector3d::Zero();  ///< bias-corrected rate, LPF
   Eigen::Vector3d accel_lowpass_m_s2 = Eigen::Vector3d::Zero();  ///< body frame, LPF
-  bool filters_started = false;  ///< the rest filters have their first sample
-  double steady_s = 0;           ///< how long the rest conditions have held, s
-  /// Up (unit, body frame) as the accelerometer measured it when the rest conditions began ...
-  Eigen::Vector3d rest_up_measured = Eigen::Vector3d::UnitZ();
-  /// ... and as the bias-corrected gyro has turned it since: the two part when a bias changed.
-  Eigen::Vector3d rest_up_predicted = Eigen::Vector3d::UnitZ();
+  bool filters_started = false;    ///< the rest filters have their first sample
+  double steady_s = 0;             ///< how long the rest conditions have held, s
   bool at_rest = false;            ///< steady for at least rest_min_s
   double gyro_noise_variance = 0;  ///< per-sample rate variance measured at rest, (rad/s)²
   Eigen::Vector3d bias_offset_rad_s = Eigen::Vector3d::Zero();  ///< learned, on top of the seed
@@ -70,6 +68,10 @@ struct DriftCorrectionState {
   /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected as the last correction found
   /// them: every sample until the next correction carries them.
   std::uint32_t flags = 0;
+  /// Up (unit, body frame) as the accelerometer measured it when the rest conditions began ...
+  Eigen::Vector3d rest_up_measured = Eigen::Vector3d::UnitZ();
+  /// ... and as the bias-corrected gyro has turned it since: the two part when a bias changed.
+  Eigen::Vector3d rest_up_predicted = Eigen::Vector3d::UnitZ();
 };
 
 /// What the parameters and the correction interval give (VQF keeps its derived coefficients apart
@@ -79,6 +81,9 @@ struct DriftCorrectionCoefficients {
   /// are (a 1% error in a time constant is far below what tuning can tell).
   static constexpr double kIntervalTolerance = 0.01;
 
+  /// (gravity_m_s2 ∓ accel_reject_m_s2)², (m/s²)²: the filtered force's squared norm outside
+  /// these is an acceleration (compared squared, to spare a square root).
+  double accel_norm2_min = 0, accel_norm2_max = 0;
   double sin_dip_reject = 0;       ///< sin(mag_dip_reject_deg)
   double motion_bias_rate_hz = 0;  ///< 1 / tau_motion_bias_s (0: not learned while moving), 1/s
 

@@ -1,8 +1,8 @@
 // Parameters of the drift correction that follows each gyro step (drift_correction.hpp): which
 // sensors correct the orientation, how fast, when a reading is ignored, and how the gyro bias is
 // learned. Every field has its unit and its default; the defaults are the same for every sensor
-// and recording (they were tuned on BROAD trials 02 and 07 only, never per trial; README
-// "Choosing parameters").
+// and recording (set on BROAD trials 02 and 07, never per trial, and checked unchanged on all
+// nine BROAD trials in recordings/broad/; README "Choosing parameters").
 #pragma once
 
 namespace imutrack {
