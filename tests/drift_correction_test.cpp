@@ -175,6 +175,14 @@ Stream motion_stream(double seconds, Orientation orientation, Acceleration accel
   return s;
 }
 
+// Adds a world-frame acceleration (m/s²) to the accelerometer's readings in [from_s, to_s).
+void add_acceleration(Stream& s, double from_s, double to_s, const Vector3d& accel_world) {
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const double t = s.samples[k].t_s;
+    if (t >= from_s && t < to_s) *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * accel_world;
+  }
+}
+
 // What the tracker did over a stream: its inclination error against the truth in a time window,
 // and how long the accelerometer was rejected.
 struct AccelerationRun {
@@ -241,10 +249,7 @@ TEST(SustainedAcceleration, AVehicleAcceleratingFor20sTiltsTheEstimateNoFurtherT
   // atan(4 / 9.81) = 22.2° from the vertical. Its norm changes by 0.78 m/s² only, so nothing can
   // tell it from a tilt but its duration: the low-pass takes it in with τ = 3 s, and gives it back.
   Stream s = coning_stream(5, 75, Vector3d::Zero());
-  for (std::size_t k = 0; k < s.samples.size(); ++k) {
-    const double t = s.samples[k].t_s;
-    if (t >= 20 && t < 40) *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * Vector3d(4, 0, 0);
-  }
+  add_acceleration(s, 20, 40, Vector3d(4, 0, 0));
   const AccelerationRun r = run_6d(s, 20.1, 40);
   EXPECT_LT(r.rejected_s, 0.5);
   EXPECT_LT(r.worst_inclination_deg, 22.2 * 1.05);  // a Butterworth step overshoots by 4.3%
@@ -257,10 +262,7 @@ TEST(SustainedAcceleration, ALiftIsRejectedForABoundedTimeAndDoesNotTilt) {
   // 3 m/s² upwards for 15 s: the force stays vertical, its norm is 12.8 m/s² (more than
   // accel_reject_m_s2 = 2 from g once the low-pass has seen it).
   Stream s = coning_stream(5, 45, Vector3d::Zero());
-  for (std::size_t k = 0; k < s.samples.size(); ++k) {
-    const double t = s.samples[k].t_s;
-    if (t >= 20 && t < 35) *s.samples[k].accel_m_s2 += s.truth[k].conjugate() * Vector3d(0, 0, 3);
-  }
+  add_acceleration(s, 20, 35, Vector3d(0, 0, 3));
   const AccelerationRun r = run_6d(s, 15, 50);
   EXPECT_GT(r.rejected_s, 8.0);
   EXPECT_LE(r.longest_rejection_s, DriftCorrectionParams{}.accel_reject_max_s + 0.02);

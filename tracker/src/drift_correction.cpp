@@ -195,8 +195,8 @@ bool DriftCorrection::bias_has_stepped() const {
   // rest detector cannot tell them apart below its threshold). The accelerometer can, for every
   // axis but the vertical: a real turn tilts gravity in the body frame as the gyro predicts, a
   // bias only tilts the prediction. The rate is a bias when the gyro's prediction has moved
-  // clearly (kMinTurnRad, ten times the 0.5 s mean's direction noise of a 0.02 m/s² sensor) and
-  // the measured up has not followed it halfway.
+  // clearly (kMinTurnRad: over ten times the direction noise of the 0.5 s low-passed reading of
+  // an accelerometer with 0.02 m/s² of noise) and the measured up has not followed it halfway.
   constexpr double kMinTurnRad = 3e-3;
   const auto& s = state_;
   const Eigen::Vector3d up = s.accel_lowpass_m_s2.normalized();

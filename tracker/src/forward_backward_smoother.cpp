@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "fixed_size_products.hpp"
+#include "imutrack/tracker/drift_correction.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/vector_lowpass.hpp"
 #include "lowpass_gain.hpp"
@@ -146,6 +147,7 @@ void correct_inclination(const std::vector<ImuSample>& samples, const TrackerPar
   lowpass_in_place(force, dt, params.drift.tau_accel_s, true);
 
   const DriftCorrectionParams& p = params.drift;
+  const DriftCorrectionCoefficients limits(p);  // the live filter's test of the force's norm
   Eigen::Quaterniond leveling = Eigen::Quaterniond::Identity();
   double rejected_s = 0;
   std::size_t next = 0;
@@ -154,7 +156,8 @@ void correct_inclination(const std::vector<ImuSample>& samples, const TrackerPar
     if (refused(e)) continue;
     if (next < index.size() && index[next] == i) {
       const Eigen::Vector3d& f = force[next];
-      const bool accelerating = std::abs(f.norm() - p.gravity_m_s2) > p.accel_reject_m_s2;
+      const double n2 = f.squaredNorm();
+      const bool accelerating = n2 > limits.accel_norm2_max || n2 < limits.accel_norm2_min;
       if (accelerating && rejected_s < p.accel_reject_max_s) {
         rejected_s += dt[next];
         e.status |= kStatusAccelRejected;
