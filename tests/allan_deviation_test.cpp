@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 namespace imutrack {
@@ -103,6 +104,24 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
   const auto s = testing::run_imutrack("allan " + short_log);
   EXPECT_EQ(s.exit_code, 2);
   EXPECT_NE(s.err.find("needs a long rest"), std::string::npos) << s.err;
+}
+
+TEST(AllanCli, RefusesACorruptedSampleAndWritesNothing) {
+  // One NaN used to give NaN noise figures with exit 0; one huge value, absurd ones.
+  for (const char* bad : {"nan", "1e200"}) {
+    testing::TempDir dir;
+    std::string text = "t_s,gx,gy,gz\n";
+    for (int k = 0; k < 1000; ++k) {
+      text += std::to_string(k * 0.01) + "," +
+              (k == 500 ? bad : std::to_string(1e-3 * std::sin(k))) + ",0,0\n";
+    }
+    const auto yaml = dir.file("imu.yaml");
+    const auto r =
+        testing::run_imutrack("allan " + dir.write("rest.csv", text) + " --kalibr " + yaml);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("sample 501 (t = 5 s)"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(yaml)) << bad;
+  }
 }
 
 }  // namespace

@@ -168,5 +168,25 @@ TEST(CalibrateCli, RefusesLogsWithoutARest) {
   EXPECT_NE(r.err.find("no rest found"), std::string::npos) << r.err;
 }
 
+TEST(CalibrateCli, ACorruptedSampleIsSkippedNotLearned) {
+  // 30 s at rest with a bias, and two corrupted rows: a rate no IMU reports and a NaN. Before,
+  // the first became a bias of 3e304 rad/s and the second a bias of NaN, written with exit 0.
+  testing::TempDir dir;
+  std::string text = "t_s,gx,gy,gz\n";
+  for (int k = 0; k < 3000; ++k) {
+    const double noise = 1e-3 * std::sin(k * 1.37);
+    const char* gx = k == 1000 ? "1e200" : k == 2000 ? "nan" : nullptr;
+    text += std::to_string(k * 0.01) + "," + (gx ? gx : std::to_string(0.004 + noise)) + "," +
+            std::to_string(-0.002 + noise) + ",0.001\n";
+  }
+  const auto cal = dir.file("bias.json");
+  const auto r = testing::run_imutrack("calibrate bias " + dir.write("rest.csv", text) +
+                                       " --window 0:30 -o " + cal);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 samples skipped"), std::string::npos) << r.err;
+  const Eigen::Vector3d bias = read_calibration_file(cal).gyro->bias;
+  EXPECT_LT((bias - Eigen::Vector3d(0.004, -0.002, 0.001)).norm(), 1e-4) << bias.transpose();
+}
+
 }  // namespace
 }  // namespace imutrack

@@ -49,6 +49,22 @@ TEST(ReplayCli, WritesOrientationToStdoutAndTheReportToStderr) {
   EXPECT_NE(r.err.find("replayed 2 samples"), std::string::npos) << r.err;
 }
 
+TEST(ReplayCli, ARateNoImuReportsIsRefusedCountedAndNeverPoisonsTheOutput) {
+  TempDir dir;
+  std::ostringstream text;
+  text << "t_s,gx,gy,gz\n";
+  for (int k = 0; k < 1000; ++k) text << k * 0.01 << (k == 500 ? ",1e200" : ",0.1") << ",0,0\n";
+  const auto out = dir.file("out.csv");
+  const auto r = run_imutrack("replay " + dir.write("spike.csv", text.str()) + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("998 integrated, 1 refused (a rate beyond any IMU's range)"),
+            std::string::npos)
+      << r.out;
+  const std::string written = testing::read_file(out);
+  EXPECT_EQ(written.find("nan"), std::string::npos);
+  EXPECT_EQ(count_lines(written), 1u + 999u);  // the refused sample is not written
+}
+
 TEST(ReplayCli, MalformedRowStopsWithOneLineAndKeepsCompleteRows) {
   TempDir dir;
   std::ostringstream text;

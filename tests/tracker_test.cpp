@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "imutrack/tracker/euler_angles.hpp"
+#include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "imutrack/tracker/gravity_alignment.hpp"
 #include "support/synthetic_motion.hpp"
 
@@ -169,6 +170,97 @@ TEST(Tracker, SecondOrderOptionReachesTheIntegrator) {
     error[order] = s3::rotation_angle(tracker.estimate().q, motion.orientation(5.0));
   }
   EXPECT_LT(error[1] * 10, error[0]);
+}
+
+}  // namespace
+}  // namespace imutrack
+
+namespace imutrack {
+namespace {
+
+// A level sensor turning slowly about z at 100 Hz, with accelerometer and magnetometer.
+ImuSample level_sample(std::size_t k) {
+  ImuSample s;
+  s.t_s = 0.01 * static_cast<double>(k);
+  s.gyro_rad_s = Eigen::Vector3d(0, 0, 0.1);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1 * s.t_s, Eigen::Vector3d::UnitZ()));
+  s.accel_m_s2 = Eigen::Vector3d(q.conjugate() * Eigen::Vector3d(0, 0, 9.81));
+  s.mag_uT = Eigen::Vector3d(q.conjugate() * Eigen::Vector3d(0, 20, -40));
+  return s;
+}
+
+TEST(Tracker, AReadingNoImuCanReportNeverReachesTheState) {
+  // One huge but finite value (the ascii protocol has no checksum: one bad line is enough) used
+  // to overflow |ω|² in the exp map and leave every later orientation NaN.
+  for (const TrackingMode mode : {TrackingMode::gyro, TrackingMode::six_d, TrackingMode::nine_d}) {
+    TrackerParams params;
+    params.mode = mode;
+    Tracker tracker(params), clean(params);
+    for (std::size_t k = 0; k < 3000; ++k) {
+      ImuSample s = level_sample(k);
+      const Estimate expected = clean.update(s);
+      if (k == 1000) s.gyro_rad_s.x() = 1e200;
+      if (k == 1500) s.accel_m_s2->y() = -1e200;
+      if (k == 2000) s.mag_uT->z() = 1e200;
+      const Estimate& e = tracker.update(s);
+      ASSERT_TRUE(e.q.coeffs().allFinite()) << "sample " << k;
+      ASSERT_TRUE(e.bias_rad_s.allFinite()) << "sample " << k;
+      if (k == 1000) {
+        EXPECT_EQ(e.status, kStatusRejectedImplausible);
+      }
+      // The refused sample is integrated over by the next one; the others are simply unused.
+      if (k > 1000) {
+        EXPECT_LT(2 * s3::dist(e.q, expected.q), 1e-3) << "sample " << k;
+      }
+    }
+    EXPECT_EQ(tracker.counters().rejected_implausible, 1u);
+    EXPECT_EQ(tracker.counters().state_restorations, 0u);
+  }
+}
+
+TEST(Tracker, TheOfflineSmootherIgnoresReadingsNoImuCanReport) {
+  std::vector<ImuSample> samples;
+  for (std::size_t k = 0; k < 3000; ++k) samples.push_back(level_sample(k));
+  const std::vector<ImuSample> clean = samples;
+  samples[1000].gyro_rad_s.x() = 1e200;
+  samples[1500].accel_m_s2->y() = -1e200;
+  samples[2000].mag_uT->z() = 1e200;
+  TrackerParams params;
+  params.mode = TrackingMode::nine_d;
+  const SmoothedRun run = smooth_forward_backward(samples, params);
+  const SmoothedRun reference = smooth_forward_backward(clean, params);
+  EXPECT_EQ(run.estimates[1000].status, kStatusRejectedImplausible);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    ASSERT_TRUE(run.estimates[k].q.coeffs().allFinite()) << "sample " << k;
+    if (k != 1000) {
+      ASSERT_LT(2 * s3::dist(run.estimates[k].q, reference.estimates[k].q), 1e-3) << k;
+    }
+  }
+}
+
+TEST(Tracker, ABrokenStateIsRestoredAndFlagged) {
+  // With no gap limit, an interval of 1e300 s overflows the step itself: the last resort.
+  TrackerParams params;
+  params.mode = TrackingMode::six_d;
+  params.max_gap_s = std::numeric_limits<double>::infinity();
+  Tracker tracker(params);
+  for (std::size_t k = 0; k < 100; ++k) tracker.update(level_sample(k));
+  const Estimate before = tracker.estimate();
+  ImuSample far = level_sample(100);
+  far.t_s = 1e300;
+  const Estimate& e = tracker.update(far);
+  EXPECT_TRUE(e.status & kStatusStateRestored);
+  EXPECT_LT(s3::dist(e.q, before.q), 1e-15);
+  EXPECT_EQ(e.bias_rad_s, before.bias_rad_s);
+  EXPECT_EQ(tracker.counters().state_restorations, 1u);
+  // Past that time nothing can be integrated; a resumed stream goes on from the restored state.
+  tracker.resume();
+  for (std::size_t k = 101; k < 200; ++k) {
+    const Estimate& after = tracker.update(level_sample(k));
+    ASSERT_FALSE(after.status & kStatusStateRestored) << "sample " << k;
+    ASSERT_TRUE(after.q.coeffs().allFinite()) << "sample " << k;
+  }
+  EXPECT_EQ(tracker.counters().state_restorations, 1u);
 }
 
 }  // namespace

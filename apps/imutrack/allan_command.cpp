@@ -13,6 +13,8 @@
 #include "imutrack/calibration/median.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/tracker/plausible_reading.hpp"
+#include "imutrack/tracker/tracker_params.hpp"
 
 namespace imutrack {
 
@@ -141,7 +143,19 @@ std::function<int()> add_allan_command(CLI::App& app) {
     std::vector<double> dt;
     double previous_t = 0;
     ImuSample s;
+    const TrackerParams bounds;
     while (reader.next(s)) {
+      // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
+      if (!std::isfinite(s.t_s) || !within_range(s.gyro_rad_s, bounds.max_rate_rad_s) ||
+          (data.size() == 6 && !within_range(*s.accel_m_s2, bounds.max_specific_force_m_s2))) {
+        char what[160];
+        std::snprintf(what, sizeof what,
+                      ": sample %zu (t = %g s): a reading not finite or beyond what an IMU "
+                      "reports (%g rad/s, %g m/s^2)",
+                      data[0].size() + 1, s.t_s, bounds.max_rate_rad_s,
+                      bounds.max_specific_force_m_s2);
+        throw cli::UsageError(a->log + what);
+      }
       for (int i = 0; i < 3; ++i) data[i].push_back(s.gyro_rad_s[i]);
       if (data.size() == 6) {
         for (int i = 0; i < 3; ++i) data[3 + i].push_back((*s.accel_m_s2)[i]);

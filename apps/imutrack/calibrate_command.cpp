@@ -3,6 +3,7 @@
 #include "utc_time.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <utility>
@@ -13,6 +14,8 @@
 #include "imutrack/calibration/median.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/tracker/plausible_reading.hpp"
+#include "imutrack/tracker/tracker_params.hpp"
 
 namespace imutrack {
 
@@ -29,8 +32,25 @@ double median_interval(const std::vector<ImuSample>& s) {
   return median(std::move(dt));
 }
 
+// The samples whose rate is finite and within what an IMU can report: one corrupted value would
+// otherwise become the bias (1e200 rad/s gave 3e304) or make it NaN.
+std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const std::string& log) {
+  const double bound = TrackerParams{}.max_rate_rad_s;
+  const auto bad = std::remove_if(samples.begin(), samples.end(), [&](const ImuSample& s) {
+    return !std::isfinite(s.t_s) || !within_range(s.gyro_rad_s, bound);
+  });
+  if (const auto n = samples.end() - bad; n > 0) {
+    std::fprintf(stderr,
+                 "warning: %s: %td samples skipped (time not finite, or a rate not finite "
+                 "or beyond %g rad/s)\n",
+                 log.c_str(), n, bound);
+  }
+  samples.erase(bad, samples.end());
+  return samples;
+}
+
 int calibrate_bias(const BiasArguments& a) {
-  const std::vector<ImuSample> all = read_sample_log(a.log);
+  const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log), a.log);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
   std::vector<ImuSample> rest;
   std::string where;
@@ -54,6 +74,9 @@ int calibrate_bias(const BiasArguments& a) {
                           ": record at least 10 s without moving, or give --window T0:T1");
   }
   const GyroBiasFit fit = fit_gyro_bias(rest, median_interval(all));
+  if (!fit.bias_rad_s.allFinite() || !fit.noise_density_rad_s_sqrt_hz.allFinite()) {
+    throw cli::UsageError(a.log + ": the bias fit gave no finite result; nothing written");
+  }
   const Eigen::Vector3d b = fit.bias_rad_s * 1e3, e = fit.standard_error_rad_s * 1e3;
   std::printf("gyro bias: %.4f, %.4f, %.4f mrad/s (standard error %.4f, %.4f, %.4f)\n", b.x(),
               b.y(), b.z(), e.x(), e.y(), e.z());

@@ -37,6 +37,14 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
     std::fprintf(out, ", %llu refused (non-finite)",
                  static_cast<unsigned long long>(c.rejected_non_finite));
   }
+  if (c.rejected_implausible) {
+    std::fprintf(out, ", %llu refused (a rate beyond any IMU's range)",
+                 static_cast<unsigned long long>(c.rejected_implausible));
+  }
+  if (c.state_restorations) {
+    std::fprintf(out, ", %llu broken states restored",
+                 static_cast<unsigned long long>(c.state_restorations));
+  }
   std::fprintf(out, "\n");
   const bool learned = r.mode != TrackingMode::gyro && options.tracker.drift.estimate_bias;
   std::fprintf(out, "mode: %s\n", cli::tracking_mode_name(r.mode));

@@ -5,6 +5,7 @@
 
 #include "fixed_size_products.hpp"
 #include "imutrack/tracker/drift_correction.hpp"
+#include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/vector_lowpass.hpp"
 #include "lowpass_gain.hpp"
@@ -135,8 +136,9 @@ void correct_inclination(const std::vector<ImuSample>& samples, const TrackerPar
   double previous_t = samples.front().t_s;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& a = samples[i].accel_m_s2;
-    if (refused(estimates[i]) || !a || !a->allFinite()) continue;
+    if (refused(estimates[i]) || !a) continue;
     const Eigen::Vector3d body = detail::times(params.accel_matrix, *a - params.accel_bias);
+    if (!within_range(body, params.max_specific_force_m_s2)) continue;  // as the live filter
     index.push_back(i);
     force.push_back(detail::times(estimates[i].q.toRotationMatrix(), body));
     dt.push_back(samples[i].t_s - previous_t);
@@ -190,7 +192,7 @@ void correct_heading(const std::vector<ImuSample>& samples, const TrackerParams&
   double previous_t = samples.front().t_s;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& m = samples[i].mag_uT;
-    if (refused(estimates[i]) || !m || !m->allFinite()) continue;
+    if (refused(estimates[i]) || !m || !within_range(*m, params.max_field_uT)) continue;
     const Eigen::Vector3d world = s3::rotate(estimates[i].q, *m);
     if (!(world.x() * world.x() + world.y() * world.y() > 0)) continue;
     index.push_back(i);

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "fixed_size_products.hpp"
 #include "imutrack/tracker/gravity_alignment.hpp"
+#include "imutrack/tracker/plausible_reading.hpp"
 
 namespace imutrack {
 
@@ -55,8 +57,11 @@ void Tracker::start(const ImuSample& sample) {
   if (!params_.initial_orientation && sample.accel_m_s2) {
     const Eigen::Vector3d accel =
         calibrated(params_.accel_matrix, params_.accel_bias, *sample.accel_m_s2);
-    if (auto q0 = orientation_from_gravity(accel)) {
-      if (mode_ == TrackingMode::nine_d && sample.mag_uT) {
+    auto q0 = within_range(accel, params_.max_specific_force_m_s2) ? orientation_from_gravity(accel)
+                                                                   : std::nullopt;
+    if (q0) {
+      if (mode_ == TrackingMode::nine_d && sample.mag_uT &&
+          within_range(*sample.mag_uT, params_.max_field_uT)) {
         *q0 = DriftCorrection::align_heading(*q0, *sample.mag_uT);
       }
       integrator_.reset(*q0);
@@ -76,21 +81,27 @@ void Tracker::start(const ImuSample& sample) {
   Eigen::Vector3d accel;
   const Eigen::Vector3d* accel_used = nullptr;
   const Eigen::Vector3d* mag_used = nullptr;
-  if (sample.accel_m_s2 && sample.accel_m_s2->allFinite()) {
+  if (sample.accel_m_s2) {
     if (accel_is_calibrated_) {
       accel = calibrated(params_.accel_matrix, params_.accel_bias, *sample.accel_m_s2);
       accel_used = &accel;
     } else {
       accel_used = &*sample.accel_m_s2;
     }
+    if (!within_range(*accel_used, params_.max_specific_force_m_s2)) accel_used = nullptr;
   }
-  if (mode_ == TrackingMode::nine_d && sample.mag_uT && sample.mag_uT->allFinite()) {
+  if (mode_ == TrackingMode::nine_d && sample.mag_uT &&
+      within_range(*sample.mag_uT, params_.max_field_uT)) {
     mag_used = &*sample.mag_uT;
   }
   if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]] {
     Eigen::Quaterniond q = integrator_.orientation();
     estimate_.status |= correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
     integrator_.correct(q);
+    if (!params_.gyro_bias_rad_s.allFinite()) [[unlikely]] {
+      restore_state(estimate_.q);
+      return;
+    }
     const DriftCorrectionState& c = correction_.state();
     estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
     estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
@@ -99,14 +110,37 @@ void Tracker::start(const ImuSample& sample) {
   estimate_.status |= correction_.flags();
 }
 
+const Estimate& Tracker::refuse(const ImuSample& sample) {
+  if (std::isfinite(sample.t_s) && sample.gyro_rad_s.allFinite()) {
+    ++counters_.rejected_implausible;
+    estimate_.status = kStatusRejectedImplausible;
+  } else {
+    ++counters_.rejected_non_finite;
+    estimate_.status = kStatusRejectedNonFinite;
+  }
+  return estimate_;
+}
+
+void Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
+  // estimate_ still holds the previous sample's orientation and bias. The drift correction's
+  // state may be as broken as the orientation: it starts anew, seeded with that bias (so what
+  // it had learned is kept, its uncertainty is not).
+  ++counters_.state_restorations;
+  integrator_.reset(last_good_q);
+  params_.gyro_bias_rad_s = estimate_.bias_rad_s.allFinite() ? estimate_.bias_rad_s : bias_seed_;
+  bias_seed_ = params_.gyro_bias_rad_s;
+  correction_ = DriftCorrection(params_.drift, params_.gyro_matrix.inverse());
+  estimate_.status |= kStatusStateRestored;
+}
+
 const Estimate& Tracker::update(const ImuSample& sample) {
   estimate_.sequence = counters_.samples++;
   estimate_.status = 0;
 
-  if (!std::isfinite(sample.t_s) || !sample.gyro_rad_s.allFinite()) {
-    ++counters_.rejected_non_finite;
-    estimate_.status = kStatusRejectedNonFinite;
-    return estimate_;
+  const Eigen::Vector3d omega = gyro_rate(sample.gyro_rad_s);
+  // One test refuses a non-finite rate and an impossible one.
+  if (!std::isfinite(sample.t_s) || !within_range(omega, params_.max_rate_rad_s)) [[unlikely]] {
+    return refuse(sample);
   }
   if (resuming_) {
     resuming_ = false;
@@ -114,7 +148,7 @@ const Estimate& Tracker::update(const ImuSample& sample) {
     correction_.restart_block();
     estimate_.status = kStatusResumed;
     estimate_.t_s = sample.t_s;
-    estimate_.omega_rad_s = gyro_rate(sample.gyro_rad_s);
+    estimate_.omega_rad_s = omega;
     estimate_.bias_rad_s = params_.gyro_bias_rad_s;
     return estimate_;
   }
@@ -124,7 +158,6 @@ const Estimate& Tracker::update(const ImuSample& sample) {
     return estimate_;
   }
 
-  const Eigen::Vector3d omega = gyro_rate(sample.gyro_rad_s);
   if (!started_) {
     start(sample);
     estimate_.status = kStatusFirstSample;
@@ -140,6 +173,13 @@ const Estimate& Tracker::update(const ImuSample& sample) {
       estimate_.status = kStatusRenormalized;
     }
     if (mode_ != TrackingMode::gyro) correct_drift(sample, omega, dt);
+    // The last resort. The integrator keeps |q| at 1 (it renormalises); what could still break the
+    // state is a step that overflows, which no reading within the bounds makes. The sum of the
+    // coefficients is finite exactly when all four are (each is at most 1 in size); testing it
+    // costs nothing measurable, where testing |q|² − 1 cost 6 ns of a 13 ns gyro-mode update.
+    const Eigen::Quaterniond& q = integrator_.orientation();
+    if (!std::isfinite((q.w() + q.x()) + (q.y() + q.z()))) [[unlikely]]
+      restore_state(estimate_.q);
   }
   estimate_.t_s = sample.t_s;
   estimate_.q = integrator_.orientation();

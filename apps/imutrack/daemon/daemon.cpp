@@ -237,6 +237,8 @@ std::string Daemon::device_report() const {
          ",\"truncated_frames\":" + u(c.truncated_frames) +
          "},\"tracker\":{\"mode\":" + json_string(cli::tracking_mode_name(tracker_.mode())) +
          ",\"rejected_non_finite\":" + u(t.rejected_non_finite) +
+         ",\"rejected_implausible\":" + u(t.rejected_implausible) +
+         ",\"state_restorations\":" + u(t.state_restorations) +
          ",\"rejected_time\":" + u(t.rejected_time) + ",\"gaps\":" + u(t.gaps) +
          "},\"clients\":" + u(server_->clients().size()) +
          ",\"dropped_lines\":" + u(server_->dropped_lines()) +

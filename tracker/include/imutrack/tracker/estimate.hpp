@@ -26,9 +26,17 @@ enum StatusFlag : std::uint32_t {
   kStatusMagRejected = 1u << 10,  ///< magnetometer not used: norm or dip far from the learned field
   kStatusMagReferenceReset =
       1u << 11,  ///< disturbed too long: the current field became the reference
+  /// refused: a calibrated rate beyond TrackerParams::max_rate_rad_s, which no IMU reports (a
+  /// corrupted reading); state unchanged
+  kStatusRejectedImplausible = 1u << 12,
+  /// the state after this sample was not finite (it cannot be, with the readings refused above:
+  /// a last resort): the last good orientation and bias were restored, and the drift correction
+  /// started anew from them
+  kStatusStateRestored = 1u << 13,
 };
 
-inline constexpr std::uint32_t kStatusRejected = kStatusRejectedNonFinite | kStatusRejectedTime;
+inline constexpr std::uint32_t kStatusRejected =
+    kStatusRejectedNonFinite | kStatusRejectedTime | kStatusRejectedImplausible;
 
 struct Estimate {
   double t_s = 0.0;                                       ///< time of the sample, seconds

@@ -23,12 +23,14 @@ namespace imutrack {
 
 /// What the tracker has seen, for `?DEVICE`-style reports and tests.
 struct TrackerCounters {
-  std::uint64_t samples = 0;              ///< fed to update(), refused ones included
-  std::uint64_t integrated = 0;           ///< samples whose interval was integrated
-  std::uint64_t rejected_non_finite = 0;  ///< refused for a non-finite time or rate
-  std::uint64_t rejected_time = 0;        ///< refused for a time not after the previous one
-  std::uint64_t gaps = 0;                 ///< intervals longer than max_gap_s, not integrated
-  std::uint64_t renormalizations = 0;     ///< times |q| was renormalised
+  std::uint64_t samples = 0;               ///< fed to update(), refused ones included
+  std::uint64_t integrated = 0;            ///< samples whose interval was integrated
+  std::uint64_t rejected_non_finite = 0;   ///< refused for a non-finite time or rate
+  std::uint64_t rejected_time = 0;         ///< refused for a time not after the previous one
+  std::uint64_t gaps = 0;                  ///< intervals longer than max_gap_s, not integrated
+  std::uint64_t renormalizations = 0;      ///< times |q| was renormalised
+  std::uint64_t rejected_implausible = 0;  ///< refused for a rate beyond max_rate_rad_s
+  std::uint64_t state_restorations = 0;    ///< times the last good state had to be restored
 };
 
 class Tracker {
@@ -62,6 +64,8 @@ class Tracker {
   void correct_drift(const ImuSample& sample, const Eigen::Vector3d& omega, double dt);
   /// ω = T (raw − b), rad/s.
   Eigen::Vector3d gyro_rate(const Eigen::Vector3d& raw) const;
+  const Estimate& refuse(const ImuSample& sample);
+  void restore_state(const Eigen::Quaterniond& last_good_q);
 
   TrackerParams params_;
   TrackingMode mode_;

@@ -47,6 +47,17 @@ struct TrackerParams {
   /// goes on from it. Default 0.5 s: well above the jitter of USB-serial links, well below a
   /// replug.
   double max_gap_s = 0.5;
+
+  /// Readings beyond these bounds (per axis, after calibration) are impossible for any IMU and
+  /// are taken for corrupted ones (a line of a protocol without a checksum, a bit flip): a rate
+  /// is refused with its sample (kStatusRejectedImplausible, like a non-finite one), a specific
+  /// force or field is left unused, so no reading can overflow the state into NaN. The fastest
+  /// gyros report about 100 rad/s (6000 °/s), high-g accelerometers 4000 m/s² (400 g), and
+  /// magnetometers saturate below 5000 µT (the Earth's field is 25-65 µT): the defaults are ten
+  /// times those, rad/s, m/s² and µT.
+  double max_rate_rad_s = 1000;
+  double max_specific_force_m_s2 = 40000;
+  double max_field_uT = 50000;
 };
 
 }  // namespace imutrack
