@@ -202,9 +202,11 @@ TEST(Daemon, MalformedRequestsAndFloodsAreAnsweredAndContained) {
   Rig rig(e, coning(100.0, 1.0));
   LineClient client(rig.address(), 0);
   client.line();  // VERSION
+  // Bytes that are not UTF-8 among them (they used to make the reply's serialiser throw and stop
+  // the daemon).
   client.send("hello\n?WATCH={\"enable\":\"yes\"};\n?WATCH={\"rate\":-1}\n?POLL=1;\n" +
-              std::string(10000, 'x') + "\n?NOPE;\n");
-  for (int i = 0; i < 6; ++i) {
+              std::string(10000, 'x') + "\n?NOPE;\n?\xff\n?PO\xc3LL=\xfe;\n");
+  for (int i = 0; i < 8; ++i) {
     const json j = json::parse(client.line());
     EXPECT_EQ(j["class"], "ERROR") << j.dump();
     EXPECT_FALSE(j["message"].get<std::string>().empty());

@@ -8,3 +8,9 @@ endforeach()
 add_executable(fuzz_sample_log sample_log_fuzzer.cpp)
 target_link_libraries(fuzz_sample_log PRIVATE imutrack::drivers)
 target_link_options(fuzz_sample_log PRIVATE -fsanitize=fuzzer)
+# The daemon's request parser and replies, compiled from their source (the rest of the command
+# line is not needed to fuzz them).
+add_executable(fuzz_request request_fuzzer.cpp ${PROJECT_SOURCE_DIR}/apps/imutrack/daemon/json_protocol.cpp)
+target_include_directories(fuzz_request PRIVATE ${PROJECT_SOURCE_DIR}/apps/imutrack)
+target_link_libraries(fuzz_request PRIVATE imutrack::drivers nlohmann_json::nlohmann_json)
+target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)

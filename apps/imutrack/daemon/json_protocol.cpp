@@ -147,7 +147,10 @@ std::size_t format_estimate(char* out, const char* klass, const Estimate& e) {
 }
 
 std::string json_string(std::string_view s) {
-  return nlohmann::json(std::string(s)).dump();
+  // Requests and device paths are bytes from outside, not always UTF-8: invalid sequences become
+  // U+FFFD (the serialiser would otherwise throw, and one request line stopped the daemon).
+  return nlohmann::json(std::string(s))
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string format_error(std::string_view message) {

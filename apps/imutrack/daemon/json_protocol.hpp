@@ -39,7 +39,7 @@ std::size_t format_estimate(char* out, const char* klass, const Estimate& e);
 std::string format_error(std::string_view message);
 /// {"class":"VERSION","release":...,"proto_major":1,"proto_minor":0}\n
 std::string format_version();
-/// JSON string literal of s, quotes included.
+/// JSON string literal of s, quotes included; bytes that are not UTF-8 become U+FFFD.
 std::string json_string(std::string_view s);
 
 }  // namespace imutrack::daemon
