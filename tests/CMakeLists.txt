@@ -21,6 +21,7 @@ add_executable(imutrack_tests
   multi_position_calibration_test.cpp
   drift_correction_test.cpp
   broad_trials_test.cpp
+  output_safety_test.cpp
   correction_block_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp

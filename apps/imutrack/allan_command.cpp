@@ -15,6 +15,7 @@
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
+#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -137,6 +138,9 @@ std::function<int()> add_allan_command(CLI::App& app) {
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
 
   return [a]() {
+    cli::refuse_output_over_input("--output", a->csv, {a->log});
+    cli::refuse_output_over_input("--svg", a->svg, {a->log});
+    cli::refuse_output_over_input("--kalibr", a->kalibr, {a->log});
     const bool progress = ::isatty(STDERR_FILENO);
     SampleLogReader reader(a->log);
     std::vector<std::vector<double>> data(reader.has_accel() ? 6 : 3);

@@ -16,6 +16,7 @@
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
+#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -50,6 +51,7 @@ std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const s
 }
 
 int calibrate_bias(const BiasArguments& a) {
+  cli::refuse_output_over_input("--output", a.output, {a.log});
   const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log), a.log);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
   std::vector<ImuSample> rest;

@@ -11,6 +11,7 @@
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "number_validators.hpp"
+#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -41,6 +42,7 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
 }
 
 int calibrate_multipos(MultiposArguments& a) {
+  cli::refuse_output_over_input("--output", a.output, {a.log});
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
   const std::vector<ImuSample> samples = read_sample_log(a.log);
   MultiPositionCalibration c;

@@ -6,6 +6,7 @@
 
 #include "imutrack/drivers/decoded_sample_source.hpp"
 #include "imutrack/drivers/sample_log_writer.hpp"
+#include "output_paths.hpp"
 #include "replay.hpp"
 
 namespace imutrack {
@@ -24,6 +25,7 @@ std::function<int()> add_decode_command(CLI::App& app) {
   cmd->add_option("-o,--output", *output, "Sample log to write (- for stdout, the default)");
 
   return [options, output]() {
+    cli::refuse_output_over_input("--output", *output, {options->log_path});
     const std::unique_ptr<SampleSource> samples = open_samples(*options);
     auto& decoded = static_cast<DecodedSampleSource&>(*samples);
     std::optional<SampleLogWriter> writer;

@@ -13,6 +13,7 @@
 #include "imutrack/drivers/truth_log_reader.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
+#include "output_paths.hpp"
 #include "tracking_options.hpp"
 
 namespace imutrack {
@@ -141,6 +142,9 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
 }
 
 ReplayReport run_replay(const ReplayOptions& options) {
+  cli::refuse_output_over_input(
+      "--output", options.output_path,
+      {options.log_path, options.truth_path, options.segments_path, options.at_path});
   ReplayReport report;
   TrackerParams params = options.tracker;
   if (options.bias_window) {
