@@ -172,12 +172,6 @@ TEST(Tracker, SecondOrderOptionReachesTheIntegrator) {
   EXPECT_LT(error[1] * 10, error[0]);
 }
 
-}  // namespace
-}  // namespace imutrack
-
-namespace imutrack {
-namespace {
-
 // A level sensor turning slowly about z at 100 Hz, with accelerometer and magnetometer.
 ImuSample level_sample(std::size_t k) {
   ImuSample s;

@@ -150,7 +150,8 @@ std::function<int()> add_allan_command(CLI::App& app) {
     const TrackerParams bounds;
     while (reader.next(s)) {
       // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
-      if (!std::isfinite(s.t_s) || !within_range(s.gyro_rad_s, bounds.max_rate_rad_s) ||
+      // (The reader has already refused a time that is not finite.)
+      if (!within_range(s.gyro_rad_s, bounds.max_rate_rad_s) ||
           (data.size() == 6 && !within_range(*s.accel_m_s2, bounds.max_specific_force_m_s2))) {
         char what[160];
         std::snprintf(what, sizeof what,

@@ -3,7 +3,6 @@
 #include "utc_time.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <utility>
@@ -38,12 +37,11 @@ double median_interval(const std::vector<ImuSample>& s) {
 std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const std::string& log) {
   const double bound = TrackerParams{}.max_rate_rad_s;
   const auto bad = std::remove_if(samples.begin(), samples.end(), [&](const ImuSample& s) {
-    return !std::isfinite(s.t_s) || !within_range(s.gyro_rad_s, bound);
+    return !within_range(s.gyro_rad_s, bound);  // the reader refuses a time that is not finite
   });
   if (const auto n = samples.end() - bad; n > 0) {
     std::fprintf(stderr,
-                 "warning: %s: %td samples skipped (time not finite, or a rate not finite "
-                 "or beyond %g rad/s)\n",
+                 "warning: %s: %td samples skipped (a rate not finite or beyond %g rad/s)\n",
                  log.c_str(), n, bound);
   }
   samples.erase(bad, samples.end());

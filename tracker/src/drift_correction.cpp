@@ -117,8 +117,7 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
   // acceleration leaves the norm almost as it is (4 m/s² adds 0.78): the low-pass alone answers
   // it, and the estimate returns to the accelerometer's up within a few τ_accel after it.
   const Eigen::Vector3d f = state_.accel_world.filter(world);
-  if (const double n2 = f.squaredNorm();
-      n2 > coefficients_.accel_norm2_max || n2 < coefficients_.accel_norm2_min) {
+  if (coefficients_.accelerating(f)) {
     if (state_.accel_rejected_s < params_.accel_reject_max_s) {
       state_.accel_rejected_s += dt;
       state_.flags |= kStatusAccelRejected;

@@ -57,14 +57,23 @@ std::vector<BackwardRecord> run_backward(const std::vector<ImuSample>& samples,
   return records;
 }
 
-// Step 1, the fusion by inverse variance. Without bias learning both passes keep the seed.
-void fuse_biases(std::vector<Estimate>& estimates, std::vector<BackwardRecord>& backward) {
+// The two passes' flags, before steps 3 and 4 set the smoother's own: a rest is one where either
+// pass found it; where both rejected the field, step 4 holds the heading.
+void combine_flags(std::vector<Estimate>& estimates, std::vector<BackwardRecord>& backward) {
   for (std::size_t i = 0; i < estimates.size(); ++i) {
     Estimate& f = estimates[i];
     BackwardRecord& b = backward[i];
     b.mag_rejected_by_both = (f.status & b.status & kStatusMagRejected) != 0;
     const std::uint32_t rest = (f.status | b.status) & kStatusAtRest;
     if (!refused(f)) f.status = (f.status & ~kCorrectionFlags) | rest;
+  }
+}
+
+// Step 1, the fusion by inverse variance. Without bias learning both passes keep the seed.
+void fuse_biases(std::vector<Estimate>& estimates, const std::vector<BackwardRecord>& backward) {
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    Estimate& f = estimates[i];
+    const BackwardRecord& b = backward[i];
     if (!(f.bias_sigma_rad_s > 0) || !(b.bias_sigma_rad_s > 0)) continue;
     const double wf = 1 / (f.bias_sigma_rad_s * f.bias_sigma_rad_s);
     const double wb = 1 / (b.bias_sigma_rad_s * b.bias_sigma_rad_s);
@@ -99,7 +108,8 @@ void integrate_gyro(const std::vector<ImuSample>& samples, const TrackerParams& 
 }
 
 // One pass of the Butterworth filter over `values` (in place), forwards or backwards, at each
-// sample's own interval (the coefficients are made anew when it changes by more than 1%).
+// sample's own interval (the coefficients are made anew when it changes by more than the live
+// filter's tolerance, 1%).
 void lowpass_in_place(std::vector<Eigen::Vector3d>& values, const std::vector<double>& dt_s,
                       double tau_s, bool backward) {
   VectorLowpass filter;
@@ -109,7 +119,8 @@ void lowpass_in_place(std::vector<Eigen::Vector3d>& values, const std::vector<do
     const std::size_t i = backward ? n - 1 - j : j;
     // Backwards, the step into sample i spans sample i+1's interval.
     const double dt = backward ? dt_s[i + 1 < n ? i + 1 : i] : dt_s[i];
-    if (dt > 0 && std::abs(dt - coefficients_dt) > 0.01 * coefficients_dt) {
+    if (dt > 0 && std::abs(dt - coefficients_dt) >
+                      DriftCorrectionCoefficients::kIntervalTolerance * coefficients_dt) {
       filter.set_interval(dt, tau_s);
       coefficients_dt = dt;
     }
@@ -158,8 +169,7 @@ void correct_inclination(const std::vector<ImuSample>& samples, const TrackerPar
     if (refused(e)) continue;
     if (next < index.size() && index[next] == i) {
       const Eigen::Vector3d& f = force[next];
-      const double n2 = f.squaredNorm();
-      const bool accelerating = n2 > limits.accel_norm2_max || n2 < limits.accel_norm2_min;
+      const bool accelerating = limits.accelerating(f);
       if (accelerating && rejected_s < p.accel_reject_max_s) {
         rejected_s += dt[next];
         e.status |= kStatusAccelRejected;
@@ -245,6 +255,7 @@ SmoothedRun smooth_forward_backward(const std::vector<ImuSample>& samples,
   if (run.mode != TrackingMode::six_d && run.mode != TrackingMode::nine_d) return run;
 
   std::vector<BackwardRecord> backward = run_backward(samples, params, forward);
+  combine_flags(run.estimates, backward);
   fuse_biases(run.estimates, backward);
   integrate_gyro(samples, params, run.estimates);
   correct_inclination(samples, params, run.estimates);

@@ -94,6 +94,11 @@ struct DriftCorrectionCoefficients {
 
   explicit DriftCorrectionCoefficients(const DriftCorrectionParams& params);
   void set_interval(const DriftCorrectionParams& params, double interval_s);
+  /// The low-passed specific force f (m/s²) has a norm that gravity alone cannot give.
+  bool accelerating(const Eigen::Vector3d& f) const {
+    const double n2 = f.squaredNorm();
+    return n2 > accel_norm2_max || n2 < accel_norm2_min;
+  }
   bool fits(double interval_s) const {
     return std::abs(interval_s - dt_s) <= kIntervalTolerance * dt_s;
   }
