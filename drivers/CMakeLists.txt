@@ -10,6 +10,7 @@ add_library(imutrack_drivers
   src/movement_segments.cpp
   src/query_times_reader.cpp
   src/csv_numbers.cpp
+  src/output_file.cpp
   src/csv_file_writer.cpp
   src/orientation_csv_writer.cpp
   src/xsens_mtdata2.cpp

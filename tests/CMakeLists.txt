@@ -22,6 +22,7 @@ add_executable(imutrack_tests
   drift_correction_test.cpp
   broad_trials_test.cpp
   output_safety_test.cpp
+  output_file_test.cpp
   correction_block_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp

@@ -81,6 +81,7 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
       s.accel_m_s2 = Eigen::Vector3d(n(rng), n(rng), 9.81 + n(rng));
       w.write(s);
     }
+    w.close();
   }
   const auto r = testing::run_imutrack("allan " + log + " -o " + dir.file("adev.csv") + " --svg " +
                                        dir.file("adev.svg") + " --kalibr " + dir.file("imu.yaml"));

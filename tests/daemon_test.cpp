@@ -293,6 +293,7 @@ TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
   {
     SampleLogWriter w(log, {.accel = true});
     for (const auto& s : coning(200.0, 20.0)) w.write(s);
+    w.close();
   }
   const auto link = dir.file("imu"), record = dir.file("recorded.csv"),
              capture = dir.file("recorded.imucap"), config = dir.file("imutrack.toml");

@@ -218,6 +218,7 @@ TEST(CalibrateCli, MultiposWritesAFileThatReplayApplies) {
   {
     SampleLogWriter writer(log, {.accel = true});
     for (const auto& s : samples) writer.write(s);
+    writer.close();
   }
   const std::string cal = dir.file("cal.json");
   const auto r =

@@ -134,6 +134,7 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
       s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
       writer.write(s);
     }
+    writer.close();
   }
   const auto link = dir.file("imu");
   const auto capture = dir.file("emulated.imucap");

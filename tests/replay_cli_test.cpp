@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <ostream>
 #include <sstream>
 
@@ -65,14 +66,14 @@ TEST(ReplayCli, ARateNoImuReportsIsRefusedCountedAndNeverPoisonsTheOutput) {
   EXPECT_EQ(count_lines(written), 1u + 999u);  // the refused sample is not written
 }
 
-TEST(ReplayCli, MalformedRowStopsWithOneLineAndKeepsCompleteRows) {
+TEST(ReplayCli, MalformedRowStopsWithOneLineAndLeavesThePreviousOutputAsItWas) {
   TempDir dir;
   std::ostringstream text;
   text << "t_s,gx,gy,gz\n";
   for (int k = 0; k < 50000; ++k) text << k * 0.001 << ",0.1,0.2,0.3\n";
   text << "50,0.1,oops,0.3\n";
   const auto log = dir.write("bad.csv", text.str());
-  const auto out = dir.file("out.csv");
+  const auto out = dir.write("out.csv", "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status\nprevious run\n");
   const auto r = run_imutrack("replay " + log + " -o " + out);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(is_one_line(r.err)) << r.err;
@@ -80,16 +81,35 @@ TEST(ReplayCli, MalformedRowStopsWithOneLineAndKeepsCompleteRows) {
                        ":50002: column 3 (gy): expected a number, got \"oops\""),
             std::string::npos)
       << r.err;
-  // Everything before the bad row is in the output, every line whole.
-  const std::string written = testing::read_file(out);
-  EXPECT_EQ(count_lines(written), 1u + 50000u);
-  ASSERT_FALSE(written.empty());
-  EXPECT_EQ(written.back(), '\n');
-  std::istringstream lines(written);
-  std::string line;
-  while (std::getline(lines, line)) {
-    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+  // The 50,000 rows before the bad one went to a temporary file, removed: the output is the
+  // previous run's, whole, and nothing else is left in the folder.
+  EXPECT_EQ(testing::read_file(out), "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status\nprevious run\n");
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    ++files;
+    EXPECT_TRUE(entry.path().filename() == "bad.csv" || entry.path().filename() == "out.csv")
+        << entry.path();
   }
+  EXPECT_EQ(files, 2u);
+}
+
+TEST(ReplayCli, ACutLastRowIsReportedAndNotReadAsData) {
+  TempDir dir;
+  // What a writer killed mid-row leaves: the last number cut short, no newline.
+  const auto log = dir.write("cut.csv", "t_s,gx,gy,gz\n0,0.1,0,0\n0.01,0.1,0,0\n0.02,0.1,0,-41.0542");
+  const auto out = dir.file("out.csv");
+  const auto r = run_imutrack("replay " + log + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + log + ":4: the last row has no newline"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("replayed 2 samples"), std::string::npos) << r.out;
+  EXPECT_EQ(count_lines(testing::read_file(out)), 1u + 2u);
+  // The same rows with the final newline are all read, without a warning.
+  const auto whole =
+      dir.write("whole.csv", "t_s,gx,gy,gz\n0,0.1,0,0\n0.01,0.1,0,0\n0.02,0.1,0,-41.0542\n");
+  const auto w = run_imutrack("replay " + whole);
+  EXPECT_EQ(w.err.find("warning"), std::string::npos) << w.err;
+  EXPECT_NE(w.out.find("replayed 3 samples"), std::string::npos) << w.out;
 }
 
 TEST(ReplayCli, MissingInputNeverTouchesAnExistingOutput) {

@@ -120,6 +120,7 @@ TEST(Replay, SyntheticJitteredAndGappedStreamMatchesTheClosedForm) {
       s.gyro_rad_s = omega;
       writer.write(s);
     }
+    writer.close();
   }
   ReplayOptions options;
   options.log_path = log;
@@ -151,6 +152,7 @@ TEST(Replay, AtQueryTimesInterpolatesAlongTheGeodesicAndAnswersEveryQuery) {
       s.gyro_rad_s = omega;
       writer.write(s);
     }
+    writer.close();
   }
   const auto queries = dir.write("at.csv", "t_s\n-1\n0\n0.013\n0.5\n0.5\n1.999\n2.0\n2.5\n");
   ReplayOptions options;

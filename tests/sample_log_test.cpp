@@ -76,6 +76,7 @@ TEST(SampleLog, WriteThenReadIsBitExactWithMetadataAndAnyColumnOrder) {
     SampleLogWriter writer(path, {.accel = true, .mag = true},
                            {{"device", "/dev/ttyUSB0"}, {"protocol", "xsens"}});
     for (const auto& s : samples) writer.write(s);
+    writer.close();
   }
   SampleLogReader reader(path);
   ASSERT_EQ(reader.table().metadata().size(), 2u);

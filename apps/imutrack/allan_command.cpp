@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "cli_values.hpp"
 #include "imutrack/calibration/allan_deviation.hpp"
 #include "imutrack/calibration/median.hpp"
 #include "imutrack/drivers/io_error.hpp"
+#include "imutrack/drivers/output_file.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
@@ -30,12 +30,6 @@ struct Axis {
   AllanCurve curve;
   NoiseParameters noise;
 };
-
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw IoError::in_file(path, "cannot write");
-}
 
 // A log-log plot: one polyline per axis, the fitted ±½ slopes dashed in the same colour.
 std::string svg_plot(const std::vector<Axis>& axes, const std::string& title) {
@@ -173,6 +167,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
       }
     }
     if (progress && data[0].size() >= 1000000) std::fprintf(stderr, "\n");
+    cli::warn(reader.cut_last_row());
     if (data[0].size() < 100) {
       throw cli::UsageError(a->log + ": " + std::to_string(data[0].size()) +
                             " samples: the Allan deviation needs a long rest (hours for B and K)");
@@ -224,9 +219,9 @@ std::function<int()> add_allan_command(CLI::App& app) {
         }
         text += "\n";
       }
-      write_text(a->csv, text);
+      write_file_replacing(a->csv, text);
     }
-    if (!a->svg.empty()) write_text(a->svg, svg_plot(axes, "Allan deviation of " + a->log));
+    if (!a->svg.empty()) write_file_replacing(a->svg, svg_plot(axes, "Allan deviation of " + a->log));
     if (!a->kalibr.empty()) {
       // The worst axis of each sensor, as Kalibr takes one number per sensor.
       const auto worst = [&](std::size_t first, double NoiseParameters::*field) {
@@ -252,7 +247,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
                     worst(0, &NoiseParameters::rate_random_walk),
                     worst(3, &NoiseParameters::angle_random_walk),
                     worst(3, &NoiseParameters::rate_random_walk));
-      write_text(a->kalibr, buf);
+      write_file_replacing(a->kalibr, buf);
     }
     return 0;
   };

@@ -50,7 +50,9 @@ std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const s
 
 int calibrate_bias(const BiasArguments& a) {
   cli::refuse_output_over_input("--output", a.output, {a.log});
-  const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log), a.log);
+  std::string cut_row;
+  const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log, &cut_row), a.log);
+  cli::warn(cut_row);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
   std::vector<ImuSample> rest;
   std::string where;

@@ -44,7 +44,9 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
 int calibrate_multipos(MultiposArguments& a) {
   cli::refuse_output_over_input("--output", a.output, {a.log});
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
-  const std::vector<ImuSample> samples = read_sample_log(a.log);
+  std::string cut_row;
+  const std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
+  cli::warn(cut_row);
   MultiPositionCalibration c;
   try {
     c = calibrate_multi_position(samples, a.params);

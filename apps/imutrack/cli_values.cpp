@@ -1,5 +1,7 @@
 #include "cli_values.hpp"
 
+#include <cstdio>
+
 #include "imutrack/drivers/csv_numbers.hpp"
 
 #include <cmath>
@@ -59,6 +61,10 @@ TimeWindow parse_time_window(std::string_view option, std::string_view text) {
                      std::string(text) + "\"");
   }
   return {v[0], v[1]};
+}
+
+void warn(std::string_view note) {
+  if (!note.empty()) std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(note.size()), note.data());
 }
 
 }  // namespace imutrack::cli

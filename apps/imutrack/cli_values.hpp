@@ -25,4 +25,7 @@ Eigen::Quaterniond parse_quaternion(std::string_view option, std::string_view te
 /// "T0:T1" in seconds, T1 > T0.
 TimeWindow parse_time_window(std::string_view option, std::string_view text);
 
+/// "warning: note" on standard error, if note is not empty (e.g. a log's cut last row).
+void warn(std::string_view note);
+
 }  // namespace imutrack::cli

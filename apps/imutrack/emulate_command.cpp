@@ -49,7 +49,9 @@ std::function<int()> add_emulate_command(CLI::App& app) {
 
   return [o, log, disconnect]() {
     if (*disconnect > 0) o->disconnect_after_s = *disconnect;
-    std::vector<ImuSample> samples = read_sample_log(*log);
+    std::string cut_row;
+    std::vector<ImuSample> samples = read_sample_log(*log, &cut_row);
+    cli::warn(cut_row);
     if (samples.empty()) throw cli::UsageError("--from: " + *log + " has no samples");
     std::unique_ptr<EmulatedImu> imu;
     try {

@@ -239,6 +239,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
     query_pending = queries->next(query_t);
   }
   if (writer) writer->close();
+  report.cut_last_row = reader->cut_last_row();
 
   if (scorer) report.score = scorer->take();
   return report;

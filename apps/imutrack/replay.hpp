@@ -76,6 +76,7 @@ struct ReplayReport {
   Eigen::Quaterniond initial_orientation = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond final_orientation = Eigen::Quaterniond::Identity();
   std::optional<ReplayScore> score;  ///< with a truth log
+  std::string cut_last_row;          ///< the log's cut last row, not read (see SampleSource)
 };
 
 /// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.

@@ -173,6 +173,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
       throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
     }
     const ReplayReport report = run_replay(opt);
+    cli::warn(report.cut_last_row);
     // The report goes where the orientation CSV does not.
     print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
     return 0;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "imutrack/drivers/io_error.hpp"
+#include "imutrack/drivers/output_file.hpp"
 
 namespace imutrack {
 
@@ -63,9 +64,7 @@ void write_calibration_file(const std::string& path, const Calibration& c) {
   if (c.accel) j["accel"] = to_json(*c.accel);
   if (!c.noise.empty()) j["noise"] = c.noise;
   j["source"] = {{"input", c.source_input}, {"time", c.source_time}, {"method", c.source_method}};
-  std::ofstream out(path, std::ios::binary);
-  out << j.dump(2) << "\n";
-  if (!out) throw IoError::in_file(path, "cannot write the calibration file");
+  write_file_replacing(path, j.dump(2) + "\n");
 }
 
 Calibration read_calibration_file(const std::string& path) {

@@ -1,43 +1,31 @@
 #include "imutrack/drivers/csv_file_writer.hpp"
 
-#include <cerrno>
 #include <cstring>
 
 #include "imutrack/drivers/io_error.hpp"
 
 namespace imutrack {
 
-CsvFileWriter::CsvFileWriter(std::string path) : path_(std::move(path)), buffer_(kBufferBytes) {
-  if (path_ == "-") {
-    file_ = stdout;
-    return;
-  }
-  file_ = std::fopen(path_.c_str(), "wb");
-  if (!file_) throw IoError::in_file(path_, std::string("cannot write: ") + std::strerror(errno));
-  owns_file_ = true;
-}
+CsvFileWriter::CsvFileWriter(std::string path, OutputMode mode)
+    : CsvFileWriter(OutputFile(std::move(path), mode)) {}
+
+CsvFileWriter::CsvFileWriter(OutputFile file)
+    : file_(std::move(file)), keep_on_destruction_(file_.writes_through()), buffer_(kBufferBytes) {}
 
 CsvFileWriter::~CsvFileWriter() {
-  if (!file_) return;
-  if (used_ > 0) std::fwrite(buffer_.data(), 1, used_, file_);
-  if (owns_file_) {
-    std::fclose(file_);
-  } else {
-    std::fflush(file_);
+  // A temporary output is worth nothing until close() has renamed it; a recording or standard
+  // output is written through, and what is buffered at the end is its.
+  if (closed_ || !keep_on_destruction_) return;
+  try {
+    flush();
+  } catch (const IoError&) {
+    // Nothing to tell from a destructor; close() reports.
   }
-}
-
-void CsvFileWriter::drain() {
-  if (used_ == 0) return;
-  if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
-    throw IoError::in_file(path_, std::string("write failed: ") + std::strerror(errno));
-  }
-  used_ = 0;
 }
 
 char* CsvFileWriter::begin_line(std::size_t max_bytes) {
   if (buffer_.size() - used_ < max_bytes + 1) {
-    drain();
+    flush();
     if (buffer_.size() < max_bytes + 1) buffer_.resize(max_bytes + 1);
   }
   return buffer_.data() + used_;
@@ -55,21 +43,15 @@ void CsvFileWriter::write_line(std::string_view line) {
 }
 
 void CsvFileWriter::flush() {
-  drain();
-  if (std::fflush(file_) != 0) {
-    throw IoError::in_file(path_, std::string("write failed: ") + std::strerror(errno));
-  }
+  if (used_ == 0) return;
+  file_.write_all(std::string_view(buffer_.data(), used_));
+  used_ = 0;
 }
 
 void CsvFileWriter::close() {
   flush();
-  if (owns_file_) {
-    std::FILE* f = file_;
-    file_ = nullptr;
-    if (std::fclose(f) != 0) {
-      throw IoError::in_file(path_, std::string("close failed: ") + std::strerror(errno));
-    }
-  }
+  closed_ = true;
+  file_.commit();
 }
 
 }  // namespace imutrack

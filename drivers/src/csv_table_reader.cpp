@@ -85,6 +85,10 @@ bool CsvTableReader::next_row(std::span<double> values) {
   do {
     if (!lines_.next(line)) return false;
   } while (is_blank(line) || line.front() == '#');
+  if (lines_.line_unterminated()) {
+    cut_row_line_ = lines_.line_number();
+    return false;
+  }
 
   std::size_t column = 0;
   std::size_t start = 0;
@@ -106,6 +110,14 @@ bool CsvTableReader::next_row(std::span<double> values) {
                                std::to_string(column));
   }
   return true;
+}
+
+std::string CsvTableReader::cut_last_row() const {
+  if (cut_row_line_ == 0) return {};
+  return IoError::at_line(path(), cut_row_line_,
+                          "the last row has no newline, as where a writer was cut off: not read "
+                          "(end the file with a newline to have it read)")
+      .what();
 }
 
 void TimeColumnOrder::check(const CsvTableReader& table, std::size_t column, double t_s) {

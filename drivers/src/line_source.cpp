@@ -85,7 +85,7 @@ bool LineSource::next(std::string_view& line) {
     const std::size_t pending = end_ - begin_;
     if (!refill()) {
       if (pending == 0) return false;
-      // The last line has no terminator.
+      unterminated_ = true;
       std::size_t len = end_ - begin_;
       if (len > 0 && buffer_[begin_ + len - 1] == '\r') --len;
       line = std::string_view(buffer_.data() + begin_, len);

@@ -17,9 +17,11 @@ constexpr std::size_t kFlushBytes = 256 * 1024;
 
 CaptureWriter::CaptureWriter(std::string path,
                              const std::vector<std::pair<std::string, std::string>>& metadata)
-    : path_(std::move(path)) {
-  file_ = std::fopen(path_.c_str(), "wb");
-  if (!file_) throw IoError::in_file(path_, std::string("cannot write: ") + std::strerror(errno));
+    : CaptureWriter(OutputFile(std::move(path), OutputMode::new_file), metadata) {}
+
+CaptureWriter::CaptureWriter(OutputFile file,
+                             const std::vector<std::pair<std::string, std::string>>& metadata)
+    : file_(std::move(file)) {
   std::string header = kCaptureMagic;
   for (const auto& [key, value] : metadata) header += "# " + key + ": " + value + "\n";
   header += "\n";
@@ -28,9 +30,11 @@ CaptureWriter::CaptureWriter(std::string path,
 }
 
 CaptureWriter::~CaptureWriter() {
-  if (!file_) return;
-  if (!buffer_.empty()) std::fwrite(buffer_.data(), 1, buffer_.size(), file_);
-  std::fclose(file_);
+  try {
+    flush();
+  } catch (const IoError&) {
+    // Nothing to tell from a destructor.
+  }
 }
 
 void CaptureWriter::write(std::span<const std::uint8_t> bytes, double host_time_s) {
@@ -48,13 +52,9 @@ void CaptureWriter::write(std::span<const std::uint8_t> bytes, double host_time_
 }
 
 void CaptureWriter::flush() {
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-    throw IoError::in_file(path_, std::string("write failed: ") + std::strerror(errno));
-  }
+  if (buffer_.empty()) return;
+  file_.write_all(std::string_view(reinterpret_cast<const char*>(buffer_.data()), buffer_.size()));
   buffer_.clear();
-  if (std::fflush(file_) != 0) {
-    throw IoError::in_file(path_, std::string("write failed: ") + std::strerror(errno));
-  }
 }
 
 bool is_raw_capture(const std::string& path) {

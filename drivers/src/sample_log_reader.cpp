@@ -40,10 +40,11 @@ bool SampleLogReader::next(ImuSample& sample) {
   return true;
 }
 
-std::vector<ImuSample> read_sample_log(const std::string& path) {
+std::vector<ImuSample> read_sample_log(const std::string& path, std::string* cut_row) {
   std::vector<ImuSample> samples;
   SampleLogReader reader(path);
   for (ImuSample s; reader.next(s);) samples.push_back(s);
+  if (cut_row) *cut_row = reader.cut_last_row();
   return samples;
 }
 

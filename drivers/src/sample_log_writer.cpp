@@ -22,7 +22,11 @@ char* append_vector(char* p, const std::optional<Eigen::Vector3d>& v) {
 
 SampleLogWriter::SampleLogWriter(std::string path, SampleLogLayout layout,
                                  const std::vector<std::pair<std::string, std::string>>& metadata)
-    : out_(std::move(path)), layout_(layout) {
+    : SampleLogWriter(OutputFile(std::move(path), OutputMode::replace), layout, metadata) {}
+
+SampleLogWriter::SampleLogWriter(OutputFile file, SampleLogLayout layout,
+                                 const std::vector<std::pair<std::string, std::string>>& metadata)
+    : out_(std::move(file)), layout_(layout) {
   for (const auto& [key, value] : metadata) {
     if (key.find_first_of(":\n\r") != std::string::npos ||
         value.find_first_of("\n\r") != std::string::npos) {

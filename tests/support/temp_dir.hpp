@@ -18,6 +18,7 @@ class TempDir {
   std::string file(std::string_view name) const;
   /// Writes text to a file inside the directory and returns its path.
   std::string write(std::string_view name, std::string_view text) const;
+  const std::filesystem::path& path() const { return path_; }
   /// Writes text gzip-compressed; returns its path.
   std::string write_gz(std::string_view name, std::string_view text) const;
 

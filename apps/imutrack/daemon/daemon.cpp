@@ -13,7 +13,6 @@
 #include "imutrack/drivers/io_error.hpp"
 #include "imutrack/drivers/serial_port.hpp"
 #include "tracking_options.hpp"
-#include "utc_time.hpp"
 
 namespace imutrack::daemon {
 
@@ -42,7 +41,13 @@ Daemon::Daemon(DaemonConfig config)
   }
   server_ = std::make_unique<StreamServer>(config_.listen);
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (!config_.capture_path.empty()) open_recordings();
+  recorder_ = std::make_unique<Recorder>(
+      config_.record_path, config_.capture_path,
+      Recorder::Metadata{
+          {"device", config_.device},
+          {"protocol", config_.protocol},
+          {"baud", std::to_string(config_.baud)},
+          {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path}});
   spdlog::info("listening on {}", server_->bound_address());
 }
 
@@ -62,24 +67,9 @@ void Daemon::reopen_recordings() {
   [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
 }
 
-void Daemon::open_recordings() {
-  const std::vector<std::pair<std::string, std::string>> metadata{
-      {"device", config_.device},
-      {"protocol", config_.protocol},
-      {"baud", std::to_string(config_.baud)},
-      {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
-      {"start", utc_now_iso8601()}};
-  if (!config_.capture_path.empty()) {
-    capture_ = std::make_unique<CaptureWriter>(config_.capture_path, metadata);
-  }
-  // The sample log opens at the next sample, which tells its columns.
-  record_.reset();
-}
-
 void Daemon::flush_recordings() {
   try {
-    if (record_) record_->flush();
-    if (capture_) capture_->flush();
+    recorder_->flush();
   } catch (const IoError& e) {
     spdlog::error("{}", e.what());
   }
@@ -121,7 +111,7 @@ void Daemon::read_device() {
   const ReadResult r = device_->read(chunk_, 0.0);
   if (r.status == ReadResult::data) {
     const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
-    if (capture_) capture_->write(bytes, r.host_time_s);
+    recorder_->record_bytes(bytes, r.host_time_s);
     decoder_->feed(bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
@@ -138,22 +128,7 @@ void Daemon::on_sample(const DeviceSample& s) {
   }
   previous_sample_t_s_ = s.imu.t_s;
   have_previous_sample_ = true;
-  if (!record_ && !config_.record_path.empty()) {
-    record_layout_ = {s.imu.accel_m_s2.has_value(), s.imu.mag_uT.has_value()};
-    try {
-      record_ = std::make_unique<SampleLogWriter>(
-          config_.record_path, record_layout_,
-          std::vector<std::pair<std::string, std::string>>{
-              {"device", config_.device},
-              {"protocol", config_.protocol},
-              {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path},
-              {"start", utc_now_iso8601()}});
-    } catch (const IoError& e) {
-      spdlog::error("{}: not recording", e.what());
-      config_.record_path.clear();
-    }
-  }
-  if (record_) record_->write(s.imu);
+  recorder_->record_sample(s.imu);
 
   const Estimate& e = tracker_.update(s.imu);
   if (e.status & kStatusRejected) return;
@@ -242,6 +217,7 @@ std::string Daemon::device_report() const {
          ",\"rejected_time\":" + u(t.rejected_time) + ",\"gaps\":" + u(t.gaps) +
          "},\"clients\":" + u(server_->clients().size()) +
          ",\"dropped_lines\":" + u(server_->dropped_lines()) +
+         ",\"recording\":" + recorder_->report_json() +
          (last_open_error_.empty() ? "" : ",\"error\":" + json_string(last_open_error_)) + "}\n";
 }
 
@@ -296,12 +272,11 @@ int Daemon::run() {
     double now = host_monotonic_s();
     if (!device_ && now >= next_open_attempt_s_) open_device();
     if (reopen_.exchange(false)) {
-      flush_recordings();
-      spdlog::info("reopening recordings");
       try {
-        open_recordings();
+        recorder_->reopen();
+        spdlog::info("recordings reopened: {}", recorder_->report_json());
       } catch (const IoError& e) {
-        spdlog::error("{}", e.what());
+        spdlog::error("reopening recordings: {}", e.what());
       }
     }
     fds.clear();
@@ -335,8 +310,6 @@ int Daemon::run() {
     }
   }
   flush_recordings();
-  record_.reset();
-  capture_.reset();
   spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
   return 0;
 }

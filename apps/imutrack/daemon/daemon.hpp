@@ -6,7 +6,7 @@
 //   * line noise: the decoder resynchronises and counts;
 //   * slow clients: their bounded buffers drop the oldest lines.
 // Recordings are flushed at least once a second and on exit, and reopened on request (SIGHUP, for
-// logrotate). stop() and reopen_recordings() may be called from a signal handler.
+// logrotate); a reopen or restart never truncates one (see Recorder). stop() and reopen_recordings() may be called from a signal handler.
 // There is no allocation and no logging per sample.
 #pragma once
 
@@ -17,12 +17,11 @@
 #include <string>
 
 #include "daemon/daemon_config.hpp"
+#include "daemon/recorder.hpp"
 #include "daemon/stream_server.hpp"
 #include "imutrack/calibration/rest_bias.hpp"
 #include "imutrack/drivers/byte_source.hpp"
 #include "imutrack/drivers/decoder.hpp"
-#include "imutrack/drivers/raw_capture.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
 namespace imutrack::daemon {
@@ -50,7 +49,6 @@ class Daemon final : private SampleSink {
   void read_device();
   void handle_request(ClientConnection& client, std::string_view line);
   std::string device_report() const;
-  void open_recordings();
   void flush_recordings();
   void finish_bias();
   void broadcast();
@@ -61,9 +59,7 @@ class Daemon final : private SampleSink {
   std::unique_ptr<Decoder> decoder_;
   DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
   Tracker tracker_;
-  std::unique_ptr<SampleLogWriter> record_;  ///< opened at the first sample (its columns)
-  SampleLogLayout record_layout_;
-  std::unique_ptr<CaptureWriter> capture_;
+  std::unique_ptr<Recorder> recorder_;
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false};
   std::atomic<bool> reopen_{false};

@@ -1,21 +1,25 @@
-// Buffered output of whole lines to a file or standard output ("-"). Bytes reach the file only at
-// line boundaries, so whatever happens to the writer -- an error later in the input, an exception,
-// a kill -- every line already in the file is complete.
+// Buffered output of whole lines to an OutputFile (a command's output, a recording, or standard
+// output for "-"). Bytes reach the file only at line boundaries, in one write(2) of whole lines,
+// so whatever happens to the writer -- an error later in the input, an exception, a kill -9 --
+// the file never ends in a cut line.
 #pragma once
 
 #include <cstddef>
-#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "imutrack/drivers/output_file.hpp"
 
 namespace imutrack {
 
 class CsvFileWriter {
  public:
-  /// Opens (truncates) path, or standard output for "-". Throws IoError if it cannot.
-  explicit CsvFileWriter(std::string path);
-  /// Flushes what is buffered; errors here are lost, so call close() to see them.
+  /// Opens path as mode says (see OutputFile), or standard output for "-". Throws IoError.
+  explicit CsvFileWriter(std::string path, OutputMode mode = OutputMode::replace);
+  explicit CsvFileWriter(OutputFile file);
+  /// Without close(): a replace output is abandoned (the path keeps what it had); a recording or
+  /// standard output gets the buffered lines (errors here are lost: call close() to see them).
   ~CsvFileWriter();
   CsvFileWriter(const CsvFileWriter&) = delete;
   CsvFileWriter& operator=(const CsvFileWriter&) = delete;
@@ -26,20 +30,20 @@ class CsvFileWriter {
   void commit_line(char* end);
   void write_line(std::string_view line);
 
-  /// Writes the buffered lines to the file and flushes it. Throws IoError on failure.
+  /// Hands the buffered lines to the OS. Throws IoError on failure.
   void flush();
-  /// flush(), then closes the file (not standard output). Throws IoError on failure.
+  /// flush(), then closes the file, renaming a replace output into place. Throws IoError.
   void close();
 
-  const std::string& path() const { return path_; }
+  /// Where the lines go (for a recording: the free name chosen).
+  const std::string& path() const { return file_.path(); }
 
  private:
   static constexpr std::size_t kBufferBytes = 1 << 16;
-  void drain();
 
-  std::string path_;
-  std::FILE* file_ = nullptr;
-  bool owns_file_ = false;
+  OutputFile file_;
+  bool closed_ = false;
+  bool keep_on_destruction_;  ///< a recording or stdout: what was buffered is written at the end
   std::vector<char> buffer_;
   std::size_t used_ = 0;
 };

@@ -34,8 +34,14 @@ class CsvTableReader {
   std::size_t require_column(std::string_view name) const;
 
   /// Parses the next row into values (one per column, values.size() == columns().size()).
-  /// false at the end of the table.
+  /// false at the end of the table. A last row without a newline is not a row: it is where a
+  /// writer was cut off (a number in it may be cut short and still parse), so the table ends
+  /// before it, and cut_last_row() says so.
   bool next_row(std::span<double> values);
+
+  /// After the end: a one-line diagnostic naming the file and line if the table ended before a
+  /// cut last row that was not read; empty otherwise.
+  std::string cut_last_row() const;
 
   /// Line number of the row last read (for diagnostics raised by the caller).
   std::size_t line_number() const { return lines_.line_number(); }
@@ -49,6 +55,7 @@ class CsvTableReader {
   std::vector<std::string> columns_;
   std::vector<std::pair<std::string, std::string>> metadata_;
   std::size_t header_line_ = 0;
+  std::size_t cut_row_line_ = 0;  ///< line of the unterminated last row, 0: none
 };
 
 /// The rule that every log's time column follows: finite, and increasing (strictly, or at least

@@ -28,6 +28,9 @@ class LineSource {
 
   /// 1-based number of the line last returned by next().
   std::size_t line_number() const { return line_number_; }
+  /// True if the line last returned ended at the end of the file without a newline: the last
+  /// line of a file whose writer was cut off, or of a file saved without a final newline.
+  bool line_unterminated() const { return unterminated_; }
   const std::string& path() const { return path_; }
 
  private:
@@ -40,6 +43,7 @@ class LineSource {
   std::size_t begin_ = 0;  ///< first unread byte in buffer_
   std::size_t end_ = 0;    ///< one past the last valid byte in buffer_
   bool eof_ = false;
+  bool unterminated_ = false;
   std::size_t line_number_ = 0;
 };
 

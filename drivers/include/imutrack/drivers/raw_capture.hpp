@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "imutrack/drivers/byte_source.hpp"
+#include "imutrack/drivers/output_file.hpp"
 
 namespace imutrack {
 
@@ -27,21 +28,23 @@ inline constexpr std::uint32_t kMaxCaptureRecordBytes = 1u << 20;
 
 class CaptureWriter {
  public:
-  /// Creates (truncates) path and writes the header. Throws IoError.
+  /// Creates path -- a recording: if it exists, the first free numbered name (see OutputFile) --
+  /// and writes the header. Throws IoError.
   CaptureWriter(std::string path, const std::vector<std::pair<std::string, std::string>>& metadata);
+  CaptureWriter(OutputFile file, const std::vector<std::pair<std::string, std::string>>& metadata);
+  /// Writes what is buffered (whole records); errors here are lost.
   ~CaptureWriter();
   CaptureWriter(const CaptureWriter&) = delete;
   CaptureWriter& operator=(const CaptureWriter&) = delete;
 
   /// Buffers one record (chunks larger than kMaxCaptureRecordBytes are split).
   void write(std::span<const std::uint8_t> bytes, double host_time_s);
-  /// Writes buffered records to the file. Throws IoError.
+  /// Writes buffered records to the file, in one write(2) of whole records. Throws IoError.
   void flush();
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return file_.path(); }
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
+  OutputFile file_;
   std::vector<std::uint8_t> buffer_;
 };
 

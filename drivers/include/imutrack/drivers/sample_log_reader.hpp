@@ -25,6 +25,7 @@ class SampleLogReader final : public SampleSource {
 
   /// The next sample; false at the end. Throws IoError naming file, line and column.
   bool next(ImuSample& sample) override;
+  std::string cut_last_row() const override { return table_.cut_last_row(); }
 
   bool has_accel() const { return accel_[0] != kAbsent; }
   bool has_mag() const { return mag_[0] != kAbsent; }
@@ -46,7 +47,7 @@ class SampleLogReader final : public SampleSource {
 };
 
 /// Every sample of a log, for the commands that need the whole of it (calibration, emulation).
-/// Throws IoError as SampleLogReader does.
-std::vector<ImuSample> read_sample_log(const std::string& path);
+/// Throws IoError as SampleLogReader does. With cut_row, receives cut_last_row()'s diagnostic.
+std::vector<ImuSample> read_sample_log(const std::string& path, std::string* cut_row = nullptr);
 
 }  // namespace imutrack

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "imutrack/drivers/csv_file_writer.hpp"
+#include "imutrack/drivers/output_file.hpp"
 #include "imutrack/tracker/imu_sample.hpp"
 
 namespace imutrack {
@@ -19,15 +20,20 @@ struct SampleLogLayout {
 
 class SampleLogWriter {
  public:
-  /// Opens path ("-" for standard output) and writes the metadata and the header. Metadata keys
-  /// and values must be single lines; keys must not contain ':'.
+  /// Opens path ("-" for standard output) as an output that replaces path when closed (see
+  /// OutputFile), and writes the metadata and the header. Metadata keys and values must be
+  /// single lines; keys must not contain ':'.
   SampleLogWriter(std::string path, SampleLogLayout layout,
+                  const std::vector<std::pair<std::string, std::string>>& metadata = {});
+  /// The same into a file already open (a recording, opened before its columns were known).
+  SampleLogWriter(OutputFile file, SampleLogLayout layout,
                   const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
   /// Writes one row. A sample without accel (or mag) in a layout that has it is written as nan.
   void write(const ImuSample& sample);
   void flush() { out_.flush(); }
   void close() { out_.close(); }
+  const std::string& path() const { return out_.path(); }
 
  private:
   CsvFileWriter out_;

@@ -1,6 +1,8 @@
 // Samples one at a time, from a sample log or from decoded bytes: what replay and the daemon read.
 #pragma once
 
+#include <string>
+
 #include "imutrack/tracker/imu_sample.hpp"
 
 namespace imutrack {
@@ -10,6 +12,9 @@ class SampleSource {
   virtual ~SampleSource() = default;
   /// The next sample; false at the end. Throws IoError on bad input.
   virtual bool next(ImuSample& sample) = 0;
+  /// After the end: a one-line diagnostic if the input ended in a cut row that was not read
+  /// (see CsvTableReader::cut_last_row); empty otherwise.
+  virtual std::string cut_last_row() const { return {}; }
 };
 
 }  // namespace imutrack
