@@ -16,6 +16,7 @@ add_executable(imutrack_tests
   protocol_round_trip_test.cpp
   raw_capture_test.cpp
   daemon_test.cpp
+  daemon_limits_test.cpp
   allan_deviation_test.cpp
   calibration_test.cpp
   multi_position_calibration_test.cpp

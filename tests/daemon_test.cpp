@@ -58,7 +58,7 @@ struct Rig {
     stop = true;
     daemon->stop();
     if (device.joinable()) device.join();
-    server.join();
+    if (server.joinable()) server.join();
   }
   const std::string& address() const { return daemon->listen_address(); }
 };
@@ -346,20 +346,50 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
   const auto bad_tau = dir.write("tau.toml", "device = \"/dev/x\"\ntau_accel = \"fast\"\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_tau);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(bad_tau + ": tau_accel must be a non-negative number"), std::string::npos)
+  EXPECT_NE(r.err.find(bad_tau + ":2: tau_accel must be a non-negative number"), std::string::npos)
       << r.err;
   const auto bad_drift = dir.write("drift.toml", "device = \"/dev/x\"\n[drift]\nrest_min = 2\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_drift);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(bad_drift + ": [drift] has no parameter \"rest_min\""), std::string::npos)
+  EXPECT_NE(r.err.find(bad_drift + ":2: [drift] has no parameter \"rest_min\""), std::string::npos)
       << r.err;
   const auto bad_value =
       dir.write("value.toml", "device = \"/dev/x\"\n[drift]\nrest_min_s = \"x\"\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_value);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(bad_value + ": drift.rest_min_s must be a non-negative number"),
+  EXPECT_NE(r.err.find(bad_value + ":2: drift.rest_min_s must be a non-negative number"),
             std::string::npos)
       << r.err;
+  // Values of the wrong type or out of range are refused as their flags refuse them, with the
+  // file, line and key; never taken as absent.
+  const std::pair<const char*, const char*> refused[] = {
+      {"baud = \"fast\"", ":3: baud: expected an integer, as --baud takes"},
+      {"listen = 2948", ":3: listen: expected a string, as --listen takes"},
+      {"max_gap = \"x\"", ":3: max_gap: expected a number, as --max-gap takes"},
+      {"log_level = \"verbose\"", ":3: log_level: --log-level: verbose not in"},
+      {"max_gap = -1", ":3: max_gap: --max-gap: expected a number above 0, got \"-1\""},
+      {"max_gap = nan", ":3: max_gap: --max-gap: expected a number above 0, got \"nan\""},
+      {"baud = -1", ":3: baud: --baud: expected a whole number above 0, got \"-1\""},
+      {"baud = 0", ":3: baud: --baud: expected a whole number above 0, got \"0\""},
+      {"bias = [0.1, 0.2]", ":3: bias: --bias: expected three numbers bx,by,bz in rad/s"},
+      {"socket_mode = \"0999\"", ":3: socket_mode: --socket-mode: expected permission bits"},
+      {"max_clients = 0", ":3: max_clients: --max-clients: expected a whole number above 0"},
+  };
+  for (const auto& [line, expected] : refused) {
+    const auto file = dir.write("typed.toml", std::string("device = \"/dev/x\"\nprotocol = "
+                                                          "\"mip\"\n") +
+                                                  line + "\n");
+    r = testing::run_imutrack("run --config " + file + " --listen 127.0.0.1:0");
+    EXPECT_EQ(r.exit_code, 2) << line;
+    EXPECT_NE(r.err.find(file + expected), std::string::npos) << line << ": " << r.err;
+  }
+  r = testing::run_imutrack("run --device /dev/x --protocol mip --baud 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--baud: expected a whole number above 0, got \"0\""), std::string::npos)
+      << r.err;
+  r = testing::run_imutrack("run --device /dev/x --protocol mip --config " + dir.file("."));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(dir.file(".") + ": not a regular file"), std::string::npos) << r.err;
   const auto broken = dir.write("broken.toml", "device = \n");
   r = testing::run_imutrack("run --config " + broken);
   EXPECT_EQ(r.exit_code, 2);
@@ -414,6 +444,57 @@ TEST(Daemon, ReopeningRecordingsAfterARotationStartsFreshCompleteFiles) {
                                          dir.file(std::string(name) + ".csv"));
     EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
   }
+}
+
+// A restart, or a SIGHUP with the files still in place, must not lose a row: the daemon never
+// opens an existing file, it records under the next free name, and ?DEVICE says which.
+TEST(Daemon, ARestartOrAReopenWithoutRotationKeepsEveryRowRecorded) {
+  testing::TempDir dir;
+  const std::string before = "# recorded before the restart\nt_s,gx,gy,gz\n0,0,0,0\n";
+  dir.write("samples.csv", before);
+  EmulatorOptions e;
+  e.protocol = "mip";
+  daemon::DaemonConfig config;
+  config.record_path = dir.file("samples.csv");
+  Rig rig(e, coning(200.0, 3.0), config);
+  rig.play();
+  LineClient c(rig.address());
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  c.send("?DEVICE;\n");
+  const json first = wait_for(c, "DEVICE");
+  EXPECT_EQ(first["recording"]["record"], dir.file("samples.1.csv")) << first.dump();
+  EXPECT_GT(first["recording"]["rows"].get<int>(), 50) << first.dump();
+  rig.daemon->reopen_recordings();  // SIGHUP, nothing rotated
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  c.send("?DEVICE;\n");
+  const json second = wait_for(c, "DEVICE");
+  EXPECT_EQ(second["recording"]["record"], dir.file("samples.2.csv")) << second.dump();
+  rig.daemon->stop();
+  rig.server.join();
+  EXPECT_EQ(testing::read_file(dir.file("samples.csv")), before);
+  // The two files together hold one unbroken stream: no sample is missing at the reopen.
+  std::vector<double> times;
+  for (const char* name : {"samples.1.csv", "samples.2.csv"}) {
+    SampleLogReader reader(dir.file(name));
+    std::size_t rows = 0;
+    for (ImuSample s; reader.next(s); ++rows) times.push_back(s.t_s);
+    EXPECT_GT(rows, 50u) << name;
+  }
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    ASSERT_NEAR(times[k] - times[k - 1], 1.0 / 200.0, 1e-4) << "sample " << k;
+  }
+}
+
+TEST(DaemonCli, AnUnwritableRecordingStopsTheStartWithItsReason) {
+  testing::TempDir dir;
+  const std::string record = dir.file("absent/samples.csv");
+  const auto r = testing::run_imutrack(
+      "run --device /dev/imutrack-absent --protocol mip --listen "
+      "127.0.0.1:0 --record " +
+      record);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(record + ": cannot create: No such file or directory"), std::string::npos)
+      << r.err;
 }
 
 TEST(DemoCli, ShowsALiveLineAndExitsZero) {

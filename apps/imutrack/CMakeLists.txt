@@ -1,6 +1,7 @@
 # The imutrack command: the subcommands live in a library so the tests can run them in-process.
 add_library(imutrack_commands
   cli_values.cpp
+  config_values.cpp
   output_paths.cpp
   tracking_options.cpp
   utc_time.cpp

@@ -39,4 +39,25 @@ inline const CLI::Validator positive_number =
 inline const CLI::Validator non_negative_number =
     detail::number_check(is_non_negative, "a number of 0 or more", "NONNEGATIVE");
 
+/// A whole number > 0 (a baud rate, a count).
+inline const CLI::Validator positive_integer(
+    [](std::string& text) -> std::string {
+      long long v = 0;
+      if (!CLI::detail::lexical_cast(text, v) || v <= 0) {
+        return "expected a whole number above 0, got \"" + text + "\"";
+      }
+      return {};
+    },
+    "POSITIVE");
+
+/// Permission bits in octal, such as 0660 (three or four octal digits).
+inline const CLI::Validator octal_mode(
+    [](std::string& text) -> std::string {
+      const bool digits = !text.empty() && text.size() <= 4 &&
+                          text.find_first_not_of("01234567") == std::string::npos;
+      if (!digits) return "expected permission bits in octal such as 0660, got \"" + text + "\"";
+      return {};
+    },
+    "OCTAL");
+
 }  // namespace imutrack::cli

@@ -3,12 +3,12 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <toml++/toml.h>
 #include <algorithm>
 #include <csignal>
 #include <memory>
 
 #include "cli_values.hpp"
+#include "config_values.hpp"
 #include "daemon/daemon.hpp"
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
@@ -36,49 +36,17 @@ struct RunArguments {
   cli::TrackingOptions tracking;
 };
 
-// Keys of the TOML file: the long flags' names, with '_' for '-' (log_level, tau_accel).
+// Keys of the TOML file: the long flags' names, with '_' for '-' (log_level, tau_accel), each
+// checked as its flag is.
 void apply_config_file(const std::string& path, CLI::App& cmd, RunArguments& a) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw cli::UsageError("--config: " + path + ":" + std::to_string(e.source().begin.line) + ": " +
-                          std::string(e.description()));
-  }
-  auto& c = a.config;
-  const auto set_string = [&](const char* key, const char* flag, std::string& target) {
-    if (auto v = t[key].value<std::string>(); v && cmd.count(flag) == 0) target = *v;
-  };
+  const toml::table t = cli::parse_config_file(path);
   for (auto&& [key, value] : t) {
-    static const char* known[] = {"device",  "protocol", "baud",       "listen",
-                                  "record",  "capture",  "columns",    "log_level",
-                                  "max_gap", "bias",     "integrator", "calibration"};
-    if (cli::apply_tracking_config_key(key.str(), value, cmd, a.tracking, path)) continue;
-    if (std::find_if(std::begin(known), std::end(known),
-                     [&](const char* k) { return key.str() == k; }) == std::end(known)) {
-      throw cli::UsageError("--config: " + path + ": unknown key \"" + std::string(key.str()) +
+    const std::string at = path + ":" + std::to_string(value.source().begin.line);
+    if (cli::apply_tracking_config_key(key.str(), value, cmd, a.tracking, at)) continue;
+    if (!cli::apply_config_value(cmd, path, key.str(), value)) {
+      throw cli::UsageError("--config: " + at + ": unknown key \"" + std::string(key.str()) +
                             "\" (expected the long names of run's flags)");
     }
-    (void)value;
-  }
-  set_string("device", "--device", c.device);
-  set_string("protocol", "--protocol", c.protocol);
-  set_string("listen", "--listen", c.listen);
-  set_string("record", "--record", c.record_path);
-  set_string("capture", "--capture", c.capture_path);
-  set_string("columns", "--columns", c.protocol_options.ascii_columns);
-  set_string("log_level", "--log-level", a.log_level);
-  set_string("bias", "--bias", a.bias);
-  set_string("calibration", "--calibration", a.calibration);
-  if (auto v = t["baud"].value<int64_t>(); v && cmd.count("--baud") == 0)
-    c.baud = static_cast<int>(*v);
-  if (auto v = t["max_gap"].value<double>(); v && cmd.count("--max-gap") == 0)
-    c.tracker.max_gap_s = *v;
-  if (auto v = t["integrator"].value<std::string>(); v && cmd.count("--integrator") == 0) {
-    if (*v != "first" && *v != "second") {
-      throw cli::UsageError("--config: " + path + ": integrator must be \"first\" or \"second\"");
-    }
-    c.tracker.integrator = *v == "second" ? IntegratorOrder::second : IntegratorOrder::first;
   }
 }
 
@@ -88,16 +56,33 @@ std::function<int()> add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArguments>();
   auto& c = a->config;
   auto integrator = std::make_shared<std::string>("first");
+  auto socket_mode = std::make_shared<std::string>("0660");
   CLI::App* cmd = app.add_subcommand("run", "Run the daemon next to a serial IMU");
   cmd->add_option("--device", c.device, "Serial port path or usb:VID:PID[:SERIAL]");
   cmd->add_option("--protocol", c.protocol, "xsens, mip, vectornav, witmotion or ascii");
-  cmd->add_option("--baud", c.baud, "Baud rate")->default_val(115200);
+  cmd->add_option("--baud", c.baud, "Baud rate")->default_val(115200)->check(cli::positive_integer);
   cmd->add_option("--columns", c.protocol_options.ascii_columns, "ascii line layout");
   cmd->add_option("--listen", c.listen,
                   "Address for clients: HOST:PORT (default 127.0.0.1:2948) or unix:PATH");
+  cmd->add_option("--max-clients", c.max_clients,
+                  "Most clients at once; one more is told so and closed (default 256)")
+      ->check(cli::positive_integer);
+  cmd->add_option("--socket-mode", *socket_mode,
+                  "Permission bits of a unix: socket, octal, whatever the umask (default 0660)")
+      ->check(cli::octal_mode);
   cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
-  cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s");
+  cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            try {
+              cli::parse_vector3("--bias", text, "three numbers bx,by,bz in rad/s");
+            } catch (const cli::UsageError& e) {
+              return std::string(e.what()).substr(std::string("--bias: ").size());
+            }
+            return {};
+          },
+          "BX,BY,BZ"));
   cmd->add_option("--calibration", a->calibration,
                   "Calibration file (imutrack calibrate): gyro = matrix · (raw − bias)");
   cmd->add_option("--integrator", *integrator, "first or second")
@@ -110,12 +95,13 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--log-level", a->log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  return [a, cmd, integrator]() {
+  return [a, cmd, integrator, socket_mode]() {
+    if (!a->config_file.empty()) apply_config_file(a->config_file, *cmd, *a);
     if (cmd->count("--integrator")) {
       a->config.tracker.integrator =
           *integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
     }
-    if (!a->config_file.empty()) apply_config_file(a->config_file, *cmd, *a);
+    a->config.socket_mode = static_cast<unsigned>(std::stoul(*socket_mode, nullptr, 8));
     cli::finish_tracking_options(a->tracking);
     if (a->config.device.empty())
       throw cli::UsageError("--device is required (or device in --config)");

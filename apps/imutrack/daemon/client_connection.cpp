@@ -3,25 +3,29 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
 namespace imutrack::daemon {
 
-ClientConnection::ClientConnection(int fd) : fd_(fd), output_(kOutputBytes) {
-  input_.reserve(kInputBytes);
-}
+ClientConnection::ClientConnection(int fd) : fd_(fd) {}
 
 ClientConnection::~ClientConnection() {
   ::close(fd_);
 }
 
 void ClientConnection::enqueue(std::string_view line) {
-  if (line.size() > output_.size()) return;
+  if (line.size() > kOutputBytes) return;
   if (output_.size() - tail_ < line.size() && head_ > 0) {
     std::memmove(output_.data(), output_.data() + head_, tail_ - head_);
     tail_ -= head_;
     head_ = 0;
+  }
+  // The buffer grows as a client falls behind, doubling up to its bound: an idle client costs
+  // a few hundred bytes, not the bound.
+  if (output_.size() - tail_ < line.size() && output_.size() < kOutputBytes) {
+    output_.resize(std::min(kOutputBytes, std::max(tail_ + line.size(), 2 * output_.size())));
   }
   // Still no room: drop the oldest unsent lines (the line already being sent is finished first).
   std::size_t keep_from = head_;

@@ -1,7 +1,7 @@
-// One client of the stream server. Its output buffer is bounded: when a client does not read, the
-// oldest whole lines are dropped (and counted) to make room, so a slow client can never stall the
-// loop or the other clients, and what it does read is always whole lines. Its input buffer is
-// bounded too: a line longer than that is refused with an ERROR.
+// One client of the stream server. Its output buffer grows as needed up to a bound: when a client
+// does not read, the oldest whole lines are dropped (and counted) to make room, so a slow client
+// can never stall the loop or the other clients, and what it does read is always whole lines. Its
+// input buffer is bounded too: a line longer than that is refused with an ERROR.
 #pragma once
 
 #include <cstddef>
@@ -14,7 +14,7 @@ namespace imutrack::daemon {
 
 class ClientConnection {
  public:
-  static constexpr std::size_t kOutputBytes = 256 * 1024;
+  static constexpr std::size_t kOutputBytes = 256 * 1024;  ///< the bound of the output buffer
   static constexpr std::size_t kInputBytes = 4096;
 
   explicit ClientConnection(int fd);

@@ -39,7 +39,8 @@ Daemon::Daemon(DaemonConfig config)
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
   }
-  server_ = std::make_unique<StreamServer>(config_.listen);
+  server_ =
+      std::make_unique<StreamServer>(config_.listen, config_.max_clients, config_.socket_mode);
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   recorder_ = std::make_unique<Recorder>(
       config_.record_path, config_.capture_path,
@@ -216,6 +217,7 @@ std::string Daemon::device_report() const {
          ",\"state_restorations\":" + u(t.state_restorations) +
          ",\"rejected_time\":" + u(t.rejected_time) + ",\"gaps\":" + u(t.gaps) +
          "},\"clients\":" + u(server_->clients().size()) +
+         ",\"refused_clients\":" + u(server_->refused_clients()) +
          ",\"dropped_lines\":" + u(server_->dropped_lines()) +
          ",\"recording\":" + recorder_->report_json() +
          (last_open_error_.empty() ? "" : ",\"error\":" + json_string(last_open_error_)) + "}\n";

@@ -2,6 +2,7 @@
 // command line wins). Units and defaults on every field.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "imutrack/drivers/decoder.hpp"
@@ -17,6 +18,12 @@ struct DaemonConfig {
   /// Where clients connect: "127.0.0.1:2948" by default (loopback only; other addresses only
   /// when given), "[::1]:2948", or "unix:/run/imutrack/imutrack.sock".
   std::string listen = "127.0.0.1:2948";
+  /// Most clients connected at once; one more is told so and closed. Each costs a few hundred
+  /// bytes idle, at most 256 KiB when it does not read (ClientConnection::kOutputBytes).
+  std::size_t max_clients = 256;
+  /// Permission bits of a Unix socket, whatever the umask: owner and group may connect (and so
+  /// ?TARE or ?BIAS for everyone); 0666 opens it to every local user.
+  unsigned socket_mode = 0660;
   std::string record_path;       ///< sample log of the decoded samples; empty: none
   std::string capture_path;      ///< raw capture of the received bytes; empty: none
   TrackerParams tracker;         ///< integrator, bias, gap limit

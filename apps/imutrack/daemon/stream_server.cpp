@@ -5,10 +5,14 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 #include "daemon/json_protocol.hpp"
@@ -18,27 +22,72 @@ namespace imutrack::daemon {
 
 namespace {
 
+constexpr double kAcceptPause_s = 0.1;           ///< after running out of descriptors
+constexpr double kResourceLogInterval_s = 10.0;  ///< at most one warning about it this often
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 [[noreturn]] void fail(const std::string& address, const std::string& what) {
   throw IoError(address + ": cannot listen: " + what + ": " + std::strerror(errno));
 }
 
 }  // namespace
 
-StreamServer::StreamServer(const std::string& address) {
-  if (address.rfind("unix:", 0) == 0) {
-    unix_path_ = address.substr(5);
-    sockaddr_un sa{};
-    sa.sun_family = AF_UNIX;
-    if (unix_path_.empty() || unix_path_.size() >= sizeof sa.sun_path) {
-      errno = ENAMETOOLONG;
-      fail(address, "bad socket path");
+void StreamServer::listen_unix(const std::string& address, unsigned mode) {
+  unix_path_ = address.substr(5);
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  if (unix_path_.empty() || unix_path_.size() >= sizeof sa.sun_path) {
+    errno = ENAMETOOLONG;
+    fail(address, "bad socket path");
+  }
+  std::memcpy(sa.sun_path, unix_path_.c_str(), unix_path_.size() + 1);
+  // Only a stale socket (one nobody listens on) is removed: any other file at the path is the
+  // user's, and a live socket is another daemon's.
+  struct stat st {};
+  if (::lstat(unix_path_.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode)) {
+      errno = EEXIST;
+      fail(address, "the path exists and is not a socket (not removed)");
     }
-    std::memcpy(sa.sun_path, unix_path_.c_str(), unix_path_.size() + 1);
-    listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (listen_fd_ < 0) fail(address, "socket");
+    const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const bool live =
+        probe >= 0 && ::connect(probe, reinterpret_cast<sockaddr*>(&sa), sizeof sa) == 0;
+    const int probe_errno = errno;
+    if (probe >= 0) ::close(probe);
+    if (live) {
+      errno = EADDRINUSE;
+      fail(address, "another daemon is listening on it");
+    }
+    if (probe_errno != ECONNREFUSED) {
+      errno = probe_errno;
+      fail(address, "cannot tell whether the socket there is stale");
+    }
     ::unlink(unix_path_.c_str());
-    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0) fail(address, "bind");
-    bound_ = address;
+  }
+  listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) fail(address, "socket");
+  // bind() creates the socket file with the umask's mode; the umask is set for that one call so
+  // no other mode exists even for an instant (the daemon has no other thread yet).
+  const mode_t previous = ::umask(static_cast<mode_t>(~mode & 0777));
+  const int bound = ::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa);
+  ::umask(previous);
+  if (bound != 0) fail(address, "bind");
+  if (::chmod(unix_path_.c_str(), static_cast<mode_t>(mode)) != 0) fail(address, "chmod");
+  if (::lstat(unix_path_.c_str(), &st) == 0) {
+    unix_device_ = st.st_dev;
+    unix_inode_ = st.st_ino;
+  }
+  bound_ = address;
+}
+
+StreamServer::StreamServer(const std::string& address, std::size_t max_clients,
+                           unsigned unix_socket_mode)
+    : max_clients_(max_clients) {
+  if (address.rfind("unix:", 0) == 0) {
+    listen_unix(address, unix_socket_mode);
   } else {
     const std::size_t colon = address.rfind(':');
     if (colon == std::string::npos) {
@@ -82,17 +131,25 @@ StreamServer::StreamServer(const std::string& address) {
                      : reinterpret_cast<sockaddr_in*>(&got)->sin_port);
     bound_ = (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port_);
   }
-  if (::listen(listen_fd_, 16) != 0) fail(address, "listen");
+  // The kernel's cap on the queue of connections not yet accepted: a burst of connects waits for
+  // the next round of the loop, not for a SYN retry a second later.
+  if (::listen(listen_fd_, SOMAXCONN) != 0) fail(address, "listen");
 }
 
 StreamServer::~StreamServer() {
   clients_.clear();
   if (listen_fd_ >= 0) ::close(listen_fd_);
-  if (!unix_path_.empty()) ::unlink(unix_path_.c_str());
+  // Removed only if it is still ours (not another daemon's that replaced it).
+  struct stat st {};
+  if (!unix_path_.empty() && ::lstat(unix_path_.c_str(), &st) == 0 && st.st_dev == unix_device_ &&
+      st.st_ino == unix_inode_) {
+    ::unlink(unix_path_.c_str());
+  }
 }
 
 void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
-  fds.push_back({listen_fd_, POLLIN, 0});
+  const bool accepting = steady_seconds() >= accept_paused_until_s_;
+  fds.push_back({listen_fd_, static_cast<short>(accepting ? POLLIN : 0), 0});
   for (const auto& c : clients_) {
     fds.push_back({c->fd(), static_cast<short>(POLLIN | (c->has_output() ? POLLOUT : 0)), 0});
   }
@@ -101,7 +158,21 @@ void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
 void StreamServer::accept_clients() {
   for (;;) {
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return;
+    if (fd < 0) {
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+        pause_accepting(errno);
+      }
+      return;
+    }
+    if (clients_.size() >= max_clients_) {
+      ++refused_clients_;
+      const std::string refusal = format_error("too many clients (the limit is " +
+                                               std::to_string(max_clients_) + "): closing");
+      [[maybe_unused]] const ssize_t n =
+          ::send(fd, refusal.data(), refusal.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+      ::close(fd);
+      continue;
+    }
     // Estimates are small lines sent as they are made: Nagle's algorithm would hold them back
     // for the peer's delayed ACK, 40 ms at a time.
     if (unix_path_.empty()) {
@@ -112,6 +183,20 @@ void StreamServer::accept_clients() {
     client->enqueue(format_version());
     client->flush();
     clients_.push_back(std::move(client));
+  }
+}
+
+void StreamServer::pause_accepting(int error) {
+  const double now = steady_seconds();
+  accept_paused_until_s_ = now + kAcceptPause_s;
+  ++resource_failures_;
+  if (now - resource_logged_at_s_ >= kResourceLogInterval_s) {
+    spdlog::warn(
+        "cannot accept clients: {} ({} times since the last warning); pausing {} s, {} "
+        "clients connected",
+        std::strerror(error), resource_failures_, kAcceptPause_s, clients_.size());
+    resource_logged_at_s_ = now;
+    resource_failures_ = 0;
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <poll.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -20,8 +21,11 @@ namespace imutrack::daemon {
 class StreamServer {
  public:
   /// Where to listen: "HOST:PORT" (IPv4 or [IPv6]; port 0 picks a free one) or "unix:PATH".
+  /// A Unix socket gets unix_socket_mode whatever the umask; a stale socket at its path is
+  /// replaced, anything else there (a file, a live daemon's socket) is refused.
   /// Throws IoError naming the address if it cannot listen.
-  explicit StreamServer(const std::string& address);
+  /// At most max_clients at once: one more is sent an ERROR saying so, and closed.
+  StreamServer(const std::string& address, std::size_t max_clients, unsigned unix_socket_mode);
   ~StreamServer();
 
   /// The address actually bound, e.g. "127.0.0.1:40711" (with the port chosen for port 0).
@@ -37,15 +41,27 @@ class StreamServer {
 
   std::vector<std::unique_ptr<ClientConnection>>& clients() { return clients_; }
   std::uint64_t dropped_lines() const;  ///< over all clients, current and past
+  std::uint64_t refused_clients() const { return refused_clients_; }  ///< over the limit
 
  private:
   void accept_clients();
+  void listen_unix(const std::string& address, unsigned mode);
+  void pause_accepting(int error);
 
   int listen_fd_ = -1;
   std::string bound_;
   std::string unix_path_;
+  std::uint64_t unix_device_ = 0, unix_inode_ = 0;  ///< the socket file this server created
   int port_ = 0;
+  std::size_t max_clients_;
   std::vector<std::unique_ptr<ClientConnection>> clients_;
+  std::uint64_t refused_clients_ = 0;
+  /// Out of descriptors (EMFILE, ENFILE) or memory: the listening socket stays readable, so
+  /// accepting pauses until then (steady-clock seconds) instead of spinning, and says so at most
+  /// once every kResourceLogInterval_s.
+  double accept_paused_until_s_ = 0.0;
+  double resource_logged_at_s_ = -1e300;
+  std::uint64_t resource_failures_ = 0;
   std::uint64_t dropped_by_past_clients_ = 0;
   std::vector<char> gone_;  ///< per client, in handle(): closed this round
 };

@@ -1,0 +1,178 @@
+// What no client, and no other local user or daemon, can do to the daemon: exhaust its memory or
+// descriptors, make it spin, take over or delete what is at its socket path.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon/daemon.hpp"
+#include "imutrack/drivers/io_error.hpp"
+#include "support/line_client.hpp"
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
+
+namespace imutrack {
+namespace {
+
+using nlohmann::json;
+using testing::LineClient;
+
+// A daemon on a device that is never there: the loop, the server and the requests, no samples.
+struct IdleDaemon {
+  std::unique_ptr<daemon::Daemon> daemon;
+  std::thread loop;
+  explicit IdleDaemon(daemon::DaemonConfig config) {
+    spdlog::set_level(spdlog::level::warn);
+    config.device = "/dev/imutrack-absent";
+    config.protocol = "mip";
+    daemon = std::make_unique<daemon::Daemon>(config);
+    loop = std::thread([this] { daemon->run(); });
+  }
+  ~IdleDaemon() {
+    daemon->stop();
+    loop.join();
+  }
+};
+
+daemon::DaemonConfig on_socket(const std::string& path) {
+  daemon::DaemonConfig config;
+  config.listen = "unix:" + path;
+  return config;
+}
+
+std::string what_refuses(const daemon::DaemonConfig& config) {
+  try {
+    IdleDaemon d(config);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DaemonSocket, HasTheModeAskedForWhateverTheUmask) {
+  testing::TempDir dir;
+  const mode_t previous = ::umask(0);  // the most permissive umask a service could inherit
+  for (const unsigned mode : {0660u, 0600u}) {
+    auto config = on_socket(dir.file("imutrack.sock"));
+    config.socket_mode = mode;
+    IdleDaemon d(config);
+    struct stat st {};
+    ASSERT_EQ(::lstat(dir.file("imutrack.sock").c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 0777, mode);
+  }
+  ::umask(previous);
+}
+
+TEST(DaemonSocket, RemovesOnlyAStaleSocketAndNeverTakesOverALiveOne) {
+  testing::TempDir dir;
+  const std::string path = dir.file("imutrack.sock");
+  // A regular file at the path is the user's: refused, and left as it was.
+  dir.write("imutrack.sock", "not a socket\n");
+  EXPECT_NE(what_refuses(on_socket(path)).find("the path exists and is not a socket"),
+            std::string::npos);
+  EXPECT_EQ(testing::read_file(path), "not a socket\n");
+  std::filesystem::remove(path);
+  // A stale socket (its daemon died without removing it) is replaced.
+  {
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un sa{};
+    sa.sun_family = AF_UNIX;
+    std::strncpy(sa.sun_path, path.c_str(), sizeof sa.sun_path - 1);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0);
+    ::close(fd);
+  }
+  IdleDaemon first(on_socket(path));
+  // A second daemon on the same path is refused, and the first keeps serving.
+  EXPECT_NE(what_refuses(on_socket(path)).find("another daemon is listening on it"),
+            std::string::npos);
+  LineClient client("unix:" + path);
+  EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
+}
+
+long resident_kib() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+TEST(DaemonClients, AreLimitedAndCostLittleWhileIdle) {
+  testing::TempDir dir;
+  auto config = on_socket(dir.file("imutrack.sock"));
+  config.max_clients = 300;
+  IdleDaemon d(config);
+  const long before_kib = resident_kib();
+  std::vector<std::unique_ptr<LineClient>> clients;
+  for (int k = 0; k < 300; ++k) {
+    clients.push_back(std::make_unique<LineClient>(config.listen));
+    ASSERT_EQ(json::parse(clients.back()->line())["class"], "VERSION") << "client " << k;
+  }
+  // 256 KiB each before the output buffers grew on demand: 75 MiB here.
+  EXPECT_LT(resident_kib() - before_kib, 20 * 1024);
+  LineClient one_more(config.listen);
+  const json refusal = json::parse(one_more.line());
+  EXPECT_EQ(refusal["class"], "ERROR");
+  EXPECT_NE(refusal["message"].get<std::string>().find("too many clients (the limit is 300)"),
+            std::string::npos);
+  EXPECT_EQ(one_more.line(0.5), "");  // and closed
+  clients.back()->send("?DEVICE;\n");
+  const json device = json::parse(clients.back()->line());
+  EXPECT_EQ(device["clients"], 300);
+  EXPECT_EQ(device["refused_clients"], 1);
+}
+
+double cpu_seconds_of(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  std::istringstream fields(text.substr(text.rfind(')') + 2));
+  std::string field;
+  long ticks = 0;
+  for (int k = 3; k <= 15 && fields >> field; ++k) {
+    if (k == 14 || k == 15) ticks += std::stol(field);  // utime, stime
+  }
+  return static_cast<double>(ticks) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// Out of descriptors, accept() fails and the listening socket stays readable: the loop must
+// pause accepting, not spin, say so once, and accept again when descriptors are free.
+TEST(DaemonClients, RunningOutOfDescriptorsNeitherSpinsNorStopsTheDaemon) {
+  testing::TempDir dir;
+  const std::string socket = "unix:" + dir.file("imutrack.sock");
+  const std::string script = "ulimit -n 48; exec " + std::string(IMUTRACK_BINARY) +
+                             " run --device /dev/imutrack-absent --protocol mip --listen " +
+                             socket + " 2>" + dir.file("run.err") + " & echo $! >" +
+                             dir.file("pid");
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const pid_t pid = std::stoi(testing::read_file(dir.file("pid")));
+  std::vector<std::unique_ptr<LineClient>> clients;
+  for (int k = 0; k < 60; ++k) clients.push_back(std::make_unique<LineClient>(socket));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double cpu_start_s = cpu_seconds_of(pid);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const double cpu_s = cpu_seconds_of(pid) - cpu_start_s;
+  EXPECT_LT(cpu_s, 0.25);  // a spinning loop takes the whole second
+  clients.clear();
+  LineClient after(socket);
+  EXPECT_EQ(json::parse(after.line(3.0))["class"], "VERSION");
+  ::kill(pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string log = testing::read_file(dir.file("run.err"));
+  EXPECT_NE(log.find("cannot accept clients: Too many open files"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace imutrack
