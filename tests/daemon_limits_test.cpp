@@ -1,7 +1,9 @@
 // What no client, and no other local user or daemon, can do to the daemon: exhaust its memory or
 // descriptors, make it spin, take over or delete what is at its socket path.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -132,6 +134,36 @@ TEST(DaemonClients, AreLimitedAndCostLittleWhileIdle) {
   const json device = json::parse(clients.back()->line());
   EXPECT_EQ(device["clients"], 300);
   EXPECT_EQ(device["refused_clients"], 1);
+}
+
+// A burst of connects arriving while the loop is busy waits in the kernel's accept queue. With a
+// short queue (16) the rest of the burst is dropped and each client retries its SYN a second
+// later; the queue is the kernel's cap, so a burst of 200 all connect at once.
+TEST(DaemonClients, ABurstOfConnectsIsQueuedNotDropped) {
+  daemon::StreamServer server("127.0.0.1:0", 256, 0660);  // nobody accepts: a busy loop
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_port = htons(static_cast<std::uint16_t>(server.port()));
+  sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::vector<int> fds;
+  int connected = 0;
+  for (int k = 0; k < 200; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    fds.push_back(fd);
+    ::connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa);  // completes in the background
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // well short of a SYN retry
+  for (const int fd : fds) {
+    int error = -1;
+    socklen_t len = sizeof error;
+    pollfd p{fd, POLLOUT, 0};
+    if (::poll(&p, 1, 0) == 1 && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &error, &len) == 0 &&
+        error == 0) {
+      ++connected;
+    }
+    ::close(fd);
+  }
+  EXPECT_EQ(connected, 200);
 }
 
 double cpu_seconds_of(pid_t pid) {
