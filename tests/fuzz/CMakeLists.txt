@@ -14,3 +14,7 @@ add_executable(fuzz_request request_fuzzer.cpp ${PROJECT_SOURCE_DIR}/apps/imutra
 target_include_directories(fuzz_request PRIVATE ${PROJECT_SOURCE_DIR}/apps/imutrack)
 target_link_libraries(fuzz_request PRIVATE imutrack::drivers nlohmann_json::nlohmann_json)
 target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)
+# The whole request path of a daemon: connection, line splitting, request, reply.
+add_executable(fuzz_daemon daemon_request_fuzzer.cpp)
+target_link_libraries(fuzz_daemon PRIVATE imutrack_commands)
+target_link_options(fuzz_daemon PRIVATE -fsanitize=fuzzer)

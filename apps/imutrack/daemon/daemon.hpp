@@ -42,12 +42,16 @@ class Daemon final : private SampleSink {
 
   const std::string& listen_address() const { return server_->bound_address(); }
 
+  /// Answers one request line of a client: queues the reply on it (or, for ?BIAS, registers it
+  /// for the answer to come). Total: any bytes, any length, never throws. The loop calls it for
+  /// every line the server receives; public so the fuzzer can drive the whole path.
+  void handle_request(ClientConnection& client, std::string_view line);
+
  private:
   void on_sample(const DeviceSample& s) override;
   void open_device();
   void close_device(const char* why);
   void read_device();
-  void handle_request(ClientConnection& client, std::string_view line);
   std::string device_report() const;
   void flush_recordings();
   void finish_bias();
