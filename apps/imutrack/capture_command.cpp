@@ -44,7 +44,8 @@ std::function<int()> add_capture_command(CLI::App& app) {
                                      {"start", utc_now_iso8601()}});
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    std::fprintf(stderr, "capturing %s into %s\n", port->describe().c_str(), a->output.c_str());
+    // A recording: an existing file is never overwritten, the next free name is taken instead.
+    std::fprintf(stderr, "capturing %s into %s\n", port->describe().c_str(), writer.path().c_str());
     const double start = host_monotonic_s();
     double last_flush = start;
     std::uint64_t bytes = 0;
