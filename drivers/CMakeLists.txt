@@ -24,7 +24,8 @@ add_library(imutrack_drivers
   src/serial_port.cpp
   src/raw_capture.cpp
   src/emulated_imu.cpp
-  src/decoded_sample_source.cpp)
+  src/decoded_sample_source.cpp
+  src/sample_clock.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker

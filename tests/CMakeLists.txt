@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(imutrack_tests
   support/synthetic_motion.cpp
+  support/serial_delivery.cpp
   s3_test.cpp
   gyro_integrator_test.cpp
   tracker_test.cpp
@@ -24,6 +25,7 @@ add_executable(imutrack_tests
   broad_trials_test.cpp
   output_safety_test.cpp
   output_file_test.cpp
+  sample_clock_test.cpp
   correction_block_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp

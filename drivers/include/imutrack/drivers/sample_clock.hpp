@@ -1,0 +1,107 @@
+// Times for the samples of a device without a clock of its own (WitMotion, the ascii stream,
+// VectorNav ASCII), reconstructed from the arrival times of the chunks that carried them and
+// their order alone: never a chunk's raw arrival time (two samples in one chunk would share it),
+// never an assumed rate.
+//
+// The model is the device's: sample k is taken at t_k = t_0 + k·T, and reaches the host at
+// a_k = t_k + d_k, after a transport delay d_k ≥ 0 that USB-serial adapters make bursty (an FTDI
+// chip holds bytes for its 16 ms latency timer or until a 62-byte packet is full). So:
+// - the period T is the slope of arrival time over sample index: a least-squares fit over the
+//   last tau_period_s, unbiased by delays that come and go, and following the crystal's drift;
+// - a sample is never after the bytes that carried it, and the samples of one chunk were taken a
+//   period apart, so sample j of n in a chunk that arrived at a is at most a − (n−1−j)·T;
+// - between those bounds the estimate advances by T a sample, a little faster (creep), so that it
+//   settles onto the lower envelope of the arrivals: the samples that came with the least delay.
+//   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010).
+// - a frame lost on the way (the decoder skipped bytes: without that, no frame is lost) shows as
+//   every later arrival coming a period later than the estimate: when the least lateness over
+//   gap_window_s after the loss exceeds ~half a period, the missing periods are counted and
+//   skipped, so the tracker sees a missing sample, not a long one. Lateness alone is no evidence:
+//   an adapter's packets can beat with the sample period and arrive late for seconds. A pause
+//   longer than max_delay_s is skipped at once.
+//
+// Causal: a chunk's samples are timed when it arrives (only the very first chunk, if it holds
+// several samples, waits for the second, which tells the period). No allocation, no throw.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace imutrack {
+
+struct SampleClockParams {
+  /// Least fraction of a period by which the estimate runs ahead of the fitted period per
+  /// sample, so it settles onto the least-delayed arrivals rather than drifting early. The creep
+  /// used is larger while the fit is uncertain: three standard errors of the fitted period.
+  /// 2e-5 of a period is 20 µs a second: what a crystal's drift (ppm over minutes) needs.
+  double creep = 2e-5;
+  double tau_period_s = 20.0;  ///< memory of the period fit, s: long next to the delays' spread
+  /// After bytes were lost, a lost frame is declared when every chunk over this long arrived
+  /// more than gap_threshold periods after the estimate, s: long enough to hold least-delayed
+  /// chunks.
+  double gap_window_s = 0.5;
+  double gap_threshold = 0.6;  ///< periods of lateness over the whole window that mean a loss
+  /// A chunk whose first sample could not have been taken until this long after the estimate
+  /// ends a pause at once, s: longer than any transport delay (FTDI's latency timer: 16 ms).
+  double max_delay_s = 0.1;
+  double settle_s = 2.0;  ///< no loss is declared before the period fit has this much data, s
+};
+
+struct SampleClockCounters {
+  std::uint64_t samples = 0;          ///< timed
+  std::uint64_t missing_periods = 0;  ///< samples the device sent that never arrived
+  std::uint64_t pauses = 0;           ///< gaps longer than max_delay_s
+};
+
+class SampleClock {
+ public:
+  explicit SampleClock(SampleClockParams params = {}) : params_(params) {}
+
+  /// The n samples whose last bytes arrived in one chunk at arrival_s (host monotonic clock,
+  /// seconds), oldest first; bytes_lost if the decoder skipped bytes since the previous chunk
+  /// (a frame may be missing). Writes the times of the samples not yet timed to out and returns
+  /// how many: pending + n, or 0 while the period is unknown (the first chunk holding several
+  /// samples: its samples are timed with the next chunk's). out must hold pending() + n.
+  std::size_t time_chunk(double arrival_s, std::size_t n, std::span<double> out,
+                         bool bytes_lost = false);
+
+  /// Samples given to time_chunk() and not timed yet.
+  std::size_t pending() const { return pending_n_; }
+  /// The fitted period, s (0 until known).
+  double period_s() const { return period_s_; }
+  /// The creep in use (see SampleClockParams::creep).
+  double creep() const { return creep_; }
+  const SampleClockCounters& counters() const { return counters_; }
+
+ private:
+  void fit(double arrival_s, double index);
+  void watch_for_loss(double arrival_s, double lateness_s);
+  std::size_t time_with_period(double arrival_s, std::size_t n, double* out);
+
+  SampleClockParams params_;
+  SampleClockCounters counters_;
+  bool started_ = false;
+  double period_s_ = 0.0;
+  double last_t_s_ = 0.0;   ///< time given to the latest sample
+  double index_ = -1.0;     ///< device sample index of the latest sample (missing ones counted)
+  double skip_ = 0.0;       ///< periods to skip before the next sample (a loss just found)
+  std::size_t pending_n_ = 0;
+  double pending_arrival_s_ = 0.0;
+
+  // Exponentially weighted least squares of arrival time over sample index.
+  double fit_start_s_ = 0.0;
+  double fit_last_s_ = 0.0;
+  double weight_ = 0.0, mean_index_ = 0.0, mean_arrival_s_ = 0.0;
+  double index_var_ = 0.0, covariance_ = 0.0, arrival_var_ = 0.0;
+  double creep_ = 1e-2;  ///< the creep in use: params_.creep, or more while the fit is young
+
+  // Least lateness (arrival minus the estimate of the chunk's last sample) in two half windows,
+  // watched after bytes were lost.
+  int loss_blocks_left_ = 0;  ///< half windows still to watch; 0: no loss suspected
+  int loss_blocks_seen_ = 0;
+  double block_start_s_ = 0.0;
+  double block_min_s_ = 1e300, previous_block_min_s_ = 1e300;
+};
+
+}  // namespace imutrack

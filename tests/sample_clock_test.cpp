@@ -1,0 +1,169 @@
+// SampleClock against a simulated USB-serial adapter with known true times: no sample lost, none
+// sharing a time, none after its bytes arrived, and the times close to the true ones.
+#include "imutrack/drivers/sample_clock.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "support/serial_delivery.hpp"
+
+namespace imutrack {
+namespace {
+
+struct TimingError {
+  std::size_t timed = 0;
+  double offset_s = 0;           ///< the stream's least transport delay
+  double rms_s = 0, worst_s = 0;  ///< of the times less that offset, after the first second
+  bool increasing = true, causal = true;
+};
+
+// The error of each time against the true one plus the stream's least delay: a sample cannot be
+// seen before its last byte has crossed the wire and the adapter, and no host-side estimate can
+// tell that constant from the sensor's own (it shifts every orientation by the same time).
+TimingError time_stream(const testing::SerialDelivery& d, SampleClock& clock,
+                        const std::vector<bool>& lost_bytes = {}) {
+  std::vector<double> times, out(4096);
+  std::vector<double> arrivals;  // per sample: its chunk's arrival
+  TimingError e;
+  e.offset_s = 1e300;
+  std::size_t delivered = 0;
+  for (std::size_t i = 0; i < d.chunks.size(); ++i) {
+    const auto& c = d.chunks[i];
+    delivered += c.samples;
+    e.offset_s = std::min(e.offset_s, c.arrival_s - d.true_times_s[delivered - 1]);
+    const bool lost = i < lost_bytes.size() && lost_bytes[i];
+    const std::size_t n = clock.time_chunk(c.arrival_s, c.samples, out, lost);
+    times.insert(times.end(), out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
+    arrivals.insert(arrivals.end(), c.samples, c.arrival_s);
+  }
+  e.timed = times.size();
+  double sum2 = 0;
+  std::size_t counted = 0;
+  for (std::size_t k = 0; k < times.size() && k < d.true_times_s.size(); ++k) {
+    if (k > 0 && !(times[k] > times[k - 1])) e.increasing = false;
+    if (times[k] > arrivals[k]) e.causal = false;
+    if (d.true_times_s[k] < d.true_times_s.front() + 1.0) continue;
+    const double err = times[k] - d.true_times_s[k] - e.offset_s;
+    sum2 += err * err, ++counted;
+    e.worst_s = std::max(e.worst_s, std::abs(err));
+  }
+  e.rms_s = std::sqrt(sum2 / static_cast<double>(counted));
+  return e;
+}
+
+struct Stream {
+  const char* name;
+  double rate_hz;
+  std::size_t bytes_per_sample;
+  double baud_bytes_per_s;
+};
+
+// WitMotion (three 11-byte packets a sample) and a text line of ~60 bytes (the ascii stream,
+// VectorNav ASCII), at the baud rates such streams need, through an FTDI-like adapter.
+constexpr Stream kStreams[] = {
+    {"WitMotion 100 Hz, 115200 baud", 100.0, 33, 11520.0},
+    {"WitMotion 285 Hz, 115200 baud", 285.0, 33, 11520.0},
+    {"WitMotion 1 kHz, 921600 baud", 1000.0, 33, 92160.0},
+    {"text 100 Hz, 115200 baud", 100.0, 60, 11520.0},
+    {"text 1 kHz, 921600 baud", 1000.0, 60, 92160.0},
+    {"WitMotion 285 Hz, pty", 285.0, 33, 0.0},
+};
+
+TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
+  for (const Stream& stream : kStreams) {
+    testing::SerialDeliveryModel model;
+    model.rate_hz = stream.rate_hz;
+    model.seconds = 120.0;
+    model.bytes_per_sample = stream.bytes_per_sample;
+    model.baud_bytes_per_s = stream.baud_bytes_per_s;
+    const auto d = testing::simulate_serial_delivery(model);
+    SampleClock clock;
+    const TimingError e = time_stream(d, clock);
+    EXPECT_EQ(e.timed, d.true_times_s.size()) << stream.name;
+    EXPECT_TRUE(e.increasing) << stream.name;
+    EXPECT_TRUE(e.causal) << stream.name;
+    EXPECT_LT(e.rms_s, 0.5e-3) << stream.name;
+    // The worst is where the adapter's packets beat with the samples and the least delay has not
+    // been seen yet: the estimate cannot be earlier than every arrival so far (1.8 ms for text
+    // lines at 100 Hz, 0.3 ms at 285 Hz and up).
+    EXPECT_LT(e.worst_s, 2e-3) << stream.name;
+    EXPECT_EQ(clock.counters().missing_periods, 0u) << stream.name;
+    EXPECT_NEAR(clock.period_s() * stream.rate_hz, 1.0, 1e-4) << stream.name;  // 80 ppm fast
+  }
+}
+
+TEST(SampleClock, ALostFrameIsAMissingPeriodNotALongInterval) {
+  testing::SerialDeliveryModel model;
+  model.rate_hz = 285.0;
+  model.seconds = 20.0;
+  model.baud_bytes_per_s = 11520.0;
+  auto d = testing::simulate_serial_delivery(model);
+  // A frame corrupted on the wire at t ≈ 10 s: its sample never arrives, the decoder skips bytes.
+  std::size_t k = 0, i = 0;
+  while (d.true_times_s[k] < 11.0) k += d.chunks[i++].samples;
+  --d.chunks[i].samples;
+  d.true_times_s.erase(d.true_times_s.begin() + static_cast<std::ptrdiff_t>(k));
+  std::vector<bool> lost(d.chunks.size(), false);
+  lost[i] = true;
+  SampleClock clock;
+  const TimingError e = time_stream(d, clock, lost);
+  EXPECT_EQ(clock.counters().missing_periods, 1u);
+  EXPECT_TRUE(e.increasing);
+  EXPECT_TRUE(e.causal);
+  // Until the loss is seen (one window) the samples are a period early; then on time again.
+  EXPECT_LT(e.rms_s, 1e-3);
+  EXPECT_LT(e.worst_s, 1.0 / model.rate_hz + 1.5e-3);
+}
+
+TEST(SampleClock, APauseIsSkippedAtOnce) {
+  testing::SerialDeliveryModel model;
+  model.rate_hz = 100.0;
+  model.seconds = 30.0;
+  model.baud_bytes_per_s = 11520.0;
+  auto d = testing::simulate_serial_delivery(model);
+  // The sensor stops streaming for 2 s at t ≈ 15 s (a reconfiguration), then goes on.
+  double removed_until = 0;
+  std::size_t k = 0;
+  for (auto& c : d.chunks) {
+    k += c.samples;
+    if (d.true_times_s[k - 1] > 15.0 && removed_until == 0) removed_until = c.arrival_s + 2.0;
+  }
+  for (std::size_t i = 0, first = 0; i < d.chunks.size(); first += d.chunks[i++].samples) {
+    if (removed_until > 0 && d.true_times_s[first] > removed_until - 2.0) {
+      for (std::size_t j = first; j < d.true_times_s.size(); ++j) d.true_times_s[j] += 2.0;
+      for (std::size_t j = i; j < d.chunks.size(); ++j) d.chunks[j].arrival_s += 2.0;
+      break;
+    }
+  }
+  SampleClock clock;
+  const TimingError e = time_stream(d, clock);
+  EXPECT_EQ(clock.counters().pauses, 1u);
+  EXPECT_EQ(clock.counters().missing_periods, 200u);  // 2 s at 100 Hz
+  EXPECT_TRUE(e.increasing);
+  EXPECT_TRUE(e.causal);
+  // The first chunk after the pause is placed at its latest (its delay is not known yet); each
+  // less delayed one after it brings the estimate back towards the true times.
+  EXPECT_LT(e.rms_s, 1e-3);
+  EXPECT_LT(e.worst_s, 1.0 / model.rate_hz);
+}
+
+TEST(SampleClock, TheFirstChunkOfSeveralSamplesWaitsForTheSecond) {
+  SampleClock clock;
+  std::vector<double> out(8);
+  EXPECT_EQ(clock.time_chunk(10.0, 3, out), 0u);
+  EXPECT_EQ(clock.pending(), 3u);
+  ASSERT_EQ(clock.time_chunk(10.02, 2, out), 5u);
+  // 2 samples in 20 ms: a period of 10 ms, the first chunk's samples 10 ms apart up to 10.0 s.
+  EXPECT_NEAR(out[0], 9.98, 1e-12);
+  EXPECT_NEAR(out[1], 9.99, 1e-12);
+  EXPECT_NEAR(out[2], 10.0, 1e-12);
+  EXPECT_NEAR(out[3], 10.01, 1e-6);
+  EXPECT_NEAR(out[4], 10.02, 1e-6);
+  EXPECT_EQ(clock.pending(), 0u);
+}
+
+}  // namespace
+}  // namespace imutrack
