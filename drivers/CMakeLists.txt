@@ -25,7 +25,8 @@ add_library(imutrack_drivers
   src/raw_capture.cpp
   src/emulated_imu.cpp
   src/decoded_sample_source.cpp
-  src/sample_clock.cpp)
+  src/sample_clock.cpp
+  src/clockless_timing.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker

@@ -14,6 +14,8 @@
 #include "imutrack/drivers/encoder.hpp"
 #include "imutrack/drivers/sample_log_reader.hpp"
 #include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/tracker/s3.hpp"
+#include "imutrack/tracker/tracker.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/line_client.hpp"
 #include "support/run_command.hpp"
@@ -482,6 +484,82 @@ TEST(Daemon, ARestartOrAReopenWithoutRotationKeepsEveryRowRecorded) {
   }
   for (std::size_t k = 1; k < times.size(); ++k) {
     ASSERT_NEAR(times[k] - times[k - 1], 1.0 / 200.0, 1e-4) << "sample " << k;
+  }
+}
+
+// Sensors without a clock, delivered as a USB-serial adapter does (62-byte packets or a 16 ms
+// latency timer, jitter, a crystal 80 ppm fast): every sample arrives, none shares a time, the
+// times follow the true ones, and the orientation is the one the true times give.
+TEST(Daemon, ClocklessDevicesBehindABurstyAdapterLoseNoSampleAndKeepTheirTimes) {
+  struct Case {
+    const char* protocol;
+    double rate_hz;
+  };
+  for (const Case c : {Case{"witmotion", 285.0}, Case{"ascii", 100.0}, Case{"witmotion", 1000.0}}) {
+    testing::TempDir dir;
+    EmulatorOptions e;
+    e.protocol = c.protocol;
+    e.adapter_latency_s = 0.016;
+    e.jitter_s = 0.0003;
+    e.crystal_ppm = 80.0;
+    e.baud = c.rate_hz > 500 ? 921600 : 115200;
+    e.keep_true_times = true;
+    daemon::DaemonConfig config;
+    config.record_path = dir.file("samples.csv");
+    auto samples = coning(c.rate_hz, 4.0);
+    Rig rig(e, samples, config);
+    std::atomic<bool> done{false};
+    rig.device = std::thread([&] {
+      rig.imu->run(rig.stop);
+      done = true;
+    });
+    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    LineClient client(rig.address());
+    client.send("?DEVICE;\n");
+    const json device = wait_for(client, "DEVICE");
+    rig.daemon->stop();
+    rig.server.join();
+    const std::string name = std::string(c.protocol) + " at " + std::to_string(c.rate_hz) + " Hz";
+    EXPECT_EQ(device["out_of_order"], 0) << name << ": " << device.dump();
+    EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
+    std::vector<ImuSample> recorded;
+    SampleLogReader reader(config.record_path);
+    for (ImuSample s; reader.next(s);) recorded.push_back(s);
+    const std::vector<double>& truth = rig.imu->true_times_s();
+    ASSERT_EQ(recorded.size(), truth.size()) << name;  // no sample lost
+    // After the first second: the times less their typical delay (no receiver can see that: a
+    // frame is complete only when its last byte is in, and the adapter holds it on), and the
+    // orientation from them against the same samples at their true times (the gyro alone: the
+    // coning's accelerometer here is not consistent with its motion).
+    std::size_t first = 0;
+    while (truth[first] - truth.front() < 1.0) ++first;
+    std::vector<double> delays;
+    for (std::size_t k = first; k < truth.size(); ++k) delays.push_back(recorded[k].t_s - truth[k]);
+    std::nth_element(delays.begin(), delays.begin() + delays.size() / 2, delays.end());
+    const double typical = delays[delays.size() / 2];
+    double worst = 0;
+    for (std::size_t k = first; k + 1 < truth.size(); ++k) {
+      worst = std::max(worst, std::abs(recorded[k].t_s - truth[k] - typical));
+      EXPECT_GT(recorded[k + 1].t_s, recorded[k].t_s) << name << ", sample " << k;
+    }
+    EXPECT_LT(worst, 0.5 / c.rate_hz + 4e-3) << name;
+    TrackerParams gyro_only;
+    gyro_only.mode = TrackingMode::gyro;
+    Tracker estimated(gyro_only), ideal(gyro_only);
+    double angle2 = 0;
+    for (std::size_t k = first; k < truth.size(); ++k) {
+      ImuSample at_true = recorded[k];
+      at_true.t_s = truth[k];
+      const double a =
+          s3::rotation_angle(estimated.update(recorded[k]).q.conjugate() * ideal.update(at_true).q);
+      angle2 += a * a;
+    }
+    // 0.03 and 0.05 deg for WitMotion; 0.14-0.16 deg for the 100 Hz text lines, whose least
+    // delay this short run finds only after 1.75 s (a step of 6 ms at 0.6 rad/s).
+    const double rms_deg =
+        std::sqrt(angle2 / static_cast<double>(truth.size() - first)) * 180 / std::numbers::pi;
+    EXPECT_LT(rms_deg, c.rate_hz > 200 ? 0.1 : 0.25) << name;
   }
 }
 

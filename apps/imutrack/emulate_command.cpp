@@ -45,7 +45,22 @@ std::function<int()> add_emulate_command(CLI::App& app) {
       ->check(cli::positive_number);
   cmd->add_option("--reconnect-after", o->reconnect_after_s, "Seconds unplugged (default 1)")
       ->check(cli::non_negative_number);
-  cmd->add_option("--seed", o->seed, "Seed of the fault injection");
+  cmd->add_option("--seed", o->seed, "Seed of the fault injection and the jitter");
+  cmd->add_option("--crystal-ppm", o->crystal_ppm,
+                  "The sensor's clock runs this many parts per million fast (default 0)");
+  cmd->add_option("--crystal-drift-ppm", o->crystal_drift_ppm,
+                  "... and drifts by this much either way over 4 minutes (default 0)")
+      ->check(cli::non_negative_number);
+  cmd->add_option("--adapter-latency", o->adapter_latency_s,
+                  "Deliver through a USB-serial adapter with this latency timer, s (FTDI: 0.016): "
+                  "bytes come in 62-byte packets or when the timer runs out (default 0: none)")
+      ->check(cli::non_negative_number);
+  cmd->add_option("--adapter-baud", o->baud,
+                  "With --adapter-latency: the sensor's baud rate, bytes reaching the adapter as a "
+                  "UART sends them (default 0: a frame at once)")
+      ->check(cli::non_negative_number);
+  cmd->add_option("--jitter", o->jitter_s, "Each packet leaves up to this much later, s")
+      ->check(cli::non_negative_number);
 
   return [o, log, disconnect]() {
     if (*disconnect > 0) o->disconnect_after_s = *disconnect;

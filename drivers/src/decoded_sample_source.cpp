@@ -41,7 +41,12 @@ bool DecodedSampleSource::next(ImuSample& sample) {
       continue;
     }
     if (r.status == ReadResult::data) {
-      decoder_->feed(std::span(chunk_).first(r.bytes), r.host_time_s, *this);
+      const auto bytes = std::span(chunk_).first(r.bytes);
+      if (has_receive_times_) {
+        timing_.feed(*decoder_, bytes, r.host_time_s, *this);
+      } else {
+        decoder_->feed(bytes, r.host_time_s, *this);  // device times, or none to be had
+      }
       if (untimed_) {
         throw IoError(bytes_->describe() + ": " + std::string(decoder_->protocol()) +
                       " samples carry no device time, and a plain dump has no receive times: "

@@ -9,7 +9,9 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 #include <thread>
 
@@ -113,6 +115,52 @@ void EmulatedImu::send(std::vector<std::uint8_t>& bytes) {
   counters_.bytes_sent += done;
 }
 
+void EmulatedImu::flush_adapter() {
+  if (adapter_.empty()) return;
+  if (options_.jitter_s > 0) {
+    sleep_s(std::uniform_real_distribution<double>(0.0, options_.jitter_s)(rng_));
+  }
+  send(adapter_);
+  adapter_.clear();
+}
+
+// Bytes the sensor puts on the wire at `due`: written at once, or sent through the adapter, which
+// forwards them when a packet is full or its latency timer runs out (in wait_until()).
+void EmulatedImu::deliver(std::vector<std::uint8_t>& bytes, double due) {
+  if (options_.adapter_latency_s <= 0) {
+    send(bytes);
+    return;
+  }
+  const double byte_s = options_.baud > 0 ? 10.0 / options_.baud : 0.0;
+  for (const std::uint8_t b : bytes) {
+    wire_free_s_ = std::max(wire_free_s_, due) + byte_s;
+    wire_.push_back({b, wire_free_s_});
+  }
+}
+
+bool EmulatedImu::wait_until(double deadline, const std::atomic<bool>& stop) {
+  const double never = 1e300;
+  while (options_.adapter_latency_s > 0) {
+    // The next event: a packet filling up, or the latency timer of the bytes it holds.
+    const std::size_t room = options_.adapter_packet_bytes - adapter_.size();
+    const double full_s = wire_.size() >= room ? wire_[room - 1].arrives_s : never;
+    const double timer_from_s = !adapter_.empty()
+                                    ? adapter_timer_start_s_
+                                    : (!wire_.empty() ? wire_.front().arrives_s : never);
+    const double next_s = std::min(full_s, timer_from_s + options_.adapter_latency_s);
+    if (next_s > deadline) break;
+    if (!sleep_until(next_s, stop)) return false;
+    if (adapter_.empty() && !wire_.empty()) adapter_timer_start_s_ = wire_.front().arrives_s;
+    while (!wire_.empty() && wire_.front().arrives_s <= next_s &&
+           adapter_.size() < options_.adapter_packet_bytes) {
+      adapter_.push_back(wire_.front().value);
+      wire_.pop_front();
+    }
+    flush_adapter();
+  }
+  return sleep_until(deadline, stop);
+}
+
 EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
   if (samples_.empty()) return counters_;
   const double start = host_monotonic_s();
@@ -122,12 +170,18 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
   do {
     const double t0 = samples_.front().t_s;
     for (const ImuSample& sample : samples_) {
-      const double due = start + (played_s + sample.t_s - t0) / options_.speed;
-      if (!sleep_until(due, stop)) return counters_;
+      // The sensor's own clock says sample.t_s; a crystal running fast reaches it earlier.
+      const double sensor_s = (played_s + sample.t_s - t0) / options_.speed;
+      const double ppm = options_.crystal_ppm + options_.crystal_drift_ppm *
+                                                    std::sin(2 * std::numbers::pi * sensor_s / 240);
+      const double due = start + sensor_s / (1.0 + 1e-6 * ppm);
+      if (!wait_until(due, stop)) return counters_;
       if (options_.disconnect_after_s && !disconnected &&
           host_monotonic_s() - start >= *options_.disconnect_after_s) {
         disconnected = true;
         ++counters_.disconnects;
+        adapter_.clear();  // what the adapter held goes with it
+        wire_.clear();
         close_pty();
         if (!options_.link_path.empty()) ::unlink(options_.link_path.c_str());
         if (!sleep_until(host_monotonic_s() + options_.reconnect_after_s, stop)) return counters_;
@@ -137,7 +191,8 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
       shifted.t_s = played_s + sample.t_s - t0;
       bytes.clear();
       encoder_->encode(shifted, bytes);
-      send(bytes);
+      if (options_.keep_true_times) true_times_s_.push_back(due);
+      deliver(bytes, due);
       ++counters_.samples_sent;
     }
     played_s += samples_.back().t_s - t0 +
@@ -145,6 +200,9 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
                                            static_cast<double>(samples_.size() - 1)
                                      : 0.0);
   } while (options_.loop && !stop.load());
+  for (const WireByte& b : wire_) adapter_.push_back(b.value);
+  wire_.clear();
+  flush_adapter();
   drain(stop);
   return counters_;
 }

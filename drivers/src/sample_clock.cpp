@@ -82,7 +82,7 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
         std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
     for (std::size_t j = 0; j < n; ++j) out[j] = last_t_s_ + static_cast<double>(j + 1) * spacing;
   } else {
-    double t = last_t_s_ + skip_ * period;
+    double t = last_t_s_ + skip_ * period + raise_s_;
     for (std::size_t j = 0; j < n; ++j) {
       t = std::min(t + step, latest(j));
       out[j] = t;
@@ -90,6 +90,7 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
   }
   index_ += skip_ + static_cast<double>(n);
   skip_ = 0.0;
+  raise_s_ = 0.0;
   last_t_s_ = out[n - 1];
   counters_.samples += n;
   watch_for_loss(arrival_s, arrival_s - last_t_s_);
@@ -98,11 +99,20 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
 }
 
 void SampleClock::watch_for_loss(double arrival_s, double lateness_s) {
-  if (loss_blocks_left_ == 0) return;
+  const bool settled = arrival_s - fit_start_s_ >= params_.settle_s;
+  if (loss_blocks_left_ == 0 && settled) return;
   block_min_s_ = std::min(block_min_s_, lateness_s);
   if (arrival_s - block_start_s_ < 0.5 * params_.gap_window_s) return;
   const double window_min_s = std::min(block_min_s_, previous_block_min_s_);
-  const bool settled = arrival_s - fit_start_s_ >= params_.settle_s;
+  if (loss_blocks_left_ == 0) {
+    // Young: every chunk of the window came late by this, so the estimate runs early of them.
+    if (window_min_s < 1e299 && window_min_s > 0.0)
+      raise_s_ = std::min(window_min_s, 0.5 * period_s_);
+    previous_block_min_s_ = block_min_s_ - raise_s_;
+    block_min_s_ = 1e300;
+    block_start_s_ = arrival_s;
+    return;
+  }
   ++loss_blocks_seen_;
   --loss_blocks_left_;
   if (settled && loss_blocks_seen_ >= 2 && window_min_s > params_.gap_threshold * period_s_) {

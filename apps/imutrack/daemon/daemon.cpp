@@ -90,6 +90,7 @@ void Daemon::open_device() {
     return;
   }
   spdlog::info("device connected: {}", device_->describe());
+  timing_.restart();
   last_open_error_.clear();
   backoff_s_ = 0.1;
   if (ever_connected_) {
@@ -113,7 +114,7 @@ void Daemon::read_device() {
   if (r.status == ReadResult::data) {
     const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
     recorder_->record_bytes(bytes, r.host_time_s);
-    decoder_->feed(bytes, r.host_time_s, *this);
+    timing_.feed(*decoder_, bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
   } else if (r.status == ReadResult::error) {
@@ -123,6 +124,7 @@ void Daemon::read_device() {
 
 void Daemon::on_sample(const DeviceSample& s) {
   if (!s.has_gyro) return;
+  last_time_source_ = s.imu.time_source;
   if (have_previous_sample_ && !resume_pending_ && !(s.imu.t_s > previous_sample_t_s_)) {
     ++out_of_order_;
     return;
@@ -195,6 +197,16 @@ void Daemon::finish_bias() {
   bias_ = BiasRequest{};
 }
 
+std::string Daemon::timing_report() const {
+  const SampleClock& clock = timing_.clock();
+  char period[40];
+  return std::string("{\"from\":") +
+         (last_time_source_ == TimeSource::device ? "\"device clock\"" : "\"arrivals\"") +
+         ",\"period_s\":" + std::string(period, append_fixed(period, clock.period_s(), 9)) +
+         ",\"missing_periods\":" + std::to_string(clock.counters().missing_periods) +
+         ",\"pauses\":" + std::to_string(clock.counters().pauses) + "}";
+}
+
 std::string Daemon::device_report() const {
   DecoderCounters c = past_counters_;
   if (decoder_) c += decoder_->counters();
@@ -219,7 +231,7 @@ std::string Daemon::device_report() const {
          "},\"clients\":" + u(server_->clients().size()) +
          ",\"refused_clients\":" + u(server_->refused_clients()) +
          ",\"dropped_lines\":" + u(server_->dropped_lines()) +
-         ",\"recording\":" + recorder_->report_json() +
+         ",\"recording\":" + recorder_->report_json() + ",\"timing\":" + timing_report() +
          (last_open_error_.empty() ? "" : ",\"error\":" + json_string(last_open_error_)) + "}\n";
 }
 

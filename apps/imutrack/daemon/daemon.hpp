@@ -6,8 +6,9 @@
 //   * line noise: the decoder resynchronises and counts;
 //   * slow clients: their bounded buffers drop the oldest lines.
 // Recordings are flushed at least once a second and on exit, and reopened on request (SIGHUP, for
-// logrotate); a reopen or restart never truncates one (see Recorder). stop() and reopen_recordings() may be called from a signal handler.
-// There is no allocation and no logging per sample.
+// logrotate); a reopen or restart never truncates one (see Recorder). stop() and
+// reopen_recordings() may be called from a signal handler. There is no allocation and no logging
+// per sample.
 #pragma once
 
 #include <atomic>
@@ -21,6 +22,7 @@
 #include "daemon/stream_server.hpp"
 #include "imutrack/calibration/rest_bias.hpp"
 #include "imutrack/drivers/byte_source.hpp"
+#include "imutrack/drivers/clockless_timing.hpp"
 #include "imutrack/drivers/decoder.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
@@ -48,11 +50,12 @@ class Daemon final : private SampleSink {
   void handle_request(ClientConnection& client, std::string_view line);
 
  private:
-  void on_sample(const DeviceSample& s) override;
+  void on_sample(const DeviceSample& s) override;  ///< a sample, timed (see ClocklessTiming)
   void open_device();
   void close_device(const char* why);
   void read_device();
   std::string device_report() const;
+  std::string timing_report() const;
   void flush_recordings();
   void finish_bias();
   void broadcast();
@@ -61,6 +64,8 @@ class Daemon final : private SampleSink {
   std::unique_ptr<StreamServer> server_;
   std::unique_ptr<ByteSource> device_;
   std::unique_ptr<Decoder> decoder_;
+  ClocklessTiming timing_;  ///< times for a device without a clock, from the bytes' arrivals
+  TimeSource last_time_source_ = TimeSource::device;
   DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
   Tracker tracker_;
   std::unique_ptr<Recorder> recorder_;

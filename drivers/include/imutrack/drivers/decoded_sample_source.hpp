@@ -1,6 +1,8 @@
 // Samples decoded from a byte source: a raw capture or plain dump offline, for `decode` and
-// `replay --protocol`. Only samples with a rate reach the caller. A sample whose time does not
-// advance (real Xsens streams interleave messages slightly out of order) is dropped and counted.
+// `replay --protocol`. Only samples with a rate reach the caller. A device without a clock gets
+// its times from the capture's receive times as the daemon gives them (ClocklessTiming). A sample
+// whose device time does not advance (real Xsens streams interleave messages slightly out of
+// order) is dropped and counted.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "imutrack/drivers/byte_source.hpp"
+#include "imutrack/drivers/clockless_timing.hpp"
 #include "imutrack/drivers/decoder.hpp"
 #include "imutrack/drivers/sample_source.hpp"
 
@@ -25,6 +28,7 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
   const DecoderCounters& decoder_counters() const { return decoder_->counters(); }
   std::uint64_t out_of_order() const { return out_of_order_; }
   std::uint64_t without_gyro() const { return without_gyro_; }
+  const SampleClock& clock() const { return timing_.clock(); }
   const ByteSource& bytes() const { return *bytes_; }
 
  private:
@@ -32,6 +36,7 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
 
   std::unique_ptr<ByteSource> bytes_;
   std::unique_ptr<Decoder> decoder_;
+  ClocklessTiming timing_;
   bool has_receive_times_;
   std::vector<std::uint8_t> chunk_;
   std::vector<ImuSample> ready_;

@@ -12,7 +12,9 @@
 //   period apart, so sample j of n in a chunk that arrived at a is at most a − (n−1−j)·T;
 // - between those bounds the estimate advances by T a sample, a little faster (creep), so that it
 //   settles onto the lower envelope of the arrivals: the samples that came with the least delay.
-//   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010).
+//   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010). While the fit
+//   is young (settle_s), the estimate can also run early of the envelope; it is then raised by
+//   the least lateness of the last gap_window_s, so it meets the envelope from both sides.
 // - a frame lost on the way (the decoder skipped bytes: without that, no frame is lost) shows as
 //   every later arrival coming a period later than the estimate: when the least lateness over
 //   gap_window_s after the loss exceeds ~half a period, the missing periods are counted and
@@ -83,9 +85,9 @@ class SampleClock {
   SampleClockCounters counters_;
   bool started_ = false;
   double period_s_ = 0.0;
-  double last_t_s_ = 0.0;   ///< time given to the latest sample
-  double index_ = -1.0;     ///< device sample index of the latest sample (missing ones counted)
-  double skip_ = 0.0;       ///< periods to skip before the next sample (a loss just found)
+  double last_t_s_ = 0.0;  ///< time given to the latest sample
+  double index_ = -1.0;    ///< device sample index of the latest sample (missing ones counted)
+  double skip_ = 0.0;      ///< periods to skip before the next sample (a loss just found)
   std::size_t pending_n_ = 0;
   double pending_arrival_s_ = 0.0;
 
@@ -102,6 +104,7 @@ class SampleClock {
   int loss_blocks_seen_ = 0;
   double block_start_s_ = 0.0;
   double block_min_s_ = 1e300, previous_block_min_s_ = 1e300;
+  double raise_s_ = 0.0;  ///< added to the next sample's time: the young estimate ran early
 };
 
 }  // namespace imutrack
