@@ -155,5 +155,40 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
             std::string::npos);
 }
 
+// A sensor without a clock, behind a bursty adapter: capture then decode keeps every sample (they
+// used to share their chunk's arrival time, and all but one of each chunk were dropped).
+TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
+  TempDir dir;
+  const auto log = dir.file("steady.csv");
+  {
+    SampleLogWriter writer(log, {.accel = true});
+    for (int k = 0; k < 570; ++k) {  // 2 s at 285 Hz
+      ImuSample s;
+      s.t_s = k / 285.0;
+      s.gyro_rad_s = {0.1, 0.2, 0.3};
+      s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
+      writer.write(s);
+    }
+    writer.close();
+  }
+  const auto link = dir.file("imu");
+  const auto capture = dir.file("wit.imucap");
+  // capture opens the link first, then the emulator plays into it.
+  const std::string script =
+      std::string(IMUTRACK_BINARY) + " emulate --protocol witmotion --from " + log + " --link " +
+      link + " --adapter-latency 0.016 --adapter-baud 115200 --crystal-ppm 50 --jitter 0.0003 " +
+      ">/dev/null 2>" + dir.file("emulate.err") + " & sleep 0.05; " + IMUTRACK_BINARY +
+      " capture --device " + link + " -o " + capture + " --duration 3.0 --protocol witmotion 2>" +
+      dir.file("capture.err") + "; wait";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  const auto d = testing::run_imutrack("decode --protocol witmotion " + capture + " -o " +
+                                       dir.file("back.csv"));
+  EXPECT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.err.find(", 0 out of order"), std::string::npos) << d.err;
+  // Every sample played is decoded (two frames each: rate and specific force).
+  EXPECT_NE(d.err.find("decoded 570 samples"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("1140 frames, 0 checksum errors"), std::string::npos) << d.err;
+}
+
 }  // namespace
 }  // namespace imutrack
