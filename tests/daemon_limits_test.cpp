@@ -1,7 +1,7 @@
 // What no client, and no other local user or daemon, can do to the daemon: exhaust its memory or
 // descriptors, make it spin, take over or delete what is at its socket path.
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -204,6 +205,39 @@ TEST(DaemonClients, RunningOutOfDescriptorsNeitherSpinsNorStopsTheDaemon) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::string log = testing::read_file(dir.file("run.err"));
   EXPECT_NE(log.find("cannot accept clients: Too many open files"), std::string::npos) << log;
+}
+
+// Two readers of one port would each get part of the bytes: the second daemon is refused at
+// start, with the holder named, and the first keeps its device.
+TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
+  testing::TempDir dir;
+  std::string log = "t_s,gx,gy,gz\n";
+  for (int k = 0; k < 200; ++k) log += std::to_string(k * 0.01) + ",0.1,0,0\n";
+  dir.write("log.csv", log);
+  const std::string bin = IMUTRACK_BINARY, link = dir.file("imu");
+  const std::string start =
+      bin + " emulate --protocol mip --loop --from " + dir.file("log.csv") + " --link " + link +
+      " >/dev/null 2>&1 & echo $! >" + dir.file("emulator.pid") + "; sleep 0.3; " + bin +
+      " run --device " + link + " --protocol mip --listen unix:" + dir.file("first.sock") + " 2>" +
+      dir.file("first.err") + " & echo $! >" + dir.file("first.pid") + "; sleep 0.5";
+  ASSERT_EQ(std::system(start.c_str()), 0);
+  const auto second = testing::run_imutrack(
+      "run --device " + link + " --protocol mip --listen unix:" + dir.file("second.sock"));
+  const pid_t first_pid = std::stoi(testing::read_file(dir.file("first.pid")));
+  EXPECT_EQ(second.exit_code, 1) << second.err;
+  // (The emulator holds its end of the pty too, so it is named as well.)
+  EXPECT_NE(second.err.find(link + ": in use by another program (held by "), std::string::npos)
+      << second.err;
+  EXPECT_NE(second.err.find("pid " + std::to_string(first_pid) + " (imutrack)"), std::string::npos)
+      << second.err;
+  // The first still reads its device.
+  LineClient client("unix:" + dir.file("first.sock"));
+  client.line();
+  client.send("?DEVICE;\n");
+  EXPECT_EQ(json::parse(client.line())["connected"], true);
+  ::kill(first_pid, SIGTERM);
+  ::kill(std::stoi(testing::read_file(dir.file("emulator.pid"))), SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <libserialport.h>
 #include <poll.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <termios.h>
@@ -14,6 +16,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "imutrack/drivers/io_error.hpp"
 
@@ -90,12 +94,58 @@ ReadResult read_when_ready(int fd, double timeout_s, ReadSome&& read_some) {
   return r;
 }
 
+// The processes other than this one with the device open, as " (held by pid 1234, imutrack)",
+// read from /proc as fuser does; empty where nothing can be seen (another user's processes).
+std::string holders_of(const std::string& path) {
+  char resolved[PATH_MAX];
+  if (!::realpath(path.c_str(), resolved)) return {};
+  const std::string device = resolved;
+  std::string found;
+  std::error_code ec;
+  for (const auto& process : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = process.path().filename();
+    if (pid.find_first_not_of("0123456789") != std::string::npos ||
+        pid == std::to_string(::getpid())) {
+      continue;
+    }
+    std::error_code fd_ec;
+    for (const auto& fd : std::filesystem::directory_iterator(process.path() / "fd", fd_ec)) {
+      std::error_code link_ec;
+      if (std::filesystem::read_symlink(fd.path(), link_ec) != device) continue;
+      std::ifstream comm(process.path() / "comm");
+      std::string name;
+      std::getline(comm, name);
+      found += std::string(found.empty() ? "" : ", ") + "pid " + pid + " (" + name + ")";
+      break;
+    }
+  }
+  return found.empty() ? std::string() : " (held by " + found + ")";
+}
+
+// Holds the open port exclusively, or throws SerialPortBusy naming who does.
+void hold_exclusively(int fd, const std::string& path) {
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    throw SerialPortBusy(path + ": in use by another program" + holders_of(path) +
+                         ": one reader per port (each would get part of the bytes)");
+  }
+  ::ioctl(fd, TIOCEXCL);
+}
+
 // Pseudo-terminals and tty devices through termios: raw, 8N1, no flow control.
 class TermiosPort final : public ByteSource {
  public:
   TermiosPort(std::string path, int baud) : path_(std::move(path)), baud_(baud) {
     fd_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0 && errno == EBUSY) {
+      throw SerialPortBusy(path_ + ": in use by another program" + holders_of(path_));
+    }
     if (fd_ < 0) throw IoError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
+    try {
+      hold_exclusively(fd_, path_);
+    } catch (const SerialPortBusy&) {
+      ::close(fd_);
+      throw;
+    }
     termios t{};
     if (tcgetattr(fd_, &t) != 0) {
       const int e = errno;
@@ -147,9 +197,19 @@ class LibSerialPort final : public ByteSource {
       throw IoError::in_file(path_, sp_error("no such serial port"));
     }
     if (sp_open(port_, SP_MODE_READ_WRITE) != SP_OK) {
+      const bool busy = errno == EBUSY;
       const std::string e = sp_error("cannot open");
       sp_free_port(port_);
+      if (busy) throw SerialPortBusy(path_ + ": in use by another program" + holders_of(path_));
       throw IoError::in_file(path_, e);
+    }
+    sp_get_port_handle(port_, &fd_);
+    try {
+      hold_exclusively(fd_, path_);
+    } catch (const SerialPortBusy&) {
+      sp_close(port_);
+      sp_free_port(port_);
+      throw;
     }
     const bool ok = sp_set_baudrate(port_, baud) == SP_OK && sp_set_bits(port_, 8) == SP_OK &&
                     sp_set_parity(port_, SP_PARITY_NONE) == SP_OK &&
@@ -161,7 +221,6 @@ class LibSerialPort final : public ByteSource {
       sp_free_port(port_);
       throw IoError::in_file(path_, e);
     }
-    sp_get_port_handle(port_, &fd_);
   }
   ~LibSerialPort() override {
     sp_close(port_);

@@ -83,6 +83,14 @@ void Daemon::open_device() {
     decoder_ = make_decoder(config_.protocol, config_.protocol_options);
   } catch (const IoError& e) {
     device_.reset();
+    if (dynamic_cast<const SerialPortBusy*>(&e) && !ever_connected_) {
+      // Another daemon (or a terminal program) reads this port: two readers would each get
+      // part of the bytes. At start that is a mistake to stop on; after a replug, wait for it.
+      spdlog::error("{}", e.what());
+      exit_status_ = 1;
+      stop_.store(true);
+      return;
+    }
     if (last_open_error_ != e.what()) spdlog::warn("{} (retrying)", e.what());
     last_open_error_ = e.what();
     next_open_attempt_s_ = now + backoff_s_;
@@ -325,7 +333,7 @@ int Daemon::run() {
   }
   flush_recordings();
   spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
-  return 0;
+  return exit_status_;
 }
 
 }  // namespace imutrack::daemon

@@ -35,7 +35,7 @@ class Daemon final : private SampleSink {
   explicit Daemon(DaemonConfig config);
   ~Daemon() override;
 
-  /// Runs until stop(). Returns 0.
+  /// Runs until stop(). Returns 0, or 1 when the device was held by another process at start.
   int run();
   /// Async-signal-safe: makes run() return after flushing and closing everything.
   void stop();
@@ -71,6 +71,7 @@ class Daemon final : private SampleSink {
   std::unique_ptr<Recorder> recorder_;
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false};
+  int exit_status_ = 0;
   std::atomic<bool> reopen_{false};
 
   std::vector<std::uint8_t> chunk_;

@@ -16,13 +16,23 @@
 #include <vector>
 
 #include "imutrack/drivers/byte_source.hpp"
+#include "imutrack/drivers/io_error.hpp"
 
 namespace imutrack {
 
 enum class SerialBackend { automatic, libserialport, termios };
 
+/// A port another process holds (see open_serial_port).
+class SerialPortBusy : public IoError {
+ public:
+  using IoError::IoError;
+};
+
 /// Opens a port. `automatic` picks termios for pseudo-terminals and libserialport otherwise.
-/// Throws IoError naming the port and the reason (not found, permission denied, ...).
+/// The port is held exclusively while open: an advisory lock (flock) that a second imutrack
+/// meets even as root, and TIOCEXCL, which refuses other programs' opens (but root's). Throws
+/// SerialPortBusy naming the holder when another process has the port (from /proc, where it can
+/// tell), IoError naming the port and the reason otherwise (not found, permission denied, ...).
 std::unique_ptr<ByteSource> open_serial_port(const std::string& spec, int baud,
                                              SerialBackend backend = SerialBackend::automatic);
 
