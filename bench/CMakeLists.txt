@@ -40,3 +40,8 @@ if(IMUTRACK_BUILD_TESTS)
   add_test(NAME bench_smoke_tracker_modes
            COMMAND tracker_modes_bench --benchmark_min_time=0.001)
 endif()
+
+add_executable(clockless_timing_bench clockless_timing_bench.cpp ../tests/support/serial_delivery.cpp)
+target_include_directories(clockless_timing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(clockless_timing_bench PRIVATE imutrack::drivers benchmark::benchmark
+                                                     imutrack_warnings)

@@ -1,0 +1,76 @@
+// SampleClock over 10 minutes of a clockless sensor behind a simulated FTDI adapter (62-byte
+// packets, 16 ms latency timer, host jitter, a crystal 80 ± 20 ppm fast): the time it takes per
+// chunk, and the figures it reaches: samples lost, RMS and worst time error after the first
+// second (less the stream's least transport delay, which no receiver can see), that delay.
+//   build/bench/clockless_timing_bench
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "imutrack/drivers/sample_clock.hpp"
+#include "support/serial_delivery.hpp"
+
+namespace {
+
+using imutrack::testing::SerialDeliveryModel;
+
+struct Stream {
+  double rate_hz;
+  std::size_t bytes_per_sample;
+  double baud_bytes_per_s;
+};
+
+// WitMotion (33 bytes a sample) and a text line (60: the ascii stream, VectorNav ASCII).
+constexpr Stream kStreams[] = {
+    {100, 33, 11520}, {285, 33, 11520}, {1000, 33, 92160},
+    {100, 60, 11520}, {285, 60, 92160}, {1000, 60, 92160},
+};
+
+void BM_SampleClock(benchmark::State& state) {
+  const Stream& s = kStreams[state.range(0)];
+  SerialDeliveryModel model;
+  model.rate_hz = s.rate_hz;
+  model.seconds = 600.0;
+  model.bytes_per_sample = s.bytes_per_sample;
+  model.baud_bytes_per_s = s.baud_bytes_per_s;
+  const auto d = imutrack::testing::simulate_serial_delivery(model);
+  std::vector<double> times(d.true_times_s.size()), out(4096);
+  for (auto _ : state) {
+    imutrack::SampleClock clock;
+    std::size_t next = 0;
+    for (const auto& c : d.chunks) {
+      const std::size_t n = clock.time_chunk(c.arrival_s, c.samples, out);
+      std::copy_n(out.begin(), n, times.begin() + static_cast<std::ptrdiff_t>(next));
+      next += n;
+    }
+    benchmark::DoNotOptimize(times.data());
+    state.counters["lost"] = static_cast<double>(d.true_times_s.size() - next);
+  }
+  double least_delay = 1e300;
+  for (std::size_t i = 0, k = 0; i < d.chunks.size(); ++i) {
+    k += d.chunks[i].samples;
+    least_delay = std::min(least_delay, d.chunks[i].arrival_s - d.true_times_s[k - 1]);
+  }
+  double sum2 = 0, worst = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (d.true_times_s[k] - d.true_times_s.front() < 1.0) continue;
+    const double e = times[k] - d.true_times_s[k] - least_delay;
+    sum2 += e * e, worst = std::max(worst, std::abs(e)), ++n;
+  }
+  state.counters["Hz"] = s.rate_hz;
+  state.counters["bytes"] = static_cast<double>(s.bytes_per_sample);
+  state.counters["rms_ms"] = std::sqrt(sum2 / static_cast<double>(n)) * 1e3;
+  state.counters["worst_ms"] = worst * 1e3;
+  state.counters["delay_ms"] = least_delay * 1e3;
+  // items_per_second: chunks timed a second
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * d.chunks.size()));
+}
+BENCHMARK(BM_SampleClock)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
