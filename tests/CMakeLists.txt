@@ -26,6 +26,7 @@ add_executable(imutrack_tests
   output_safety_test.cpp
   output_file_test.cpp
   sample_clock_test.cpp
+  stream_health_test.cpp
   correction_block_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp

@@ -20,6 +20,7 @@ add_library(imutrack_commands
   daemon/client_connection.cpp
   daemon/stream_server.cpp
   daemon/recorder.cpp
+  daemon/stream_health.cpp
   daemon/daemon.cpp)
 target_include_directories(imutrack_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The demo plays a bundled recording from the source tree.

@@ -99,6 +99,8 @@ void Daemon::open_device() {
   }
   spdlog::info("device connected: {}", device_->describe());
   timing_.restart();
+  health_.connected(now, tracker_.counters());
+  connection_bytes_ = connection_samples_ = connection_out_of_order_ = 0;
   last_open_error_.clear();
   backoff_s_ = 0.1;
   if (ever_connected_) {
@@ -122,6 +124,7 @@ void Daemon::read_device() {
   if (r.status == ReadResult::data) {
     const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
     recorder_->record_bytes(bytes, r.host_time_s);
+    connection_bytes_ += r.bytes;
     timing_.feed(*decoder_, bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
@@ -133,8 +136,10 @@ void Daemon::read_device() {
 void Daemon::on_sample(const DeviceSample& s) {
   if (!s.has_gyro) return;
   last_time_source_ = s.imu.time_source;
+  ++connection_samples_;
   if (have_previous_sample_ && !resume_pending_ && !(s.imu.t_s > previous_sample_t_s_)) {
     ++out_of_order_;
+    ++connection_out_of_order_;
     return;
   }
   previous_sample_t_s_ = s.imu.t_s;
@@ -329,6 +334,14 @@ int Daemon::run() {
     if (now - last_flush_s_ >= config_.flush_interval_s) {
       flush_recordings();
       last_flush_s_ = now;
+      if (decoder_) {
+        const std::string warning =
+            health_.check(now,
+                          {connection_bytes_, decoder_->counters(), connection_samples_,
+                           connection_out_of_order_, tracker_.counters()},
+                          config_.protocol);
+        if (!warning.empty()) spdlog::warn("{}: {}", config_.device, warning);
+      }
     }
   }
   flush_recordings();

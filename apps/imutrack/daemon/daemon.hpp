@@ -19,6 +19,7 @@
 
 #include "daemon/daemon_config.hpp"
 #include "daemon/recorder.hpp"
+#include "daemon/stream_health.hpp"
 #include "daemon/stream_server.hpp"
 #include "imutrack/calibration/rest_bias.hpp"
 #include "imutrack/drivers/byte_source.hpp"
@@ -87,6 +88,10 @@ class Daemon final : private SampleSink {
   std::uint64_t reconnects_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t out_of_order_ = 0;
+  StreamHealth health_;
+  std::uint64_t connection_bytes_ = 0;         ///< received since the device was opened
+  std::uint64_t connection_samples_ = 0;       ///< with a rate, since then
+  std::uint64_t connection_out_of_order_ = 0;  ///< dropped as out of order, since then
   double next_open_attempt_s_ = 0.0;
   double backoff_s_ = 0.1;
   std::string last_open_error_;

@@ -17,8 +17,8 @@ void Recorder::open() {
   Metadata metadata = metadata_;
   metadata.emplace_back("start", utc_now_iso8601());
   if (!capture_path_.empty()) {
-    capture_ = std::make_unique<CaptureWriter>(OutputFile(capture_path_, OutputMode::new_file),
-                                               metadata);
+    capture_ =
+        std::make_unique<CaptureWriter>(OutputFile(capture_path_, OutputMode::new_file), metadata);
   }
   if (!record_path_.empty()) {
     pending_samples_file_.emplace(record_path_, OutputMode::new_file);
