@@ -26,7 +26,8 @@ add_library(imutrack_drivers
   src/emulated_imu.cpp
   src/decoded_sample_source.cpp
   src/sample_clock.cpp
-  src/clockless_timing.cpp)
+  src/clockless_timing.cpp
+  src/protocol_guess.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker

@@ -69,6 +69,8 @@ TEST(StreamHealth, AWrongProtocolIsNamedWithinFiveSeconds) {
   EXPECT_NE(err.find("none decodes as mip: is the device set to another protocol"),
             std::string::npos)
       << err;
+  EXPECT_NE(err.find("The bytes look like witmotion (`imutrack probe " + link), std::string::npos)
+      << err;
 }
 
 }  // namespace

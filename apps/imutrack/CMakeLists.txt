@@ -10,6 +10,7 @@ add_library(imutrack_commands
   decode_command.cpp
   emulate_command.cpp
   ports_command.cpp
+  probe_command.cpp
   capture_command.cpp
   run_command.cpp
   demo_command.cpp

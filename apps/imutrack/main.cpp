@@ -14,6 +14,7 @@
 #include "emulate_command.hpp"
 #include "imutrack/drivers/io_error.hpp"
 #include "ports_command.hpp"
+#include "probe_command.hpp"
 #include "replay_command.hpp"
 #include "run_command.hpp"
 
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   actions["decode"] = imutrack::add_decode_command(app);
   actions["emulate"] = imutrack::add_emulate_command(app);
   actions["ports"] = imutrack::add_ports_command(app);
+  actions["probe"] = imutrack::add_probe_command(app);
   actions["capture"] = imutrack::add_capture_command(app);
   actions["run"] = imutrack::add_run_command(app);
   actions["demo"] = imutrack::add_demo_command(app);

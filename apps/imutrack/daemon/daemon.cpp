@@ -100,6 +100,7 @@ void Daemon::open_device() {
   spdlog::info("device connected: {}", device_->describe());
   timing_.restart();
   health_.connected(now, tracker_.counters());
+  sniffer_ = std::make_unique<ProtocolSniffer>();
   connection_bytes_ = connection_samples_ = connection_out_of_order_ = 0;
   last_open_error_.clear();
   backoff_s_ = 0.1;
@@ -125,6 +126,8 @@ void Daemon::read_device() {
     const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
     recorder_->record_bytes(bytes, r.host_time_s);
     connection_bytes_ += r.bytes;
+    // Sniffing costs five decoders: the first 64 KiB of a stream that does not decode tell enough.
+    if (sniffer_ && connection_bytes_ <= 65536) sniffer_->feed(bytes, r.host_time_s);
     timing_.feed(*decoder_, bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
@@ -291,6 +294,28 @@ void Daemon::handle_request(ClientConnection& client, std::string_view line) {
   }
 }
 
+void Daemon::warn_about_stream(double now) {
+  const std::string warning =
+      health_.check(now,
+                    {connection_bytes_, decoder_->counters(), connection_samples_,
+                     connection_out_of_order_, tracker_.counters()},
+                    config_.protocol);
+  const bool decoding = decoder_->counters().frames > 0;
+  if (!warning.empty()) {
+    std::string hint;
+    if (sniffer_ && !decoding) {
+      const ProtocolGuess g = sniffer_->best(config_.flush_interval_s);
+      if (!g.protocol.empty()) {
+        hint = " The bytes look like " + g.protocol + " (`imutrack probe " + config_.device +
+               "` tells more).";
+      }
+    }
+    spdlog::warn("{}: {}{}", config_.device, warning, hint);
+    if (!decoding) sniffer_.reset();  // said: its decoders are no longer needed
+  }
+  if (decoding) sniffer_.reset();
+}
+
 int Daemon::run() {
   spdlog::info("opening {} ({} at {} baud)", config_.device, config_.protocol, config_.baud);
   last_flush_s_ = rate_window_start_s_ = host_monotonic_s();
@@ -334,14 +359,7 @@ int Daemon::run() {
     if (now - last_flush_s_ >= config_.flush_interval_s) {
       flush_recordings();
       last_flush_s_ = now;
-      if (decoder_) {
-        const std::string warning =
-            health_.check(now,
-                          {connection_bytes_, decoder_->counters(), connection_samples_,
-                           connection_out_of_order_, tracker_.counters()},
-                          config_.protocol);
-        if (!warning.empty()) spdlog::warn("{}: {}", config_.device, warning);
-      }
+      if (decoder_) warn_about_stream(now);
     }
   }
   flush_recordings();

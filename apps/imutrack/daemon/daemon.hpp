@@ -25,6 +25,7 @@
 #include "imutrack/drivers/byte_source.hpp"
 #include "imutrack/drivers/clockless_timing.hpp"
 #include "imutrack/drivers/decoder.hpp"
+#include "imutrack/drivers/protocol_guess.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
 namespace imutrack::daemon {
@@ -57,6 +58,7 @@ class Daemon final : private SampleSink {
   void read_device();
   std::string device_report() const;
   std::string timing_report() const;
+  void warn_about_stream(double now);  ///< once a flush interval: StreamHealth's warnings
   void flush_recordings();
   void finish_bias();
   void broadcast();
@@ -89,6 +91,8 @@ class Daemon final : private SampleSink {
   std::uint64_t samples_ = 0;
   std::uint64_t out_of_order_ = 0;
   StreamHealth health_;
+  /// Until the first frame decodes: what the bytes look like, for the wrong-protocol warning.
+  std::unique_ptr<ProtocolSniffer> sniffer_;
   std::uint64_t connection_bytes_ = 0;         ///< received since the device was opened
   std::uint64_t connection_samples_ = 0;       ///< with a rate, since then
   std::uint64_t connection_out_of_order_ = 0;  ///< dropped as out of order, since then
