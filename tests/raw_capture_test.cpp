@@ -122,20 +122,23 @@ TEST(DecodeCli, CaptureBecomesASampleLogAndPlainDumpsOfUntimedProtocolsAreRefuse
   EXPECT_NE(r.err.find("unknown protocol \"sbus\""), std::string::npos) << r.err;
 }
 
+// A sample log of n samples at rate_hz: a steady turn, gravity on z.
+std::string write_steady_log(const std::string& path, int n, double rate_hz) {
+  SampleLogWriter writer(path, {.accel = true});
+  for (int k = 0; k < n; ++k) {
+    ImuSample s;
+    s.t_s = k / rate_hz;
+    s.gyro_rad_s = {0.1, 0.2, 0.3};
+    s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
+    writer.write(s);
+  }
+  writer.close();
+  return path;
+}
+
 TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
   TempDir dir;
-  const auto log = dir.file("steady.csv");
-  {
-    SampleLogWriter writer(log, {.accel = true});
-    for (int k = 0; k < 100; ++k) {
-      ImuSample s;
-      s.t_s = 0.01 * k;
-      s.gyro_rad_s = {0.1, 0.2, 0.3};
-      s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
-      writer.write(s);
-    }
-    writer.close();
-  }
+  const auto log = write_steady_log(dir.file("steady.csv"), 100, 100.0);
   const auto link = dir.file("imu");
   const auto capture = dir.file("emulated.imucap");
   // The emulator in the background on a pty behind `link`, then capture reading that link.
@@ -159,18 +162,7 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
 // used to share their chunk's arrival time, and all but one of each chunk were dropped).
 TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
   TempDir dir;
-  const auto log = dir.file("steady.csv");
-  {
-    SampleLogWriter writer(log, {.accel = true});
-    for (int k = 0; k < 570; ++k) {  // 2 s at 285 Hz
-      ImuSample s;
-      s.t_s = k / 285.0;
-      s.gyro_rad_s = {0.1, 0.2, 0.3};
-      s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.8);
-      writer.write(s);
-    }
-    writer.close();
-  }
+  const auto log = write_steady_log(dir.file("steady.csv"), 570, 285.0);  // 2 s
   const auto link = dir.file("imu");
   const auto capture = dir.file("wit.imucap");
   // capture opens the link first, then the emulator plays into it.
