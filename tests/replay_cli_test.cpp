@@ -96,7 +96,8 @@ TEST(ReplayCli, MalformedRowStopsWithOneLineAndLeavesThePreviousOutputAsItWas) {
 TEST(ReplayCli, ACutLastRowIsReportedAndNotReadAsData) {
   TempDir dir;
   // What a writer killed mid-row leaves: the last number cut short, no newline.
-  const auto log = dir.write("cut.csv", "t_s,gx,gy,gz\n0,0.1,0,0\n0.01,0.1,0,0\n0.02,0.1,0,-41.0542");
+  const auto log =
+      dir.write("cut.csv", "t_s,gx,gy,gz\n0,0.1,0,0\n0.01,0.1,0,0\n0.02,0.1,0,-41.0542");
   const auto out = dir.file("out.csv");
   const auto r = run_imutrack("replay " + log + " -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;

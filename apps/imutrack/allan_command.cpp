@@ -221,7 +221,8 @@ std::function<int()> add_allan_command(CLI::App& app) {
       }
       write_file_replacing(a->csv, text);
     }
-    if (!a->svg.empty()) write_file_replacing(a->svg, svg_plot(axes, "Allan deviation of " + a->log));
+    if (!a->svg.empty())
+      write_file_replacing(a->svg, svg_plot(axes, "Allan deviation of " + a->log));
     if (!a->kalibr.empty()) {
       // The worst axis of each sensor, as Kalibr takes one number per sensor.
       const auto worst = [&](std::size_t first, double NoiseParameters::*field) {

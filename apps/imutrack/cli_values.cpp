@@ -64,7 +64,8 @@ TimeWindow parse_time_window(std::string_view option, std::string_view text) {
 }
 
 void warn(std::string_view note) {
-  if (!note.empty()) std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(note.size()), note.data());
+  if (!note.empty())
+    std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(note.size()), note.data());
 }
 
 }  // namespace imutrack::cli

@@ -17,11 +17,12 @@ SerialDelivery simulate_serial_delivery(const SerialDeliveryModel& m) {
   double t = 1.0;  // the host's clock reads 1 s when the sensor starts
   for (std::size_t k = 0; k < n; ++k) {
     d.true_times_s.push_back(t);
-    const double ppm = m.crystal_ppm + m.crystal_drift_ppm * std::sin(2 * std::numbers::pi * t / 240);
+    const double ppm =
+        m.crystal_ppm + m.crystal_drift_ppm * std::sin(2 * std::numbers::pi * t / 240);
     t += period / (1.0 + 1e-6 * ppm);
   }
   // Bytes on the wire, then packets: full (at the next 1 ms USB frame) or on the latency timer.
-  std::size_t buffered = 0;         // bytes in the adapter
+  std::size_t buffered = 0;            // bytes in the adapter
   std::size_t complete_in_buffer = 0;  // samples whose last byte is buffered
   double last_packet_s = 0.0;
   double wire_free_s = 0.0;
