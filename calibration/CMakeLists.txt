@@ -8,7 +8,8 @@ add_library(imutrack_calibration
   src/gyro_bias_fit.cpp
   src/accel_pose_fit.cpp
   src/gyro_pose_fit.cpp
-  src/multi_position_calibration.cpp)
+  src/multi_position_calibration.cpp
+  src/mag_fit.cpp)
 add_library(imutrack::calibration ALIAS imutrack_calibration)
 target_include_directories(imutrack_calibration PUBLIC include)
 target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::drivers

@@ -28,6 +28,7 @@ add_executable(imutrack_tests
   sample_clock_test.cpp
   stream_health_test.cpp
   probe_cli_test.cpp
+  mag_fit_test.cpp
   correction_block_test.cpp
   support/line_client.cpp
   support/decoder_harness.cpp

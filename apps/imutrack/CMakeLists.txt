@@ -17,6 +17,7 @@ add_library(imutrack_commands
   allan_command.cpp
   calibrate_command.cpp
   calibrate_multipos_command.cpp
+  calibrate_mag_command.cpp
   daemon/json_protocol.cpp
   daemon/client_connection.cpp
   daemon/stream_server.cpp

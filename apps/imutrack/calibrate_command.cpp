@@ -1,4 +1,5 @@
 #include "calibrate_command.hpp"
+#include "calibrate_mag_command.hpp"
 #include "calibrate_multipos_command.hpp"
 #include "utc_time.hpp"
 
@@ -120,7 +121,11 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
                 "Use the samples in T0:T1 s (default: the static intervals found)");
   b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
   auto multipos = add_calibrate_multipos_command(*cmd);
-  return [bias, b, multipos]() { return b->parsed() ? calibrate_bias(*bias) : multipos(); };
+  auto [m, mag] = add_calibrate_mag_command(*cmd);
+  return [bias, b, multipos, m, mag]() {
+    if (b->parsed()) return calibrate_bias(*bias);
+    return m->parsed() ? mag() : multipos();
+  };
 }
 
 }  // namespace imutrack

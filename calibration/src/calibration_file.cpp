@@ -62,6 +62,7 @@ void write_calibration_file(const std::string& path, const Calibration& c) {
   json j = {{"format", kCalibrationFormat}, {"version", kCalibrationVersion}};
   if (c.gyro) j["gyro"] = to_json(*c.gyro);
   if (c.accel) j["accel"] = to_json(*c.accel);
+  if (c.mag) j["mag"] = to_json(*c.mag);
   if (!c.noise.empty()) j["noise"] = c.noise;
   j["source"] = {{"input", c.source_input}, {"time", c.source_time}, {"method", c.source_method}};
   write_file_replacing(path, j.dump(2) + "\n");
@@ -87,6 +88,7 @@ Calibration read_calibration_file(const std::string& path) {
   Calibration c;
   if (j.contains("gyro")) c.gyro = sensor_from_json(j["gyro"], path, "gyro");
   if (j.contains("accel")) c.accel = sensor_from_json(j["accel"], path, "accel");
+  if (j.contains("mag")) c.mag = sensor_from_json(j["mag"], path, "mag");
   if (j.contains("noise")) {
     if (!j["noise"].is_object()) throw IoError::in_file(path, "noise: expected an object");
     for (const auto& [key, value] : j["noise"].items())

@@ -201,9 +201,11 @@ void correct_heading(const std::vector<ImuSample>& samples, const TrackerParams&
   std::vector<bool> disturbed;
   double previous_t = samples.front().t_s;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto& m = samples[i].mag_uT;
-    if (refused(estimates[i]) || !m || !within_range(*m, params.max_field_uT)) continue;
-    const Eigen::Vector3d world = s3::rotate(estimates[i].q, *m);
+    const auto& raw = samples[i].mag_uT;
+    if (refused(estimates[i]) || !raw) continue;
+    const Eigen::Vector3d m = detail::times(params.mag_matrix, *raw - params.mag_bias);
+    if (!within_range(m, params.max_field_uT)) continue;  // as the live filter
+    const Eigen::Vector3d world = s3::rotate(estimates[i].q, m);
     if (!(world.x() * world.x() + world.y() * world.y() > 0)) continue;
     index.push_back(i);
     psi.push_back(std::atan2(world.x(), world.y()));

@@ -32,7 +32,9 @@ Tracker::Tracker(const TrackerParams& params)
       correction_(params.drift, params.gyro_matrix.inverse()),
       gyro_is_scaled_(params.gyro_matrix != Eigen::Matrix3d::Identity()),
       accel_is_calibrated_(params.accel_matrix != Eigen::Matrix3d::Identity() ||
-                           params.accel_bias != Eigen::Vector3d::Zero()) {
+                           params.accel_bias != Eigen::Vector3d::Zero()),
+      mag_is_calibrated_(params.mag_matrix != Eigen::Matrix3d::Identity() ||
+                         params.mag_bias != Eigen::Vector3d::Zero()) {
   estimate_.q = integrator_.orientation();
   estimate_.bias_rad_s = params_.gyro_bias_rad_s;
 }
@@ -60,9 +62,12 @@ void Tracker::start(const ImuSample& sample) {
     auto q0 = within_range(accel, params_.max_specific_force_m_s2) ? orientation_from_gravity(accel)
                                                                    : std::nullopt;
     if (q0) {
-      if (mode_ == TrackingMode::nine_d && sample.mag_uT &&
-          within_range(*sample.mag_uT, params_.max_field_uT)) {
-        *q0 = DriftCorrection::align_heading(*q0, *sample.mag_uT);
+      if (mode_ == TrackingMode::nine_d && sample.mag_uT) {
+        const Eigen::Vector3d mag =
+            calibrated(params_.mag_matrix, params_.mag_bias, *sample.mag_uT);
+        if (within_range(mag, params_.max_field_uT)) {
+          *q0 = DriftCorrection::align_heading(*q0, mag);
+        }
       }
       integrator_.reset(*q0);
     }
@@ -90,9 +95,15 @@ void Tracker::start(const ImuSample& sample) {
     }
     if (!within_range(*accel_used, params_.max_specific_force_m_s2)) accel_used = nullptr;
   }
-  if (mode_ == TrackingMode::nine_d && sample.mag_uT &&
-      within_range(*sample.mag_uT, params_.max_field_uT)) {
-    mag_used = &*sample.mag_uT;
+  Eigen::Vector3d mag;
+  if (mode_ == TrackingMode::nine_d && sample.mag_uT) {
+    if (mag_is_calibrated_) {
+      mag = calibrated(params_.mag_matrix, params_.mag_bias, *sample.mag_uT);
+      mag_used = &mag;
+    } else {
+      mag_used = &*sample.mag_uT;
+    }
+    if (!within_range(*mag_used, params_.max_field_uT)) mag_used = nullptr;
   }
   if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]] {
     Eigen::Quaterniond q = integrator_.orientation();

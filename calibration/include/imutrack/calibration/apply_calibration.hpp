@@ -1,5 +1,6 @@
-// A calibration file's sections, handed to the tracker: ω = T (raw − b) for the gyro and
-// a = T_a (raw − b_a) for the accelerometer (tracker_params.hpp).
+// A calibration file's sections, handed to the tracker: ω = T (raw − b) for the gyro,
+// a = T_a (raw − b_a) for the accelerometer and m = T_m (raw − b_m) for the magnetometer
+// (tracker_params.hpp).
 #pragma once
 
 #include "imutrack/calibration/calibration_file.hpp"
@@ -7,8 +8,8 @@
 
 namespace imutrack {
 
-/// Sets the tracker's gyro and accel corrections from the sections the file has; the others are
-/// left as they are.
+/// Sets the tracker's gyro, accel and mag corrections from the sections the file has; the others
+/// are left as they are.
 inline void apply_calibration(const Calibration& calibration, TrackerParams& params) {
   if (calibration.gyro) {
     params.gyro_bias_rad_s = calibration.gyro->bias;
@@ -17,6 +18,10 @@ inline void apply_calibration(const Calibration& calibration, TrackerParams& par
   if (calibration.accel) {
     params.accel_bias = calibration.accel->bias;
     params.accel_matrix = calibration.accel->matrix;
+  }
+  if (calibration.mag) {
+    params.mag_bias = calibration.mag->bias;
+    params.mag_matrix = calibration.mag->matrix;
   }
 }
 

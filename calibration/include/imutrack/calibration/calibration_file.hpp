@@ -3,6 +3,7 @@
 //   {"format": "imutrack-calibration", "version": 1,
 //    "gyro":  {"bias": [bx, by, bz], "matrix": [[..],[..],[..]]},     rad/s; unitless
 //    "accel": {"bias": [3], "matrix": [[3],[3],[3]]},                 m/s²; unitless
+//    "mag":   {"bias": [3], "matrix": [[3],[3],[3]]},                 raw units; unitless
 //    "noise": {"gyro_noise_density": N, ...},                          optional numbers
 //    "source": {"input": "log.csv", "time": "2026-12-12T09:00:00Z", "method": "bias"}}
 // The corrected reading is matrix · (raw − bias). For raw counts the matrix carries the scale;
@@ -25,7 +26,8 @@ struct SensorCalibration {
 struct Calibration {
   std::optional<SensorCalibration> gyro;
   std::optional<SensorCalibration> accel;
-  std::map<std::string, double> noise;  ///< e.g. gyro_noise_density (rad/s/√Hz)
+  std::optional<SensorCalibration> mag;  ///< hard iron (bias) and soft iron (symmetric matrix)
+  std::map<std::string, double> noise;   ///< e.g. gyro_noise_density (rad/s/√Hz)
   std::string source_input, source_time, source_method;
 };
 

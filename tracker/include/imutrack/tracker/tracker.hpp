@@ -74,6 +74,7 @@ class Tracker {
   DriftCorrection correction_;
   bool gyro_is_scaled_;       ///< gyro_matrix is not the identity (else the product is skipped)
   bool accel_is_calibrated_;  ///< accel_matrix or accel_bias is not the identity's (else skipped)
+  bool mag_is_calibrated_;    ///< a mag correction to apply (else the product is skipped)
   Estimate estimate_;
   TrackerCounters counters_;
   bool started_ = false;   ///< a first valid sample has set the time origin

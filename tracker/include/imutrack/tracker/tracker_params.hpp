@@ -37,6 +37,13 @@ struct TrackerParams {
   /// Default: identity.
   Eigen::Matrix3d accel_matrix = Eigen::Matrix3d::Identity();
 
+  /// Magnetometer hard iron, in the raw sensor axes and units: the field used is
+  /// mag_matrix (raw − mag_bias) (`imutrack calibrate mag`). Default: zero.
+  Eigen::Vector3d mag_bias = Eigen::Vector3d::Zero();
+
+  /// Magnetometer soft iron (symmetric; it keeps the raw unit). Default: identity.
+  Eigen::Matrix3d mag_matrix = Eigen::Matrix3d::Identity();
+
   /// Initial orientation, body → world. Default (nullopt): from the first sample's accelerometer
   /// (gravity direction, yaw 0) when it has one, else identity; in 9D, heading from its
   /// magnetometer (y towards magnetic north).

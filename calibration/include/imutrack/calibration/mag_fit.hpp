@@ -1,0 +1,43 @@
+// Hard and soft iron of a magnetometer, fitted with Ceres to readings taken while the sensor is
+// turned through many directions. In a uniform field every corrected reading has the same norm:
+//   corrected = matrix · (raw − bias),   |corrected| = field norm,
+// with bias the hard iron (the sensor's offset and the fields of magnetised parts near it), and
+// the symmetric matrix the soft iron (the field bent by nearby iron, and the axes' unequal gains).
+// The readings lie on an ellipsoid; the fit maps it onto a sphere. The sphere's radius is the mean
+// norm of the readings about the first estimate of the centre, so the corrected field keeps the
+// raw unit (µT stays µT, raw counts stay counts: 9D uses the field's direction and relative norm).
+//
+// Robust: a Huber loss (scale 3 % of the norm) down-weights readings disturbed by a passing
+// magnet or a motor. A symmetric matrix has no rotation in it: the corrected axes are the raw
+// ones (a rotation of the whole field is not observable from norms alone).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace imutrack {
+
+struct MagFit {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< hard iron, raw units
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< soft iron, symmetric, unitless
+  double field_norm = 0.0;                               ///< |corrected|, raw units
+  double residual_rms = 0.0;        ///< of |corrected| − field_norm, raw units
+  double raw_norm_spread = 0.0;     ///< standard deviation of |raw − first centre| / field_norm
+  double fitted_norm_spread = 0.0;  ///< standard deviation of |corrected| / field_norm
+  /// The directions' spread: the smallest eigenvalue of the mean of u uᵀ over the corrected unit
+  /// readings u (1/3 for directions all round; near 0 when they lie in a plane).
+  double coverage = 0.0;
+  std::size_t readings = 0;
+  std::vector<std::string> warnings;  ///< why the result might not be trusted
+};
+
+/// The least coverage that determines the soft iron along every axis (a third of an even
+/// spread's): below it the fit warns that the turns missed a direction.
+inline constexpr double kMinMagCoverage = 1.0 / 9.0;
+
+/// Fits hard and soft iron to at least 20 finite readings. Throws std::invalid_argument for fewer.
+MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings);
+
+}  // namespace imutrack

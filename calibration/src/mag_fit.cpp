@@ -1,0 +1,123 @@
+#include "imutrack/calibration/mag_fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
+
+namespace imutrack {
+
+namespace {
+
+constexpr double kHuberShare =
+    0.03;  ///< Huber scale, of the field norm: beyond noise, below disturbances
+
+// The symmetric matrix from its six free entries: (00, 11, 22, 01, 02, 12).
+template <typename T>
+Eigen::Matrix<T, 3, 3> symmetric(const T* s) {
+  Eigen::Matrix<T, 3, 3> m;
+  m << s[0], s[3], s[4], s[3], s[1], s[5], s[4], s[5], s[2];
+  return m;
+}
+
+// |M (m − b)| − R for one reading.
+struct NormResidual {
+  Eigen::Vector3d reading;
+  double radius;
+  template <typename T>
+  bool operator()(const T* bias, const T* soft, T* residual) const {
+    const Eigen::Matrix<T, 3, 1> centred =
+        reading.cast<T>() - Eigen::Map<const Eigen::Matrix<T, 3, 1>>(bias);
+    residual[0] = (symmetric(soft) * centred).norm() - T(radius);
+    return true;
+  }
+};
+
+// The sphere through the readings in the least-squares sense: |m|² = 2 m·c + k, linear in (c, k).
+Eigen::Vector3d sphere_centre(const std::vector<Eigen::Vector3d>& readings) {
+  Eigen::MatrixXd a(readings.size(), 4);
+  Eigen::VectorXd y(readings.size());
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    a.row(static_cast<Eigen::Index>(i)) << 2 * readings[i].transpose(), 1.0;
+    y[static_cast<Eigen::Index>(i)] = readings[i].squaredNorm();
+  }
+  return a.colPivHouseholderQr().solve(y).head<3>();
+}
+
+double spread_of_norms(const std::vector<Eigen::Vector3d>& readings, const Eigen::Matrix3d& m,
+                       const Eigen::Vector3d& b, double radius) {
+  double sum = 0, sum2 = 0;
+  for (const auto& r : readings) {
+    const double n = (m * (r - b)).norm();
+    sum += n, sum2 += n * n;
+  }
+  const double count = static_cast<double>(readings.size());
+  return std::sqrt(std::max(0.0, sum2 / count - (sum / count) * (sum / count))) / radius;
+}
+
+}  // namespace
+
+MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
+  if (readings.size() < 20) {
+    throw std::invalid_argument(std::to_string(readings.size()) +
+                                " magnetometer readings: the fit needs at least 20, turned "
+                                "through many directions");
+  }
+  MagFit fit;
+  fit.readings = readings.size();
+  const Eigen::Vector3d centre = sphere_centre(readings);
+  double radius = 0;
+  for (const auto& r : readings) radius += (r - centre).norm();
+  radius /= static_cast<double>(readings.size());
+  fit.field_norm = radius;
+  fit.raw_norm_spread = spread_of_norms(readings, Eigen::Matrix3d::Identity(), centre, radius);
+
+  double bias[3] = {centre.x(), centre.y(), centre.z()};
+  double soft[6] = {1, 1, 1, 0, 0, 0};
+  ceres::Problem problem;
+  for (const auto& r : readings) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<NormResidual, 1, 3, 6>(new NormResidual{r, radius}),
+        new ceres::HuberLoss(kHuberShare * radius), bias, soft);
+  }
+  ceres::Solver::Options options;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (summary.termination_type != ceres::CONVERGENCE) {
+    fit.warnings.push_back("the fit did not converge: " + summary.message);
+  }
+  fit.bias = Eigen::Vector3d(bias[0], bias[1], bias[2]);
+  fit.matrix = symmetric(soft);
+
+  double sum2 = 0;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& r : readings) {
+    const Eigen::Vector3d c = fit.matrix * (r - fit.bias);
+    const double e = c.norm() - radius;
+    sum2 += e * e;
+    const Eigen::Vector3d u = c.normalized();
+    scatter += u * u.transpose();
+  }
+  const double count = static_cast<double>(readings.size());
+  fit.residual_rms = std::sqrt(sum2 / count);
+  fit.fitted_norm_spread = spread_of_norms(readings, fit.matrix, fit.bias, radius);
+  fit.coverage = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter / count).eigenvalues()[0];
+  if (fit.coverage < kMinMagCoverage) {
+    fit.warnings.push_back(
+        "the readings span too few directions (coverage " + std::to_string(fit.coverage) +
+        ", at least " + std::to_string(kMinMagCoverage) +
+        " needed; 0.333 is all round): turn the sensor about every axis, upside down included");
+  }
+  if (fit.matrix.determinant() <= 0 || !fit.matrix.allFinite() || !fit.bias.allFinite()) {
+    fit.warnings.push_back(
+        "the fitted soft iron is not a proper matrix: the data do not fit an "
+        "ellipsoid");
+  }
+  return fit;
+}
+
+}  // namespace imutrack
