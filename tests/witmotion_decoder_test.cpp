@@ -78,6 +78,21 @@ TEST(WitMotionDecoder, ElevenByteCyclesBecomeOneSampleEachWithoutWaiting) {
   EXPECT_NEAR(euler_yaw_deg(*sink.samples[1].orientation), 90.0, 1e-9);
 }
 
+TEST(WitMotionDecoder, TheMagnetometerFrameGivesTheFieldInCounts) {
+  witmotion::Decoder decoder;
+  CollectingSink sink;
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    for (auto& f : {frame(0x51, 0, 0, 2048, 2600), frame(0x52, 10, 0, 0, 2600),
+                    frame(0x54, 1200, -340, 2875, 0)}) {
+      decoder.feed(f, cycle * 0.01, sink);
+    }
+  }
+  ASSERT_GE(sink.samples.size(), 2u);
+  ASSERT_TRUE(sink.samples[1].imu.mag_uT);
+  EXPECT_EQ(*sink.samples[1].imu.mag_uT, Eigen::Vector3d(1200, -340, 2875));
+  EXPECT_EQ(decoder.mag_unit(), "counts");  // the unit differs between models
+}
+
 TEST(WitMotionDecoder, RegisterRepliesAreValidButUnknown) {
   // W7: WT901BLECL datasheet §6.1.2.1, a register read reply (HX = 360, HY = 105, HZ = 122).
   witmotion::Decoder decoder;

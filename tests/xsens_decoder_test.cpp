@@ -98,10 +98,15 @@ TEST(XsensDecoder, FixedPointFormatsMatchTheirGoldenDecodes) {
   EXPECT_DOUBLE_EQ(b[0].imu.accel_m_s2->y(), -9.6776247024536133);
   EXPECT_DOUBLE_EQ(b[0].delta_q->w(), 1.0000000002328306);
   EXPECT_EQ(*b[0].packet_counter, 43599u);
-  const auto c = decode(kX10);  // FP16.32 DeltaQ beside a float64 field the decoder skips
+  const auto c = decode(kX10);  // FP16.32 DeltaQ beside a float64 field
   ASSERT_EQ(c.size(), 1u);
   EXPECT_FALSE(c[0].has_gyro);
   EXPECT_DOUBLE_EQ(c[0].delta_q->x(), -0.00042910780757665634);
+  // MagneticField, in Xsens' arbitrary units (about 1 where it was calibrated).
+  ASSERT_TRUE(c[0].imu.mag_uT);
+  EXPECT_EQ(*c[0].imu.mag_uT,
+            Eigen::Vector3d(0.8337477445602417, -0.4341829717159271, 1.617681622505188));
+  EXPECT_EQ(xsens::Decoder().mag_unit(), "arbitrary");
   EXPECT_EQ(c[0].imu.time_source, TimeSource::host);  // no SampleTimeFine in this frame
 }
 

@@ -34,9 +34,12 @@ std::function<int()> add_decode_command(CLI::App& app) {
     while (samples->next(s)) {
       if (!writer) {
         // The first sample tells which sensors the stream has.
+        std::vector<std::pair<std::string, std::string>> metadata{{"source", options->log_path},
+                                                                  {"protocol", options->protocol}};
+        // A field in no physical unit is said so: mx,my,mz are µT otherwise.
+        if (decoded.mag_unit() != "uT") metadata.emplace_back("mag_unit", decoded.mag_unit());
         writer.emplace(*output, SampleLogLayout{s.accel_m_s2.has_value(), s.mag_uT.has_value()},
-                       std::vector<std::pair<std::string, std::string>>{
-                           {"source", options->log_path}, {"protocol", options->protocol}});
+                       metadata);
       }
       writer->write(s);
       ++written;

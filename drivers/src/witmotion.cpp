@@ -95,8 +95,13 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
       group_.orientation = Eigen::Quaterniond(scaled(d, 1.0), scaled(d + 2, 1.0),
                                               scaled(d + 4, 1.0), scaled(d + 6, 1.0));
       break;
+    case kMag:
+      // Raw counts: the unit differs between models and is not in the frame (kMagUnit).
+      group_.imu.mag_uT =
+          Eigen::Vector3d(wire::i16_le(d), wire::i16_le(d + 2), wire::i16_le(d + 4));
+      break;
     default:
-      break;  // time, magnetometer counts, pressure, GPS: not used
+      break;  // time, pressure, GPS: not used
   }
   group_has_data_ = true;
   group_.imu.t_s = host_time_s;

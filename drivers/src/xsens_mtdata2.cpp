@@ -122,6 +122,11 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
           out.imu.accel_m_s2 = Eigen::Vector3d(a[0], a[1], a[2]);
         }
         break;
+      case kMagneticField:
+        if (double m[3]; read_values(value, size, precision, m)) {
+          out.imu.mag_uT = Eigen::Vector3d(m[0], m[1], m[2]);  // arbitrary units: kMagUnit
+        }
+        break;
       case kDeltaV:
         if (double d[3]; read_values(value, size, precision, d)) {
           out.delta_v_m_s = Eigen::Vector3d(d[0], d[1], d[2]);

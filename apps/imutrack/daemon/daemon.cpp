@@ -42,14 +42,21 @@ Daemon::Daemon(DaemonConfig config)
   server_ =
       std::make_unique<StreamServer>(config_.listen, config_.max_clients, config_.socket_mode);
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  recorder_ = std::make_unique<Recorder>(
-      config_.record_path, config_.capture_path,
-      Recorder::Metadata{
-          {"device", config_.device},
-          {"protocol", config_.protocol},
-          {"baud", std::to_string(config_.baud)},
-          {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path}});
+  recorder_ =
+      std::make_unique<Recorder>(config_.record_path, config_.capture_path, recording_metadata());
   spdlog::info("listening on {}", server_->bound_address());
+}
+
+Recorder::Metadata Daemon::recording_metadata() const {
+  Recorder::Metadata m{
+      {"device", config_.device},
+      {"protocol", config_.protocol},
+      {"baud", std::to_string(config_.baud)},
+      {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path}};
+  // A field in no physical unit is said so: mx,my,mz are µT otherwise.
+  const auto decoder = make_decoder(config_.protocol, config_.protocol_options);
+  if (decoder->mag_unit() != "uT") m.emplace_back("mag_unit", std::string(decoder->mag_unit()));
+  return m;
 }
 
 Daemon::~Daemon() {

@@ -60,6 +60,7 @@ class Daemon final : private SampleSink {
   std::string timing_report() const;
   void warn_about_stream(double now);  ///< once a flush interval: StreamHealth's warnings
   void flush_recordings();
+  Recorder::Metadata recording_metadata() const;
   void finish_bias();
   void broadcast();
 

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "imutrack/drivers/byte_source.hpp"
@@ -26,6 +27,7 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
   bool next(ImuSample& sample) override;
 
   const DecoderCounters& decoder_counters() const { return decoder_->counters(); }
+  std::string mag_unit() const { return std::string(decoder_->mag_unit()); }
   std::uint64_t out_of_order() const { return out_of_order_; }
   std::uint64_t without_gyro() const { return without_gyro_; }
   const SampleClock& clock() const { return timing_.clock(); }

@@ -46,6 +46,11 @@ class Decoder {
   virtual const DecoderCounters& counters() const = 0;
   /// The protocol's command-line name ("xsens", "mip", ...).
   virtual std::string_view protocol() const = 0;
+  /// The unit of the samples' field (ImuSample::mag_uT): "uT", or for devices that report no
+  /// physical unit "arbitrary" (Xsens: 1 is the field where it was calibrated) or "counts"
+  /// (WitMotion). 9D uses the field's direction and relative norm only, so any unit serves; a
+  /// recording notes it in its metadata (`# mag_unit: ...`).
+  virtual std::string_view mag_unit() const { return "uT"; }
 };
 
 /// The protocols on the command line, in the order `imutrack --help` lists them.

@@ -5,6 +5,7 @@
 //
 // A Protocol provides:
 //   static constexpr std::string_view kName;
+//   static constexpr std::string_view kMagUnit;     // optional: the field's unit if not "uT"
 //   static constexpr std::size_t kMaxFrameBytes;  // the cap on any frame
 //   static constexpr bool kGapsAreSeparators;      // bytes find_sync passes over are line ends,
 //                                                  // not lost data (not counted as skipped)
@@ -70,6 +71,13 @@ class FrameDecoder final : public Decoder {
 
   const DecoderCounters& counters() const override { return counters_; }
   std::string_view protocol() const override { return Protocol::kName; }
+  std::string_view mag_unit() const override {
+    if constexpr (requires { Protocol::kMagUnit; }) {
+      return Protocol::kMagUnit;
+    } else {
+      return "uT";
+    }
+  }
 
  private:
   void skip(std::size_t& pos, std::size_t n) {

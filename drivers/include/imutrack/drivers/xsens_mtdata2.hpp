@@ -10,8 +10,8 @@
 //
 // To the sample: RateOfTurn (rad/s) → gyro, Acceleration (m/s²) → accel, SampleTimeFine (10 kHz,
 // 32-bit, wraps unrolled) → device time, PacketCounter (16-bit, unrolled), DeltaQ → delta_q,
-// DeltaV → delta_v, Quaternion → orientation. MagneticField is in Xsens' arbitrary units
-// (normalised to the field at calibration), not µT, so it is left out of the sample.
+// DeltaV → delta_v, Quaternion → orientation, MagneticField → mag in Xsens' arbitrary units
+// (normalised to the field where the device was calibrated: about 1), not µT.
 #pragma once
 
 #include <cstddef>
@@ -45,6 +45,7 @@ std::uint8_t checksum_for(const std::uint8_t* from_bid, std::size_t n);
 
 struct Protocol {
   static constexpr std::string_view kName = "xsens";
+  static constexpr std::string_view kMagUnit = "arbitrary";
   /// Real MTData2 messages are a few hundred bytes; the cap keeps a corrupted extended length
   /// from stalling the stream.
   static constexpr std::size_t kMaxPayloadBytes = 2048;
