@@ -3,10 +3,10 @@
 // 11-byte frames: 0x55 | TYPE | four int16 LE | SUM, where SUM is the low byte of the sum of the
 // first ten bytes. Each frame carries one quantity: 0x51 accel (raw/32768·16 g), 0x52 angular rate
 // (raw/32768·2000 °/s → rad/s), 0x53 roll/pitch/yaw (raw/32768·180°, Z-Y-X), 0x54 magnetic field
-// (raw counts, a model-dependent unit: kMagUnit "counts"), 0x59 quaternion (raw/32768, q0 scalar). A cycle of
-// frames (0x51, 0x52, 0x53 ...) is combined into one sample. The decoder learns the cycle's last
-// type from the first cycle and emits at it, with no waiting; until then, and whenever a frame is
-// lost, it emits when the types start over.
+// (raw counts, a model-dependent unit: kMagUnit "counts"), 0x59 quaternion (raw/32768, q0
+// scalar). A cycle of frames (0x51, 0x52, 0x53 ...) is combined into one sample. The decoder
+// learns the cycle's last type from the first cycle and emits at it, with no waiting; until
+// then, and whenever a frame is lost, it emits when the types start over.
 //
 // 20-byte 0x61 frames (the BLE models, also over their USB serial): 0x55 0x61 | accel, gyro,
 // angles as int16 LE, same scales, and no checksum. Their only protection is alignment. A
