@@ -121,10 +121,11 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
                 "Use the samples in T0:T1 s (default: the static intervals found)");
   b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
   auto multipos = add_calibrate_multipos_command(*cmd);
-  auto [m, mag] = add_calibrate_mag_command(*cmd);
-  return [bias, b, multipos, m, mag]() {
+  // (Not a structured binding: clang 14 cannot capture one.)
+  const auto mag = add_calibrate_mag_command(*cmd);
+  return [bias, b, multipos, mag]() {
     if (b->parsed()) return calibrate_bias(*bias);
-    return m->parsed() ? mag() : multipos();
+    return mag.first->parsed() ? mag.second() : multipos();
   };
 }
 
