@@ -165,11 +165,13 @@ TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
   const auto log = write_steady_log(dir.file("steady.csv"), 570, 285.0);  // 2 s
   const auto link = dir.file("imu");
   const auto capture = dir.file("wit.imucap");
-  // capture opens the link first, then the emulator plays into it.
+  // capture opens the link as soon as the emulator has made it (the pty keeps what the emulator
+  // wrote before).
   const std::string script =
       std::string(IMUTRACK_BINARY) + " emulate --protocol witmotion --from " + log + " --link " +
       link + " --adapter-latency 0.016 --adapter-baud 115200 --crystal-ppm 50 --jitter 0.0003 " +
-      ">/dev/null 2>" + dir.file("emulate.err") + " & sleep 0.05; " + IMUTRACK_BINARY +
+      ">/dev/null 2>" + dir.file("emulate.err") + " & while [ ! -e " + link +
+      " ]; do sleep 0.01; done; " + IMUTRACK_BINARY +
       " capture --device " + link + " -o " + capture + " --duration 3.0 --protocol witmotion 2>" +
       dir.file("capture.err") + "; wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
