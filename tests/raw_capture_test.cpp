@@ -171,9 +171,8 @@ TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
       std::string(IMUTRACK_BINARY) + " emulate --protocol witmotion --from " + log + " --link " +
       link + " --adapter-latency 0.016 --adapter-baud 115200 --crystal-ppm 50 --jitter 0.0003 " +
       ">/dev/null 2>" + dir.file("emulate.err") + " & while [ ! -e " + link +
-      " ]; do sleep 0.01; done; " + IMUTRACK_BINARY +
-      " capture --device " + link + " -o " + capture + " --duration 3.0 --protocol witmotion 2>" +
-      dir.file("capture.err") + "; wait";
+      " ]; do sleep 0.01; done; " + IMUTRACK_BINARY + " capture --device " + link + " -o " +
+      capture + " --duration 3.0 --protocol witmotion 2>" + dir.file("capture.err") + "; wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
   const auto d = testing::run_imutrack("decode --protocol witmotion " + capture + " -o " +
                                        dir.file("back.csv"));
