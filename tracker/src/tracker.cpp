@@ -21,6 +21,19 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
   return detail::times(m, raw - bias);
 }
 
+// The reading the correction uses: corrected as matrix (raw − bias) when there is a calibration
+// (else as it is, without the product), or none when beyond what any sensor reports.
+[[gnu::always_inline]] inline const Eigen::Vector3d* reading_used(
+    const Eigen::Vector3d& raw, bool is_calibrated, const Eigen::Matrix3d& m,
+    const Eigen::Vector3d& bias, double bound, Eigen::Vector3d& corrected) {
+  const Eigen::Vector3d* used = &raw;
+  if (is_calibrated) {
+    corrected = calibrated(m, bias, raw);
+    used = &corrected;
+  }
+  return within_range(*used, bound) ? used : nullptr;
+}
+
 }  // namespace
 
 Tracker::Tracker(const TrackerParams& params)
@@ -83,28 +96,17 @@ void Tracker::start(const ImuSample& sample) {
 
 [[gnu::always_inline]] inline void Tracker::correct_drift(const ImuSample& sample,
                                                           const Eigen::Vector3d& omega, double dt) {
-  Eigen::Vector3d accel;
-  const Eigen::Vector3d* accel_used = nullptr;
-  const Eigen::Vector3d* mag_used = nullptr;
-  if (sample.accel_m_s2) {
-    if (accel_is_calibrated_) {
-      accel = calibrated(params_.accel_matrix, params_.accel_bias, *sample.accel_m_s2);
-      accel_used = &accel;
-    } else {
-      accel_used = &*sample.accel_m_s2;
-    }
-    if (!within_range(*accel_used, params_.max_specific_force_m_s2)) accel_used = nullptr;
-  }
-  Eigen::Vector3d mag;
-  if (mode_ == TrackingMode::nine_d && sample.mag_uT) {
-    if (mag_is_calibrated_) {
-      mag = calibrated(params_.mag_matrix, params_.mag_bias, *sample.mag_uT);
-      mag_used = &mag;
-    } else {
-      mag_used = &*sample.mag_uT;
-    }
-    if (!within_range(*mag_used, params_.max_field_uT)) mag_used = nullptr;
-  }
+  Eigen::Vector3d accel, mag;
+  const Eigen::Vector3d* accel_used =
+      sample.accel_m_s2
+          ? reading_used(*sample.accel_m_s2, accel_is_calibrated_, params_.accel_matrix,
+                         params_.accel_bias, params_.max_specific_force_m_s2, accel)
+          : nullptr;
+  const Eigen::Vector3d* mag_used =
+      mode_ == TrackingMode::nine_d && sample.mag_uT
+          ? reading_used(*sample.mag_uT, mag_is_calibrated_, params_.mag_matrix, params_.mag_bias,
+                         params_.max_field_uT, mag)
+          : nullptr;
   if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]] {
     Eigen::Quaterniond q = integrator_.orientation();
     estimate_.status |= correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
