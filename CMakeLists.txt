@@ -1,8 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(imutrack VERSION 0.1.0 LANGUAGES CXX)
 
-# One library per top-level folder, each depending only downwards:
-#   tracker (Eigen only)  <-  drivers  <-  calibration  <-  apps
+# One library per top-level folder, each depending only downwards (docs/README.md has the tour):
+#   tracker (Eigen only)  <-  logs (zlib)  <-  drivers (libserialport)  <-  replay, daemon
+#                                  ^-- calibration (Ceres)
+#   apps/imutrack: the command line over all of them
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -49,13 +51,17 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport>=0.1.1)
 pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus>=3)
+find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
 add_subdirectory(tracker)
+add_subdirectory(logs)
 add_subdirectory(drivers)
 add_subdirectory(calibration)
+add_subdirectory(replay)
+add_subdirectory(daemon)
 add_subdirectory(apps/imutrack)
 
 if(IMUTRACK_BUILD_TESTS)

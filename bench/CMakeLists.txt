@@ -9,7 +9,7 @@ target_link_libraries(tracker_modes_bench PRIVATE imutrack::tracker imutrack::dr
 target_compile_definitions(tracker_modes_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(replay_bench replay_bench.cpp)
-target_link_libraries(replay_bench PRIVATE imutrack_commands ZLIB::ZLIB benchmark::benchmark
+target_link_libraries(replay_bench PRIVATE imutrack::replay ZLIB::ZLIB benchmark::benchmark
                                            imutrack_warnings)
 target_compile_definitions(replay_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -17,9 +17,8 @@ add_executable(decode_bench decode_bench.cpp)
 target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmark imutrack_warnings)
 target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(daemon_latency daemon_latency.cpp ../tests/support/line_client.cpp)
-target_include_directories(daemon_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(daemon_latency PRIVATE imutrack_commands imutrack_warnings)
+add_executable(daemon_latency daemon_latency.cpp)
+target_link_libraries(daemon_latency PRIVATE imutrack::daemon spdlog::spdlog imutrack_warnings)
 
 add_executable(calibration_bench calibration_bench.cpp)
 target_link_libraries(calibration_bench PRIVATE imutrack::calibration benchmark::benchmark

@@ -10,7 +10,7 @@
 #include "imutrack/calibration/gyro_bias_fit.hpp"
 #include "imutrack/calibration/multi_position_calibration.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 
 namespace {
 

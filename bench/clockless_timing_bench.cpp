@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "imutrack/drivers/sample_clock.hpp"
+#include "imutrack/drivers/timing/sample_clock.hpp"
 #include "support/serial_delivery.hpp"
 
 namespace {

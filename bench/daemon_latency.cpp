@@ -21,10 +21,10 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/daemon.hpp"
-#include "imutrack/drivers/byte_source.hpp"
-#include "imutrack/drivers/encoder.hpp"
-#include "support/line_client.hpp"
+#include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/protocol_client.hpp"
+#include "imutrack/drivers/protocols/encoder.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
 
 namespace {
 
@@ -59,7 +59,7 @@ RunResult run_at(double rate_hz, double seconds) {
   config.listen = "127.0.0.1:0";
   imutrack::daemon::Daemon daemon(config);
   std::thread server([&] { daemon.run(); });
-  imutrack::testing::LineClient client(daemon.listen_address());
+  imutrack::daemon::ProtocolClient client(daemon.listen_address());
   client.line();
   client.send("?WATCH={\"enable\":true};\n");
   client.line();

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "imutrack/drivers/decoder.hpp"
-#include "imutrack/drivers/encoder.hpp"
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/drivers/protocols/encoder.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "replay.hpp"
+#include "imutrack/replay/replay.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "imutrack/tracker/tracker.hpp"
 

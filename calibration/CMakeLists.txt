@@ -1,7 +1,7 @@
 # Turning recorded samples into a calibration: rest-window means, static intervals, the gyro bias
-# fitted with Ceres, Allan deviation, and the calibration file. Uses drivers for its I/O errors.
+# fitted with Ceres, the multi-position and magnetometer fits, Allan deviation, and the
+# calibration file (written through logs' OutputFile).
 add_library(imutrack_calibration
-  src/rest_bias.cpp
   src/allan_deviation.cpp
   src/calibration_file.cpp
   src/static_intervals.cpp
@@ -12,5 +12,5 @@ add_library(imutrack_calibration
   src/mag_fit.cpp)
 add_library(imutrack::calibration ALIAS imutrack_calibration)
 target_include_directories(imutrack_calibration PUBLIC include)
-target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::drivers
+target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE Ceres::ceres nlohmann_json::nlohmann_json imutrack_warnings)

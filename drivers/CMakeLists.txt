@@ -1,34 +1,23 @@
-# Everything that turns bytes from outside into samples and back: sample logs (plain or gzip) and,
-# later, serial ports and device protocols.
+# Devices: their protocols (one FrameDecoder per protocol, with the encoders the emulator and the
+# tests use), the serial transport (ports, raw captures, the emulator) and the time of samples from
+# devices without a clock.
 add_library(imutrack_drivers
-  src/io_error.cpp
-  src/line_source.cpp
-  src/csv_table_reader.cpp
-  src/sample_log_reader.cpp
-  src/sample_log_writer.cpp
-  src/truth_log_reader.cpp
-  src/movement_segments.cpp
-  src/query_times_reader.cpp
-  src/csv_numbers.cpp
-  src/output_file.cpp
-  src/csv_file_writer.cpp
-  src/orientation_csv_writer.cpp
-  src/xsens_mtdata2.cpp
-  src/mip.cpp
-  src/vectornav.cpp
-  src/witmotion.cpp
-  src/ascii_lines.cpp
-  src/decoder_registry.cpp
-  src/encoders.cpp
-  src/byte_source.cpp
-  src/serial_port.cpp
-  src/raw_capture.cpp
-  src/emulated_imu.cpp
-  src/decoded_sample_source.cpp
-  src/sample_clock.cpp
-  src/clockless_timing.cpp
-  src/protocol_guess.cpp)
+  src/protocols/xsens_mtdata2.cpp
+  src/protocols/mip.cpp
+  src/protocols/vectornav.cpp
+  src/protocols/witmotion.cpp
+  src/protocols/ascii_lines.cpp
+  src/protocols/decoder_registry.cpp
+  src/protocols/encoders.cpp
+  src/protocols/protocol_guess.cpp
+  src/serial/byte_source.cpp
+  src/serial/serial_port.cpp
+  src/serial/raw_capture.cpp
+  src/serial/emulated_imu.cpp
+  src/timing/sample_clock.cpp
+  src/timing/clockless_timing.cpp
+  src/timing/decoded_sample_source.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
 target_include_directories(imutrack_drivers PUBLIC include)
-target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker
-                      PRIVATE ZLIB::ZLIB PkgConfig::libserialport imutrack_warnings)
+target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker imutrack::logs
+                      PRIVATE PkgConfig::libserialport imutrack_warnings)

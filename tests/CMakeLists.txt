@@ -29,13 +29,13 @@ add_executable(imutrack_tests
   stream_health_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp
+  json_protocol_test.cpp
   correction_block_test.cpp
-  support/line_client.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imutrack_tests PRIVATE imutrack_commands GTest::gtest_main ZLIB::ZLIB imutrack_warnings)
+target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::calibration GTest::gtest_main ZLIB::ZLIB imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMUTRACK_BINARY="$<TARGET_FILE:imutrack>")
@@ -67,3 +67,9 @@ if(IMUTRACK_SANITIZE MATCHES "address")
 endif()
 gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}")
+
+# The tracker built from another project with nothing but Eigen (the standalone project's own
+# configure finds Eigen, and nothing else of imutrack's top level exists there), then run.
+add_test(NAME StandaloneTracker.BuildsWithEigenAlone
+  COMMAND ${CMAKE_COMMAND} -E env --unset=CXXFLAGS --unset=LDFLAGS
+          sh -c "${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/standalone_tracker -B standalone_tracker -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUTRACK_TRACKER_DIR=${PROJECT_SOURCE_DIR}/tracker -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} >/dev/null && ${CMAKE_COMMAND} --build standalone_tracker && standalone_tracker/spin")

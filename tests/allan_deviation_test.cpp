@@ -59,7 +59,7 @@ TEST(AllanDeviation, ClusterSizesAreLogSpacedAndBounded) {
 }  // namespace
 }  // namespace imutrack
 
-#include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 

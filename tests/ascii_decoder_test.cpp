@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "imutrack/drivers/ascii_lines.hpp"
+#include "imutrack/drivers/protocols/ascii_lines.hpp"
 #include "support/decoder_harness.hpp"
 
 namespace imutrack {

@@ -1,6 +1,6 @@
 // Every BROAD trial in recordings/broad/ (nine, one or two of each kind of motion the benchmark
 // has), replayed with the defaults in 6d, 9d and 9d offline and scored the benchmark's way. Each
-// score has a bound set just above the value measured when the bound was written (README,
+// score has a bound set just above the value measured when the bound was written (docs/replay.md,
 // "Accuracy on BROAD"), so that no change can bring back a runaway or lose accuracy on one kind
 // of motion unnoticed; a change that improves a score lowers its bound.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "replay.hpp"
+#include "imutrack/replay/replay.hpp"
 
 namespace imutrack {
 namespace {

@@ -7,9 +7,9 @@
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/gyro_bias_fit.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
-#include "replay.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/replay/replay.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 

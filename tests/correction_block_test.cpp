@@ -19,11 +19,11 @@ const CorrectionBlock::RestReference kNoRest{kZero, kZero, 0.0, 0.0};
 
 // A body turning at a constant rate ω from q0, sampled every dt; g and m fixed in the world.
 struct TurningBody {
-  Quaterniond q0 = s3::exp<double>(Vector3d(0.2, -0.4, 0.1));
+  Quaterniond q0 = s3::exp_half<double>(Vector3d(0.2, -0.4, 0.1));
   Vector3d omega_rad_s{1.5, -4.0, 2.5};  // 5 rad/s: BROAD's fast trials
   double dt_s = 1.0 / 286;
   Quaterniond at(int k) const {
-    return s3::compose(q0, s3::exp<double>(omega_rad_s * (0.5 * dt_s * k)));
+    return s3::compose(q0, s3::exp_half<double>(omega_rad_s * (0.5 * dt_s * k)));
   }
 };
 

@@ -20,17 +20,17 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/daemon.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "support/line_client.hpp"
+#include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/protocol_client.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {
 namespace {
 
+using daemon::ProtocolClient;
 using nlohmann::json;
-using testing::LineClient;
 
 // A daemon on a device that is never there: the loop, the server and the requests, no samples.
 struct IdleDaemon {
@@ -100,7 +100,7 @@ TEST(DaemonSocket, RemovesOnlyAStaleSocketAndNeverTakesOverALiveOne) {
   // A second daemon on the same path is refused, and the first keeps serving.
   EXPECT_NE(what_refuses(on_socket(path)).find("another daemon is listening on it"),
             std::string::npos);
-  LineClient client("unix:" + path);
+  ProtocolClient client("unix:" + path);
   EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
 }
 
@@ -118,14 +118,14 @@ TEST(DaemonClients, AreLimitedAndCostLittleWhileIdle) {
   config.max_clients = 300;
   IdleDaemon d(config);
   const long before_kib = resident_kib();
-  std::vector<std::unique_ptr<LineClient>> clients;
+  std::vector<std::unique_ptr<ProtocolClient>> clients;
   for (int k = 0; k < 300; ++k) {
-    clients.push_back(std::make_unique<LineClient>(config.listen));
+    clients.push_back(std::make_unique<ProtocolClient>(config.listen));
     ASSERT_EQ(json::parse(clients.back()->line())["class"], "VERSION") << "client " << k;
   }
   // 256 KiB each before the output buffers grew on demand: 75 MiB here.
   EXPECT_LT(resident_kib() - before_kib, 20 * 1024);
-  LineClient one_more(config.listen);
+  ProtocolClient one_more(config.listen);
   const json refusal = json::parse(one_more.line());
   EXPECT_EQ(refusal["class"], "ERROR");
   EXPECT_NE(refusal["message"].get<std::string>().find("too many clients (the limit is 300)"),
@@ -191,15 +191,15 @@ TEST(DaemonClients, RunningOutOfDescriptorsNeitherSpinsNorStopsTheDaemon) {
   ASSERT_EQ(std::system(script.c_str()), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const pid_t pid = std::stoi(testing::read_file(dir.file("pid")));
-  std::vector<std::unique_ptr<LineClient>> clients;
-  for (int k = 0; k < 60; ++k) clients.push_back(std::make_unique<LineClient>(socket));
+  std::vector<std::unique_ptr<ProtocolClient>> clients;
+  for (int k = 0; k < 60; ++k) clients.push_back(std::make_unique<ProtocolClient>(socket));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const double cpu_start_s = cpu_seconds_of(pid);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const double cpu_s = cpu_seconds_of(pid) - cpu_start_s;
   EXPECT_LT(cpu_s, 0.25);  // a spinning loop takes the whole second
   clients.clear();
-  LineClient after(socket);
+  ProtocolClient after(socket);
   EXPECT_EQ(json::parse(after.line(3.0))["class"], "VERSION");
   ::kill(pid, SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -231,7 +231,7 @@ TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
   EXPECT_NE(second.err.find("pid " + std::to_string(first_pid) + " (imutrack)"), std::string::npos)
       << second.err;
   // The first still reads its device.
-  LineClient client("unix:" + dir.file("first.sock"));
+  ProtocolClient client("unix:" + dir.file("first.sock"));
   client.line();
   client.send("?DEVICE;\n");
   EXPECT_EQ(json::parse(client.line())["connected"], true);

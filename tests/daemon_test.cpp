@@ -1,24 +1,25 @@
 // The daemon end to end on pseudo-terminals with the emulated IMU, no mocks of the loop.
-#include "daemon/daemon.hpp"
+#include "imutrack/daemon/daemon.hpp"
 
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <thread>
 
-#include "imutrack/drivers/emulated_imu.hpp"
-#include "imutrack/drivers/encoder.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/daemon/protocol_client.hpp"
+#include "imutrack/drivers/protocols/encoder.hpp"
+#include "imutrack/drivers/serial/emulated_imu.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
 #include "support/decoder_harness.hpp"
-#include "support/line_client.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic_motion.hpp"
 #include "support/temp_dir.hpp"
@@ -26,8 +27,8 @@
 namespace imutrack {
 namespace {
 
+using daemon::ProtocolClient;
 using nlohmann::json;
-using testing::LineClient;
 
 std::vector<ImuSample> coning(double rate_hz, double seconds) {
   const testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 2.0};
@@ -67,7 +68,7 @@ struct Rig {
 };
 
 // Reads lines until one of class `klass` (skipping others, e.g. ATT), or timeout.
-json wait_for(LineClient& c, const std::string& klass, double timeout_s = 3.0) {
+json wait_for(ProtocolClient& c, const std::string& klass, double timeout_s = 3.0) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     const std::string line = c.line(0.2);
@@ -98,7 +99,7 @@ TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameRecording) {
   e.protocol = "mip";
   e.speed = 10.0;
   Rig rig(e, samples);
-  LineClient client(rig.address());
+  ProtocolClient client(rig.address());
   EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
   client.send("?WATCH={\"enable\":true};\n");
   EXPECT_EQ(wait_for(client, "WATCH")["enable"], true);
@@ -144,7 +145,7 @@ TEST(Daemon, SurvivesCorruptionAndAReplugWithCountersThatMatch) {
   e.disconnect_after_s = 0.4;
   e.reconnect_after_s = 0.3;
   Rig rig(e, samples);
-  LineClient client(rig.address());
+  ProtocolClient client(rig.address());
   client.send("?WATCH={\"enable\":true};\n");
   ASSERT_FALSE(wait_for(client, "WATCH").is_null());  // watching before the first sample
   rig.play();
@@ -179,9 +180,9 @@ TEST(Daemon, AClientThatNeverReadsDoesNotDelayAnother) {
   e.protocol = "mip";
   e.speed = 20.0;
   Rig rig(e, samples);
-  LineClient stalled(rig.address(), 4096);
+  ProtocolClient stalled(rig.address(), 4096);
   stalled.send("?WATCH={\"enable\":true};\n");
-  LineClient reader(rig.address());
+  ProtocolClient reader(rig.address());
   reader.send("?WATCH={\"enable\":true};\n");
   ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
   rig.play();
@@ -203,7 +204,7 @@ TEST(Daemon, MalformedRequestsAndFloodsAreAnsweredAndContained) {
   EmulatorOptions e;
   e.protocol = "mip";
   Rig rig(e, coning(100.0, 1.0));
-  LineClient client(rig.address(), 0);
+  ProtocolClient client(rig.address(), 0);
   client.line();  // VERSION
   // Bytes that are not UTF-8 among them (they used to make the reply's serialiser throw and stop
   // the daemon).
@@ -237,7 +238,7 @@ TEST(Daemon, TareMakesTheCurrentOrientationTheReferenceAndUnixSocketsWork) {
   daemon::DaemonConfig config;
   config.listen = "unix:" + sockets.file("imutrack.sock");
   Rig rig(e, coning(100.0, 2.0), config);
-  LineClient client(config.listen);
+  ProtocolClient client(config.listen);
   EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
   rig.play();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -267,7 +268,7 @@ TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
   config.bias_rest_s = 0.5;
   config.tracker.mode = TrackingMode::gyro;  // the bias as set, not as learned since
   Rig rig(e, rest, config);
-  LineClient client(rig.address());
+  ProtocolClient client(rig.address());
   client.send("?BIAS;\n");
   rig.play();
   const json bias = wait_for(client, "BIAS", 3.0);
@@ -282,12 +283,96 @@ TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
 
   EmulatorOptions moving = e;
   Rig spinning(moving, coning(200.0, 3.0), config);
-  LineClient c2(spinning.address());
+  ProtocolClient c2(spinning.address());
   c2.send("?BIAS;\n");
   spinning.play();
   const json refused = wait_for(c2, "BIAS", 3.0);
   EXPECT_EQ(refused["applied"], false);
   EXPECT_NE(refused["message"].get<std::string>().find("not at rest"), std::string::npos);
+}
+
+// A ?BIAS waiter is its connection: one that leaves is not answered, and the client that gets
+// its descriptor next (the kernel hands out the lowest free one) is answered only for itself,
+// once however often it asked.
+TEST(Daemon, ABiasWaiterThatLeftIsNotAnsweredOnItsReusedDescriptor) {
+  std::vector<ImuSample> rest(600);
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    rest[k].t_s = 0.005 * static_cast<double>(k);
+    rest[k].gyro_rad_s = {0.003, -0.002, 0.004};
+    rest[k].accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
+  }
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 4.0;
+  daemon::DaemonConfig config;
+  config.bias_rest_s = 0.5;
+  Rig rig(e, rest, config);
+  auto leaver = std::make_unique<ProtocolClient>(rig.address());
+  leaver->send("?BIAS;\n?POLL;\n");
+  ASSERT_FALSE(wait_for(*leaver, "POLL").is_null());  // the ?BIAS before it was handled
+  leaver.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the daemon sees it go
+
+  ProtocolClient successor(rig.address());
+  successor.send("?BIAS;\n?BIAS;\n");
+  ProtocolClient bystander(rig.address());
+  bystander.send("?POLL;\n");
+  ASSERT_FALSE(wait_for(bystander, "POLL").is_null());
+  rig.play();
+  const json answer = wait_for(successor, "BIAS", 3.0);
+  ASSERT_FALSE(answer.is_null());
+  EXPECT_EQ(answer["applied"], true);
+  EXPECT_FALSE(successor.wait_for("BIAS", 0.5)) << "answered more than once";
+  EXPECT_FALSE(bystander.wait_for("BIAS", 0.1)) << "answered a client that did not ask";
+}
+
+// Every kind of reply, before the first sample and after, with a value JSON cannot hold in the
+// request, parses back with a strict JSON parser.
+TEST(Daemon, EveryReplyKindIsValidJsonBeforeAndAfterTheFirstSample) {
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 4.0;
+  daemon::DaemonConfig config;
+  config.bias_rest_s = 0.2;
+  Rig rig(e, coning(200.0, 2.0), config);
+  ProtocolClient client(rig.address());
+  const std::string requests =
+      "?POLL;\n?DEVICE;\n?TARE;\n?WATCH={\"enable\":false,\"rate\":1e999};\n"
+      "?WATCH={\"enable\":false,\"rate\":2.5};\n?NOPE\xff\xfe;\n";
+  const auto expect_valid_replies = [&](const std::vector<std::string>& classes) {
+    client.send(requests);
+    for (const std::string& expected : classes) {
+      const std::string line = client.line(3.0);
+      ASSERT_FALSE(line.empty()) << "no reply of class " << expected;
+      const json j = json::parse(line);  // throws on anything that is not JSON
+      EXPECT_EQ(j["class"], expected) << line;
+    }
+  };
+  ASSERT_EQ(json::parse(client.line())["class"], "VERSION");
+  expect_valid_replies({"POLL", "DEVICE", "TARE", "ERROR", "WATCH", "ERROR"});
+  rig.play();
+  client.send("?BIAS;\n");
+  ASSERT_FALSE(wait_for(client, "BIAS", 3.0).is_null());
+  expect_valid_replies({"POLL", "DEVICE", "TARE", "ERROR", "WATCH", "ERROR"});
+}
+
+// A bad --listen is a usage error naming the value and what is wrong, before anything opens.
+TEST(DaemonCli, BadListenAddressesAreRefusedWithTheirReason) {
+  const std::pair<const char*, const char*> refused[] = {
+      {":abc", "no host"},
+      {"127.0.0.1:abc", "port \"abc\" is not a number from 0 to 65535"},
+      {"127.0.0.1:70000", "port \"70000\" is not a number from 0 to 65535"},
+      {"localhost", "no port"},
+      {"::1:2948", "an IPv6 address goes in brackets"},
+  };
+  for (const auto& [address, reason] : refused) {
+    const auto r = testing::run_imutrack(
+        std::string("run --device /dev/imutrack-absent --protocol mip --listen '") + address + "'");
+    EXPECT_EQ(r.exit_code, 2) << address;
+    EXPECT_NE(r.err.find("--listen"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
 }
 
 TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
@@ -461,7 +546,7 @@ TEST(Daemon, ARestartOrAReopenWithoutRotationKeepsEveryRowRecorded) {
   config.record_path = dir.file("samples.csv");
   Rig rig(e, coning(200.0, 3.0), config);
   rig.play();
-  LineClient c(rig.address());
+  ProtocolClient c(rig.address());
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   c.send("?DEVICE;\n");
   const json first = wait_for(c, "DEVICE");
@@ -516,7 +601,7 @@ TEST(Daemon, ClocklessDevicesBehindABurstyAdapterLoseNoSampleAndKeepTheirTimes) 
     });
     while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    LineClient client(rig.address());
+    ProtocolClient client(rig.address());
     client.send("?DEVICE;\n");
     const json device = wait_for(client, "DEVICE");
     rig.daemon->stop();

@@ -9,8 +9,8 @@
 #include <random>
 #include <string>
 
+#include "imutrack/replay/orientation_error.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
-#include "imutrack/tracker/orientation_error.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
 #include "support/synthetic_motion.hpp"
@@ -166,7 +166,7 @@ Stream motion_stream(double seconds, Orientation orientation, Acceleration accel
     const Quaterniond q = orientation(t);
     ImuSample x;
     x.t_s = t;
-    if (k > 0) x.gyro_rad_s = 2 * s3::log(s3::compose(s.truth.back().conjugate(), q)) * kRate;
+    if (k > 0) x.gyro_rad_s = 2 * s3::log_half(s3::compose(s.truth.back().conjugate(), q)) * kRate;
     x.accel_m_s2 = Vector3d(q.conjugate() * (kGravityWorld + accel_world(t)));
     x.mag_uT = Vector3d(q.conjugate() * kFieldWorld);
     s.samples.push_back(x);

@@ -56,13 +56,13 @@ TEST_P(ConstantRate, MillionStepsAreExactTo1e12Radians) {
   const Vector3d omega = Vector3d(0.3, -1.1, 0.7);
   const double dt = 1e-3;
   const long steps = 1'000'000;
-  const Quaterniond q0 = s3::exp<double>(Vector3d(0.2, 0.1, -0.4));
+  const Quaterniond q0 = s3::exp_half<double>(Vector3d(0.2, 0.1, -0.4));
   GyroIntegrator integrator(GetParam(), q0);
   for (long k = 0; k < steps; ++k) integrator.step(omega, dt);
   // Closed form: exp of the whole angle, reduced modulo one full S³ period (|v| mod 2π).
   const double total_half_angle = omega.norm() * dt * static_cast<double>(steps) / 2;
   const double reduced = std::fmod(total_half_angle, 2 * std::numbers::pi);
-  const Quaterniond expected = q0 * s3::exp<double>(omega.normalized() * reduced);
+  const Quaterniond expected = q0 * s3::exp_half<double>(omega.normalized() * reduced);
   EXPECT_LT(angle_between_rad(integrator.orientation(), expected), 1e-12);
   EXPECT_NEAR(integrator.orientation().norm(), 1.0, 1e-12);
 }

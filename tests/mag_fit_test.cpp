@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "imutrack/calibration/calibration_file.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
 #include "support/run_command.hpp"

@@ -1,7 +1,7 @@
 // The MicroStrain MIP decoder against a real 8,384-packet capture and the SDK's vectors.
 #include <gtest/gtest.h>
 
-#include "imutrack/drivers/mip.hpp"
+#include "imutrack/drivers/protocols/mip.hpp"
 #include "support/decoder_harness.hpp"
 
 namespace imutrack {

@@ -1,6 +1,6 @@
 // The two ways imutrack writes a file (OutputFile): a command's output replaces its path only
 // once complete; a recording never opens an existing file; and neither ever ends in a cut row.
-#include "imutrack/drivers/output_file.hpp"
+#include "imutrack/logs/output_file.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "imutrack/drivers/csv_file_writer.hpp"
-#include "imutrack/drivers/csv_table_reader.hpp"
-#include "imutrack/drivers/io_error.hpp"
+#include "imutrack/logs/csv_file_writer.hpp"
+#include "imutrack/logs/csv_table_reader.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {

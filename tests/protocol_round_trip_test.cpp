@@ -4,7 +4,7 @@
 #include <ostream>
 #include <random>
 
-#include "imutrack/drivers/encoder.hpp"
+#include "imutrack/drivers/protocols/encoder.hpp"
 #include "support/decoder_harness.hpp"
 
 namespace imutrack {

@@ -1,6 +1,6 @@
 // Raw captures: written and read back chunk for chunk, a crash's truncated tail, and the
 // commands that use them (decode, replay --protocol, emulate, capture).
-#include "imutrack/drivers/raw_capture.hpp"
+#include "imutrack/drivers/serial/raw_capture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <numbers>
 
-#include "imutrack/drivers/encoder.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
-#include "replay.hpp"
+#include "imutrack/drivers/protocols/encoder.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
+#include "imutrack/replay/replay.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"

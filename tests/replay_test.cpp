@@ -1,6 +1,6 @@
 // `imutrack replay` in-process: real recordings scored against truth, synthetic streams against
 // their closed form, and resampling at query times.
-#include "replay.hpp"
+#include "imutrack/replay/replay.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "imutrack/drivers/csv_table_reader.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
+#include "imutrack/logs/csv_table_reader.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {
@@ -134,8 +134,9 @@ TEST(Replay, SyntheticJitteredAndGappedStreamMatchesTheClosedForm) {
     if (k > 0 && !(rows[k].status & kStatusGap)) integrated += times[k] - times[k - 1];
     EXPECT_EQ(rows[k].t_s, std::round(times[k] * 1e9) / 1e9);
     // 9 printed decimals bound the agreement to about 1e-9 per component.
-    ASSERT_LT(s3::rotation_angle(rows[k].q.normalized(), s3::exp<double>(omega * integrated / 2)),
-              1e-8)
+    ASSERT_LT(
+        s3::rotation_angle(rows[k].q.normalized(), s3::exp_half<double>(omega * integrated / 2)),
+        1e-8)
         << "row " << k;
   }
 }
@@ -174,7 +175,7 @@ TEST(Replay, AtQueryTimesInterpolatesAlongTheGeodesicAndAnswersEveryQuery) {
     }
     // Constant rate: the geodesic between samples is the motion itself.
     EXPECT_LT(
-        s3::rotation_angle(rows[k].q.normalized(), s3::exp<double>(omega * expected_t[k] / 2)),
+        s3::rotation_angle(rows[k].q.normalized(), s3::exp_half<double>(omega * expected_t[k] / 2)),
         1e-8)
         << k;
   }
@@ -185,7 +186,7 @@ TEST(Replay, AtQueryTimesInterpolatesAlongTheGeodesicAndAnswersEveryQuery) {
 TEST(Replay, InitFromTruthStartsAtTheFirstValidTruthRow) {
   testing::TempDir dir;
   const auto log = dir.write("still.csv", "t_s,gx,gy,gz\n0,0,0,0\n0.1,0,0,0\n0.2,0,0,0\n");
-  const Quaterniond q = s3::exp<double>(Vector3d(0.3, 0.1, -0.2));
+  const Quaterniond q = s3::exp_half<double>(Vector3d(0.3, 0.1, -0.2));
   std::ostringstream truth;
   truth.precision(17);
   truth << "t_s,qw,qx,qy,qz\n0,nan,nan,nan,nan\n";

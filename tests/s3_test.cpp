@@ -61,7 +61,7 @@ TYPED_TEST(S3Properties, ExpIsClosedFormAndUnit) {
   for (int i = 0; i < 1000; ++i) {
     // Across the series/closed-form boundary and up to |v| = π.
     const auto v = this->random_vector(i % 2 ? 0.4 : 3.1);
-    const auto q = s3::exp<Scalar>(v);
+    const auto q = s3::exp_half<Scalar>(v);
     const Scalar n = v.norm();
     EXPECT_NEAR(q.norm(), Scalar(1), this->tol);
     EXPECT_NEAR(q.w(), std::cos(n), this->tol);
@@ -78,7 +78,7 @@ TYPED_TEST(S3Properties, ExpSeriesMatchesLibmAtItsBoundary) {
   for (Scalar n : {edge1 * Scalar(0.999), edge1, edge1 * Scalar(1.001), edge2 * Scalar(0.999),
                    edge2, edge2 * Scalar(1.001), Scalar(1e-8), Scalar(0)}) {
     const V<Scalar> v(n, 0, 0);
-    const auto q = s3::exp<Scalar>(v);
+    const auto q = s3::exp_half<Scalar>(v);
     EXPECT_NEAR(q.w(), std::cos(n), std::numeric_limits<Scalar>::epsilon() * 2);
     EXPECT_NEAR(q.x(), std::sin(n), std::numeric_limits<Scalar>::epsilon() * 2);
   }
@@ -88,7 +88,8 @@ TYPED_TEST(S3Properties, LogInvertsExpInsideTheInjectivityBall) {
   using Scalar = TypeParam;
   for (int i = 0; i < 1000; ++i) {
     const auto v = this->random_vector(std::numbers::pi / 2 * 0.999);
-    EXPECT_LT((s3::log<Scalar>(s3::exp<Scalar>(v)) - v).norm(), this->tol * 10) << v.transpose();
+    EXPECT_LT((s3::log_half<Scalar>(s3::exp_half<Scalar>(v)) - v).norm(), this->tol * 10)
+        << v.transpose();
   }
 }
 
@@ -96,10 +97,27 @@ TYPED_TEST(S3Properties, ExpInvertsLogOnRandomRotations) {
   using Scalar = TypeParam;
   for (int i = 0; i < 1000; ++i) {
     const auto q = this->random_unit();
-    const auto v = s3::log<Scalar>(q);
+    const auto v = s3::log_half<Scalar>(q);
     EXPECT_LE(v.norm(), Scalar(std::numbers::pi / 2) + this->tol);
-    EXPECT_LT(this->rotation_gap(s3::exp<Scalar>(v), q), this->tol * 10);
+    EXPECT_LT(this->rotation_gap(s3::exp_half<Scalar>(v), q), this->tol * 10);
   }
+}
+
+// The rotation-vector pair of manif and Sophus: exp(θ) rotates by |θ| (not 2|θ|), bit for bit the
+// half-angle exp of θ/2, and log inverts it for |θ| < π.
+TYPED_TEST(S3Properties, ExpOfARotationVectorRotatesByItsLength) {
+  using Scalar = TypeParam;
+  for (int i = 0; i < 1000; ++i) {
+    const auto theta = this->random_vector(std::numbers::pi * 0.999);
+    const auto q = s3::exp<Scalar>(theta);
+    EXPECT_NEAR(s3::rotation_angle(q), theta.norm(), this->tol * 10);
+    EXPECT_EQ(q.coeffs(), s3::exp_half<Scalar>(theta / Scalar(2)).coeffs());
+    EXPECT_LT((s3::log<Scalar>(q) - theta).norm(), this->tol * 20) << theta.transpose();
+  }
+  // A quarter turn about z takes x to y.
+  const V<Scalar> x_axis(1, 0, 0);
+  const auto quarter = s3::exp<Scalar>(V<Scalar>(0, 0, Scalar(std::numbers::pi / 2)));
+  EXPECT_LT((s3::rotate(quarter, x_axis) - V<Scalar>(0, 1, 0)).norm(), this->tol * 10);
 }
 
 TYPED_TEST(S3Properties, LogReturnsTheShortestRepresentative) {
@@ -110,11 +128,11 @@ TYPED_TEST(S3Properties, LogReturnsTheShortestRepresentative) {
     if (v.norm() < Scalar(0.05)) continue;
     const V<Scalar> axis = v.normalized();
     const Scalar long_angle = Scalar(std::numbers::pi / 2) + v.norm();
-    const auto q = s3::exp<Scalar>(axis * long_angle);
+    const auto q = s3::exp_half<Scalar>(axis * long_angle);
     EXPECT_LT(q.w(), Scalar(0));
     const auto expected = axis * (long_angle - Scalar(std::numbers::pi));
-    EXPECT_LT((s3::log<Scalar>(q) - expected).norm(), this->tol * 10);
-    EXPECT_LT((s3::log<Scalar>(Q<Scalar>(-q.coeffs())) - expected).norm(), this->tol * 10);
+    EXPECT_LT((s3::log_half<Scalar>(q) - expected).norm(), this->tol * 10);
+    EXPECT_LT((s3::log_half<Scalar>(Q<Scalar>(-q.coeffs())) - expected).norm(), this->tol * 10);
   }
 }
 
@@ -123,16 +141,16 @@ TYPED_TEST(S3Properties, LogIsRobustAtTheSingularPoints) {
   const Scalar tiny = std::numeric_limits<Scalar>::epsilon();
   // w → 1 and w → −1: the identity and its antipode, and rotations a rounding away from them.
   for (Scalar sign : {Scalar(1), Scalar(-1)}) {
-    EXPECT_EQ(s3::log<Scalar>(Q<Scalar>(sign, 0, 0, 0)).norm(), Scalar(0));
+    EXPECT_EQ(s3::log_half<Scalar>(Q<Scalar>(sign, 0, 0, 0)).norm(), Scalar(0));
     const Q<Scalar> near(sign * std::sqrt(Scalar(1) - tiny * tiny), tiny, 0, 0);
-    const auto v = s3::log<Scalar>(near);
+    const auto v = s3::log_half<Scalar>(near);
     EXPECT_TRUE(v.allFinite());
     EXPECT_NEAR(v.x(), sign * tiny, tiny * Scalar(1e-3));
   }
   // w → 0: half angle π/2 from either side, the π/2 v of eq. 2.8 in the limit.
   for (Scalar w : {Scalar(0), tiny, -tiny}) {
     const Q<Scalar> q(w, 0, std::sqrt(Scalar(1) - w * w), 0);
-    const auto v = s3::log<Scalar>(q);
+    const auto v = s3::log_half<Scalar>(q);
     EXPECT_NEAR(std::abs(v.y()), Scalar(std::numbers::pi / 2), this->tol);
     EXPECT_NEAR(v.x(), Scalar(0), this->tol);
   }
@@ -149,7 +167,7 @@ TYPED_TEST(S3Properties, DistIsBiInvariantAndSymmetric) {
     EXPECT_NEAR(d, s3::dist(q2, q1), this->tol * 10);
     EXPECT_NEAR(d, s3::dist<Scalar>(a * q1, a * q2), this->tol * 10);  // eq. 2.10, left
     EXPECT_NEAR(d, s3::dist<Scalar>(q1 * b, q2 * b), this->tol * 10);  // eq. 2.10, right
-    EXPECT_NEAR(d, s3::log<Scalar>(s3::inverse(q1) * q2).norm(), this->tol * 10);  // eq. 2.9
+    EXPECT_NEAR(d, s3::log_half<Scalar>(s3::inverse(q1) * q2).norm(), this->tol * 10);  // eq. 2.9
     EXPECT_NEAR(s3::dist<Scalar>(q1, Q<Scalar>(-q1.coeffs())), Scalar(0), this->tol);
   }
 }
@@ -157,7 +175,7 @@ TYPED_TEST(S3Properties, DistIsBiInvariantAndSymmetric) {
 TYPED_TEST(S3Properties, RotationAngleIsTwiceDist) {
   using Scalar = TypeParam;
   // A quarter turn about z: 90° between the two orientations, dist = π/4.
-  const auto q = s3::exp<Scalar>(V<Scalar>(0, 0, Scalar(std::numbers::pi / 4)));
+  const auto q = s3::exp_half<Scalar>(V<Scalar>(0, 0, Scalar(std::numbers::pi / 4)));
   EXPECT_NEAR(s3::rotation_angle<Scalar>(s3::Quaternion<Scalar>::Identity(), q),
               Scalar(std::numbers::pi / 2), this->tol);
   EXPECT_NEAR(s3::rotation_angle<Scalar>(q), Scalar(std::numbers::pi / 2), this->tol);

@@ -1,6 +1,6 @@
 // SampleClock against a simulated USB-serial adapter with known true times: no sample lost, none
 // sharing a time, none after its bytes arrived, and the times close to the true ones.
-#include "imutrack/drivers/sample_clock.hpp"
+#include "imutrack/drivers/timing/sample_clock.hpp"
 
 #include <gtest/gtest.h>
 

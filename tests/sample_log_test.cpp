@@ -9,13 +9,13 @@
 #include <limits>
 #include <random>
 
-#include "imutrack/drivers/csv_numbers.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/movement_segments.hpp"
-#include "imutrack/drivers/query_times_reader.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
-#include "imutrack/drivers/sample_log_writer.hpp"
-#include "imutrack/drivers/truth_log_reader.hpp"
+#include "imutrack/logs/csv_numbers.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/movement_segments.hpp"
+#include "imutrack/logs/query_times_reader.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
+#include "imutrack/logs/truth_log_reader.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {

@@ -9,10 +9,10 @@
 #include <ostream>
 #include <thread>
 
-#include "imutrack/drivers/byte_source.hpp"
-#include "imutrack/drivers/emulated_imu.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/serial_port.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
+#include "imutrack/drivers/serial/emulated_imu.hpp"
+#include "imutrack/drivers/serial/serial_port.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/temp_dir.hpp"
 

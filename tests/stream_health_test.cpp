@@ -1,5 +1,5 @@
 // The daemon's warnings about its stream: each said once, when it becomes worth a user's notice.
-#include "daemon/stream_health.hpp"
+#include "imutrack/daemon/stream_health.hpp"
 
 #include <gtest/gtest.h>
 

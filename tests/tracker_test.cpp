@@ -36,7 +36,7 @@ TEST(Tracker, SubtractsTheBiasAndAppliesTheGyroMatrix) {
   const Vector3d omega = params.gyro_matrix * (raw - params.gyro_bias_rad_s);
   EXPECT_LT((e.omega_rad_s - omega).norm(), 1e-15);
   EXPECT_EQ(e.bias_rad_s, params.gyro_bias_rad_s);
-  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.25)), 1e-14);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp_half<double>(omega * 0.25)), 1e-14);
 }
 
 TEST(Tracker, IntervalsComeFromTheSampleTimesNotAnAssumedRate) {
@@ -45,7 +45,7 @@ TEST(Tracker, IntervalsComeFromTheSampleTimesNotAnAssumedRate) {
   const Vector3d omega(0.2, 0.5, -0.3);
   Tracker tracker;
   for (double t : times) tracker.update(gyro_sample(t, omega));
-  const Quaterniond expected = s3::exp<double>(omega * (times.back() - times.front()) / 2);
+  const Quaterniond expected = s3::exp_half<double>(omega * (times.back() - times.front()) / 2);
   EXPECT_LT(s3::rotation_angle(tracker.estimate().q, expected), 1e-12);
   EXPECT_EQ(tracker.counters().integrated, times.size() - 1);
 }
@@ -65,7 +65,7 @@ TEST(Tracker, InitialOrientationFromGravityHasYawZeroAndLevelsTheAccelerometer) 
 
 TEST(Tracker, ExplicitInitialOrientationWinsOverGravity) {
   TrackerParams params;
-  params.initial_orientation = s3::exp<double>(Vector3d(0.1, 0.2, 0.3));
+  params.initial_orientation = s3::exp_half<double>(Vector3d(0.1, 0.2, 0.3));
   ImuSample s = gyro_sample(0.0, Vector3d::Zero());
   s.accel_m_s2 = Vector3d(1, 2, 3);
   Tracker tracker(params);
@@ -97,7 +97,7 @@ TEST(Tracker, RefusesNonFiniteSamplesWithoutTouchingTheState) {
   // The next good sample integrates from the last good one, over 0.2 s.
   const Estimate& e = tracker.update(gyro_sample(0.3, omega));
   EXPECT_EQ(e.status, 0u);
-  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.3 / 2)), 1e-14);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp_half<double>(omega * 0.3 / 2)), 1e-14);
   EXPECT_EQ(tracker.counters().rejected_non_finite, 3u);
   EXPECT_EQ(e.sequence, 5u);
 }
@@ -111,7 +111,7 @@ TEST(Tracker, RefusesTimeThatDoesNotAdvance) {
   EXPECT_EQ(tracker.update(gyro_sample(0.5, omega)).status, kStatusRejectedTime);
   const Estimate& e = tracker.update(gyro_sample(1.2, omega));
   EXPECT_EQ(e.status, 0u);
-  EXPECT_LT(s3::rotation_angle(e.q, s3::exp<double>(omega * 0.2 / 2)), 1e-14);
+  EXPECT_LT(s3::rotation_angle(e.q, s3::exp_half<double>(omega * 0.2 / 2)), 1e-14);
   EXPECT_EQ(tracker.counters().rejected_time, 2u);
   EXPECT_EQ(tracker.counters().samples, 5u);
 }
@@ -136,8 +136,9 @@ TEST(Tracker, DoesNotIntegrateAcrossAGapAndFlagsIt) {
   EXPECT_EQ(flagged, 9);
   EXPECT_EQ(tracker.counters().gaps, 9u);
   EXPECT_EQ(tracker.counters().integrated, times.size() - 1 - 9);
-  EXPECT_LT(s3::rotation_angle(tracker.estimate().q, s3::exp<double>(omega * integrated_time / 2)),
-            1e-12);
+  EXPECT_LT(
+      s3::rotation_angle(tracker.estimate().q, s3::exp_half<double>(omega * integrated_time / 2)),
+      1e-12);
 }
 
 TEST(Tracker, ResumingAcceptsAClockThatRestartedAndKeepsTheOrientation) {
@@ -152,7 +153,7 @@ TEST(Tracker, ResumingAcceptsAClockThatRestartedAndKeepsTheOrientation) {
   EXPECT_EQ(e.q.coeffs(), before.coeffs());
   const Estimate& next = tracker.update(gyro_sample(0.5, omega));
   EXPECT_EQ(next.status, 0u);
-  EXPECT_LT(s3::rotation_angle(next.q, before * s3::exp<double>(omega * 0.25)), 1e-14);
+  EXPECT_LT(s3::rotation_angle(next.q, before * s3::exp_half<double>(omega * 0.25)), 1e-14);
   tracker.set_gyro_bias(omega);
   EXPECT_LT(tracker.update(gyro_sample(1.0, omega)).omega_rad_s.norm(), 1e-15);
 }

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "imutrack/drivers/vectornav.hpp"
+#include "imutrack/drivers/protocols/vectornav.hpp"
 #include "support/decoder_harness.hpp"
 
 namespace imutrack {

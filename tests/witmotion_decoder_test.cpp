@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "imutrack/drivers/witmotion.hpp"
+#include "imutrack/drivers/protocols/witmotion.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
 #include "support/decoder_harness.hpp"
 

@@ -8,7 +8,8 @@
 
 #include <numbers>
 #include <optional>
-#include "imutrack/drivers/xsens_mtdata2.hpp"
+
+#include "imutrack/drivers/protocols/xsens_mtdata2.hpp"
 #include "imutrack/tracker/gyro_integrator.hpp"
 #include "support/decoder_harness.hpp"
 

@@ -10,12 +10,12 @@
 #include "cli_values.hpp"
 #include "imutrack/calibration/allan_deviation.hpp"
 #include "imutrack/calibration/median.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/output_file.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_file.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
-#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -120,6 +120,126 @@ std::string svg_plot(const std::vector<Axis>& axes, const std::string& title) {
   return s + "</svg>\n";
 }
 
+// Runs the command as its arguments say; the options above only fill them in.
+int run_allan(AllanArguments& a) {
+  refuse_output_over_input("--output", a.csv, {a.log});
+  refuse_output_over_input("--svg", a.svg, {a.log});
+  refuse_output_over_input("--kalibr", a.kalibr, {a.log});
+  const bool progress = ::isatty(STDERR_FILENO);
+  SampleLogReader reader(a.log);
+  std::vector<std::vector<double>> data(reader.has_accel() ? 6 : 3);
+  std::vector<double> dt;
+  double previous_t = 0;
+  ImuSample s;
+  const TrackerParams bounds;
+  while (reader.next(s)) {
+    // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
+    // (The reader has already refused a time that is not finite.)
+    if (!within_range(s.gyro_rad_s, bounds.max_rate_rad_s) ||
+        (data.size() == 6 && !within_range(*s.accel_m_s2, bounds.max_specific_force_m_s2))) {
+      char what[160];
+      std::snprintf(what, sizeof what,
+                    ": sample %zu (t = %g s): a reading not finite or beyond what an IMU "
+                    "reports (%g rad/s, %g m/s^2)",
+                    data[0].size() + 1, s.t_s, bounds.max_rate_rad_s,
+                    bounds.max_specific_force_m_s2);
+      throw cli::UsageError(a.log + what);
+    }
+    for (int i = 0; i < 3; ++i) data[i].push_back(s.gyro_rad_s[i]);
+    if (data.size() == 6) {
+      for (int i = 0; i < 3; ++i) data[3 + i].push_back((*s.accel_m_s2)[i]);
+    }
+    if (data[0].size() > 1) dt.push_back(s.t_s - previous_t);
+    previous_t = s.t_s;
+    if (progress && data[0].size() % 1000000 == 0) {
+      std::fprintf(stderr, "\rreading %s: %zu M samples", a.log.c_str(), data[0].size() / 1000000);
+    }
+  }
+  if (progress && data[0].size() >= 1000000) std::fprintf(stderr, "\n");
+  cli::warn(reader.cut_last_row());
+  if (data[0].size() < 100) {
+    throw cli::UsageError(a.log + ": " + std::to_string(data[0].size()) +
+                          " samples: the Allan deviation needs a long rest (hours for B and K)");
+  }
+  // The sample period is measured: the median interval. Allan deviation assumes it is uniform.
+  const double tau0 = median(dt);
+  const auto [lo, hi] = std::minmax_element(dt.begin(), dt.end());
+  if (*hi > 1.5 * tau0 || *lo < 0.5 * tau0) {
+    std::fprintf(stderr,
+                 "warning: %s: sample intervals range over %.3g..%.3g s around a median of %.3g "
+                 "s; the Allan deviation assumes uniform sampling\n",
+                 a.log.c_str(), *lo, *hi, tau0);
+  }
+  const auto m = log_spaced_cluster_sizes(data[0].size());
+  const char* names[] = {"gx", "gy", "gz", "ax", "ay", "az"};
+  std::vector<Axis> axes;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    if (progress) std::fprintf(stderr, "\rcomputing %s (%zu of %zu)", names[k], k + 1, data.size());
+    Axis axis{names[k], overlapping_allan_deviation(data[k], tau0, m), {}};
+    axis.noise = fit_noise_parameters(axis.curve);
+    axes.push_back(std::move(axis));
+  }
+  if (progress) std::fprintf(stderr, "\n");
+
+  std::printf(
+      "%zu samples at %.6g Hz (median interval %.6g s), %zu cluster times from %.3g to %.3g s\n",
+      data[0].size(), 1.0 / tau0, tau0, axes[0].curve.tau_s.size(), axes[0].curve.tau_s.front(),
+      axes[0].curve.tau_s.back());
+  std::printf(
+      "axis  N (unit/sqrt(Hz))  B (unit)      at tau (s)  K (unit/s/sqrt(Hz))   "
+      "[gyro: rad/s; accel: m/s^2]\n");
+  for (const auto& x : axes) {
+    std::printf("%-4s  %-17.4e  %-12.4e  %-10.3g  %.4e\n", x.name.c_str(),
+                x.noise.angle_random_walk, x.noise.bias_instability, x.noise.tau_at_minimum_s,
+                x.noise.rate_random_walk);
+  }
+  if (!a.csv.empty()) {
+    std::string text = "tau_s";
+    for (const auto& x : axes) text += "," + x.name;
+    text += "\n";
+    char buf[40];
+    for (std::size_t i = 0; i < axes[0].curve.tau_s.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.9g", axes[0].curve.tau_s[i]);
+      text += buf;
+      for (const auto& x : axes) {
+        std::snprintf(buf, sizeof buf, ",%.9g", x.curve.adev[i]);
+        text += buf;
+      }
+      text += "\n";
+    }
+    write_file_replacing(a.csv, text);
+  }
+  if (!a.svg.empty()) write_file_replacing(a.svg, svg_plot(axes, "Allan deviation of " + a.log));
+  if (!a.kalibr.empty()) {
+    // The worst axis of each sensor, as Kalibr takes one number per sensor.
+    const auto worst = [&](std::size_t first, double NoiseParameters::*field) {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      for (std::size_t k = first; k < first + 3 && k < axes.size(); ++k) {
+        const double x = axes[k].noise.*field;
+        if (std::isfinite(x) && !(x <= v)) v = x;
+      }
+      return v;
+    };
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "# Kalibr IMU noise model from imutrack allan %s\n"
+                  "# continuous-time densities; worst axis of each sensor; nan: not observable "
+                  "in this recording (record longer)\n"
+                  "rostopic: /imu0\n"
+                  "update_rate: %.6g  # Hz\n"
+                  "gyroscope_noise_density: %.6e  # rad/s/sqrt(Hz)\n"
+                  "gyroscope_random_walk: %.6e  # rad/s^2/sqrt(Hz)\n"
+                  "accelerometer_noise_density: %.6e  # m/s^2/sqrt(Hz)\n"
+                  "accelerometer_random_walk: %.6e  # m/s^3/sqrt(Hz)\n",
+                  a.log.c_str(), 1.0 / tau0, worst(0, &NoiseParameters::angle_random_walk),
+                  worst(0, &NoiseParameters::rate_random_walk),
+                  worst(3, &NoiseParameters::angle_random_walk),
+                  worst(3, &NoiseParameters::rate_random_walk));
+    write_file_replacing(a.kalibr, buf);
+  }
+  return 0;
+}
+
 }  // namespace
 
 std::function<int()> add_allan_command(CLI::App& app) {
@@ -131,127 +251,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
   cmd->add_option("--svg", a->svg, "Write a log-log plot with the fitted slopes");
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
 
-  return [a]() {
-    cli::refuse_output_over_input("--output", a->csv, {a->log});
-    cli::refuse_output_over_input("--svg", a->svg, {a->log});
-    cli::refuse_output_over_input("--kalibr", a->kalibr, {a->log});
-    const bool progress = ::isatty(STDERR_FILENO);
-    SampleLogReader reader(a->log);
-    std::vector<std::vector<double>> data(reader.has_accel() ? 6 : 3);
-    std::vector<double> dt;
-    double previous_t = 0;
-    ImuSample s;
-    const TrackerParams bounds;
-    while (reader.next(s)) {
-      // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
-      // (The reader has already refused a time that is not finite.)
-      if (!within_range(s.gyro_rad_s, bounds.max_rate_rad_s) ||
-          (data.size() == 6 && !within_range(*s.accel_m_s2, bounds.max_specific_force_m_s2))) {
-        char what[160];
-        std::snprintf(what, sizeof what,
-                      ": sample %zu (t = %g s): a reading not finite or beyond what an IMU "
-                      "reports (%g rad/s, %g m/s^2)",
-                      data[0].size() + 1, s.t_s, bounds.max_rate_rad_s,
-                      bounds.max_specific_force_m_s2);
-        throw cli::UsageError(a->log + what);
-      }
-      for (int i = 0; i < 3; ++i) data[i].push_back(s.gyro_rad_s[i]);
-      if (data.size() == 6) {
-        for (int i = 0; i < 3; ++i) data[3 + i].push_back((*s.accel_m_s2)[i]);
-      }
-      if (data[0].size() > 1) dt.push_back(s.t_s - previous_t);
-      previous_t = s.t_s;
-      if (progress && data[0].size() % 1000000 == 0) {
-        std::fprintf(stderr, "\rreading %s: %zu M samples", a->log.c_str(),
-                     data[0].size() / 1000000);
-      }
-    }
-    if (progress && data[0].size() >= 1000000) std::fprintf(stderr, "\n");
-    cli::warn(reader.cut_last_row());
-    if (data[0].size() < 100) {
-      throw cli::UsageError(a->log + ": " + std::to_string(data[0].size()) +
-                            " samples: the Allan deviation needs a long rest (hours for B and K)");
-    }
-    // The sample period is measured: the median interval. Allan deviation assumes it is uniform.
-    const double tau0 = median(dt);
-    const auto [lo, hi] = std::minmax_element(dt.begin(), dt.end());
-    if (*hi > 1.5 * tau0 || *lo < 0.5 * tau0) {
-      std::fprintf(stderr,
-                   "warning: %s: sample intervals range over %.3g..%.3g s around a median of %.3g "
-                   "s; the Allan deviation assumes uniform sampling\n",
-                   a->log.c_str(), *lo, *hi, tau0);
-    }
-    const auto m = log_spaced_cluster_sizes(data[0].size());
-    const char* names[] = {"gx", "gy", "gz", "ax", "ay", "az"};
-    std::vector<Axis> axes;
-    for (std::size_t k = 0; k < data.size(); ++k) {
-      if (progress)
-        std::fprintf(stderr, "\rcomputing %s (%zu of %zu)", names[k], k + 1, data.size());
-      Axis axis{names[k], overlapping_allan_deviation(data[k], tau0, m), {}};
-      axis.noise = fit_noise_parameters(axis.curve);
-      axes.push_back(std::move(axis));
-    }
-    if (progress) std::fprintf(stderr, "\n");
-
-    std::printf(
-        "%zu samples at %.6g Hz (median interval %.6g s), %zu cluster times from %.3g to %.3g s\n",
-        data[0].size(), 1.0 / tau0, tau0, axes[0].curve.tau_s.size(), axes[0].curve.tau_s.front(),
-        axes[0].curve.tau_s.back());
-    std::printf(
-        "axis  N (unit/sqrt(Hz))  B (unit)      at tau (s)  K (unit/s/sqrt(Hz))   "
-        "[gyro: rad/s; accel: m/s^2]\n");
-    for (const auto& x : axes) {
-      std::printf("%-4s  %-17.4e  %-12.4e  %-10.3g  %.4e\n", x.name.c_str(),
-                  x.noise.angle_random_walk, x.noise.bias_instability, x.noise.tau_at_minimum_s,
-                  x.noise.rate_random_walk);
-    }
-    if (!a->csv.empty()) {
-      std::string text = "tau_s";
-      for (const auto& x : axes) text += "," + x.name;
-      text += "\n";
-      char buf[40];
-      for (std::size_t i = 0; i < axes[0].curve.tau_s.size(); ++i) {
-        std::snprintf(buf, sizeof buf, "%.9g", axes[0].curve.tau_s[i]);
-        text += buf;
-        for (const auto& x : axes) {
-          std::snprintf(buf, sizeof buf, ",%.9g", x.curve.adev[i]);
-          text += buf;
-        }
-        text += "\n";
-      }
-      write_file_replacing(a->csv, text);
-    }
-    if (!a->svg.empty())
-      write_file_replacing(a->svg, svg_plot(axes, "Allan deviation of " + a->log));
-    if (!a->kalibr.empty()) {
-      // The worst axis of each sensor, as Kalibr takes one number per sensor.
-      const auto worst = [&](std::size_t first, double NoiseParameters::*field) {
-        double v = std::numeric_limits<double>::quiet_NaN();
-        for (std::size_t k = first; k < first + 3 && k < axes.size(); ++k) {
-          const double x = axes[k].noise.*field;
-          if (std::isfinite(x) && !(x <= v)) v = x;
-        }
-        return v;
-      };
-      char buf[1024];
-      std::snprintf(buf, sizeof buf,
-                    "# Kalibr IMU noise model from imutrack allan %s\n"
-                    "# continuous-time densities; worst axis of each sensor; nan: not observable "
-                    "in this recording (record longer)\n"
-                    "rostopic: /imu0\n"
-                    "update_rate: %.6g  # Hz\n"
-                    "gyroscope_noise_density: %.6e  # rad/s/sqrt(Hz)\n"
-                    "gyroscope_random_walk: %.6e  # rad/s^2/sqrt(Hz)\n"
-                    "accelerometer_noise_density: %.6e  # m/s^2/sqrt(Hz)\n"
-                    "accelerometer_random_walk: %.6e  # m/s^3/sqrt(Hz)\n",
-                    a->log.c_str(), 1.0 / tau0, worst(0, &NoiseParameters::angle_random_walk),
-                    worst(0, &NoiseParameters::rate_random_walk),
-                    worst(3, &NoiseParameters::angle_random_walk),
-                    worst(3, &NoiseParameters::rate_random_walk));
-      write_file_replacing(a->kalibr, buf);
-    }
-    return 0;
-  };
+  return [a] { return run_allan(*a); };
 }
 
 }  // namespace imutrack

@@ -1,22 +1,22 @@
 #include "calibrate_command.hpp"
-#include "calibrate_mag_command.hpp"
-#include "calibrate_multipos_command.hpp"
-#include "utc_time.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <utility>
 
+#include "calibrate_mag_command.hpp"
+#include "calibrate_multipos_command.hpp"
 #include "cli_values.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/gyro_bias_fit.hpp"
 #include "imutrack/calibration/median.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/utc_time.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
-#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -50,7 +50,7 @@ std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const s
 }
 
 int calibrate_bias(const BiasArguments& a) {
-  cli::refuse_output_over_input("--output", a.output, {a.log});
+  refuse_output_over_input("--output", a.output, {a.log});
   std::string cut_row;
   const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log, &cut_row), a.log);
   cli::warn(cut_row);

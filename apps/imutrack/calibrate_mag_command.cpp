@@ -10,11 +10,11 @@
 #include "cli_values.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/mag_fit.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
-#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -25,7 +25,7 @@ struct MagArguments {
 };
 
 int calibrate_mag(const MagArguments& a) {
-  cli::refuse_output_over_input("--output", a.output, {a.log});
+  refuse_output_over_input("--output", a.output, {a.log});
   std::string cut_row;
   const std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
   cli::warn(cut_row);

@@ -8,10 +8,10 @@
 #include "cli_values.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/multi_position_calibration.hpp"
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "number_validators.hpp"
-#include "output_paths.hpp"
 
 namespace imutrack {
 
@@ -42,7 +42,7 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
 }
 
 int calibrate_multipos(MultiposArguments& a) {
-  cli::refuse_output_over_input("--output", a.output, {a.log});
+  refuse_output_over_input("--output", a.output, {a.log});
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
   std::string cut_row;
   const std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);

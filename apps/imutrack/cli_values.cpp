@@ -2,10 +2,12 @@
 
 #include <cstdio>
 
-#include "imutrack/drivers/csv_numbers.hpp"
-
+#include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/logs/csv_numbers.hpp"
 
 namespace imutrack::cli {
 
@@ -66,6 +68,27 @@ TimeWindow parse_time_window(std::string_view option, std::string_view text) {
 void warn(std::string_view note) {
   if (!note.empty())
     std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(note.size()), note.data());
+}
+
+std::string protocol_list() {
+  const auto& names = decoder_protocols();
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) list += i + 1 == names.size() ? " or " : ", ";
+    list += names[i];
+  }
+  return list;
+}
+
+CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std::string& help) {
+  return cmd.add_option("--protocol", protocol, help + ": " + protocol_list())
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            const auto& known = decoder_protocols();
+            if (std::find(known.begin(), known.end(), name) != known.end()) return {};
+            return "unknown protocol \"" + name + "\": expected " + protocol_list();
+          },
+          "PROTOCOL"));
 }
 
 }  // namespace imutrack::cli

@@ -2,19 +2,21 @@
 // diagnostics that name the option and what it expects.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
-#include "imutrack/calibration/rest_bias.hpp"
+#include "imutrack/tracker/rest_bias.hpp"
 
 namespace imutrack::cli {
 
-/// A command line that cannot be carried out as given (exit status 2).
-class UsageError : public std::runtime_error {
+/// A command line that cannot be carried out as given (exit status 2). The libraries throw
+/// std::invalid_argument for options that contradict the data; main treats both alike.
+class UsageError : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 /// "x,y,z", three finite numbers.
@@ -24,6 +26,13 @@ Eigen::Vector3d parse_vector3(std::string_view option, std::string_view text,
 Eigen::Quaterniond parse_quaternion(std::string_view option, std::string_view text);
 /// "T0:T1" in seconds, T1 > T0.
 TimeWindow parse_time_window(std::string_view option, std::string_view text);
+
+/// The protocols the decoder registry knows, as prose: "xsens, mip, vectornav, witmotion or ascii".
+std::string protocol_list();
+/// Adds --protocol to cmd, checked by CLI11 against the registry's list (decoder_protocols()), so
+/// that help, errors and the config file all spell the one list: `unknown protocol "sbus":
+/// expected xsens, mip, vectornav, witmotion or ascii`.
+CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std::string& help);
 
 /// "warning: note" on standard error, if note is not empty (e.g. a log's cut last row).
 void warn(std::string_view note);

@@ -4,7 +4,7 @@
 #include <system_error>
 
 #include "cli_values.hpp"
-#include "imutrack/drivers/csv_numbers.hpp"
+#include "imutrack/logs/csv_numbers.hpp"
 
 namespace imutrack::cli {
 

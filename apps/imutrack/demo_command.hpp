@@ -1,6 +1,6 @@
-// `imutrack demo`: README's first command. An emulated IMU on a pseudo-terminal plays a bundled
-// real recording; the daemon runs on that pty exactly as on a real serial port; a client connects
-// over TCP and shows a live line (rate, roll/pitch/yaw, bias, status) for a few seconds.
+// `imutrack demo`: the first command of the README. An emulated IMU on a pseudo-terminal plays a
+// bundled real recording; the daemon runs on that pty exactly as on a real serial port; a client
+// connects over TCP and shows a live line (rate, roll/pitch/yaw, bias, status) for a few seconds.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "cli_values.hpp"
-#include "imutrack/drivers/emulated_imu.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/drivers/serial/emulated_imu.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "number_validators.hpp"
 
 namespace imutrack {
@@ -17,16 +17,55 @@ std::atomic<bool> g_stop{false};
 void request_stop(int) {
   g_stop.store(true);
 }
+
+struct EmulateArguments {
+  EmulatorOptions emulator;
+  std::string log;                ///< sample log to play
+  double disconnect_after_s = 0;  ///< 0: never unplug
+};
+
+// Runs the command as its arguments say; the options above only fill them in.
+int run_emulate(EmulateArguments& a) {
+  if (a.disconnect_after_s > 0) a.emulator.disconnect_after_s = a.disconnect_after_s;
+  std::string cut_row;
+  std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
+  cli::warn(cut_row);
+  if (samples.empty()) throw cli::UsageError("--from: " + a.log + " has no samples");
+  std::unique_ptr<EmulatedImu> imu;
+  try {
+    imu = std::make_unique<EmulatedImu>(a.emulator, std::move(samples));
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
+  }
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  // The device path on stdout, alone on its line, for scripts: DEV=$(imutrack emulate ... | head
+  // -1)
+  std::printf("%s\n", imu->device_path().c_str());
+  std::fflush(stdout);
+  const EmulatorCounters c = imu->run(g_stop);
+  std::fprintf(stderr,
+               "emulated %llu samples, %llu bytes sent, %llu corrupted, %llu dropped, %llu "
+               "unread, %llu disconnects\n",
+               static_cast<unsigned long long>(c.samples_sent),
+               static_cast<unsigned long long>(c.bytes_sent),
+               static_cast<unsigned long long>(c.bytes_corrupted),
+               static_cast<unsigned long long>(c.bytes_dropped),
+               static_cast<unsigned long long>(c.bytes_unread),
+               static_cast<unsigned long long>(c.disconnects));
+  return 0;
+}
+
 }  // namespace
 
 std::function<int()> add_emulate_command(CLI::App& app) {
-  auto o = std::make_shared<EmulatorOptions>();
-  auto log = std::make_shared<std::string>();
-  auto disconnect = std::make_shared<double>(0.0);
+  auto a = std::make_shared<EmulateArguments>();
+  EmulatorOptions* o = &a->emulator;
+  std::string* log = &a->log;
+  double* disconnect = &a->disconnect_after_s;
   CLI::App* cmd = app.add_subcommand(
       "emulate", "Emulate a serial IMU on a pseudo-terminal, playing a sample log in real time");
-  cmd->add_option("--protocol", o->protocol, "xsens, mip, vectornav, witmotion or ascii")
-      ->required();
+  cli::add_protocol_option(*cmd, o->protocol, "Protocol to speak")->required();
   cmd->add_option("--from", *log, "Sample log to play (plain or .gz)")->required();
   cmd->add_option("--columns", o->protocol_options.ascii_columns,
                   "ascii line layout (default: motioncal)");
@@ -62,36 +101,7 @@ std::function<int()> add_emulate_command(CLI::App& app) {
   cmd->add_option("--jitter", o->jitter_s, "Each packet leaves up to this much later, s")
       ->check(cli::non_negative_number);
 
-  return [o, log, disconnect]() {
-    if (*disconnect > 0) o->disconnect_after_s = *disconnect;
-    std::string cut_row;
-    std::vector<ImuSample> samples = read_sample_log(*log, &cut_row);
-    cli::warn(cut_row);
-    if (samples.empty()) throw cli::UsageError("--from: " + *log + " has no samples");
-    std::unique_ptr<EmulatedImu> imu;
-    try {
-      imu = std::make_unique<EmulatedImu>(*o, std::move(samples));
-    } catch (const std::invalid_argument& e) {
-      throw cli::UsageError(e.what());
-    }
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
-    // The device path on stdout, alone on its line, for scripts: DEV=$(imutrack emulate ... | head
-    // -1)
-    std::printf("%s\n", imu->device_path().c_str());
-    std::fflush(stdout);
-    const EmulatorCounters c = imu->run(g_stop);
-    std::fprintf(stderr,
-                 "emulated %llu samples, %llu bytes sent, %llu corrupted, %llu dropped, %llu "
-                 "unread, %llu disconnects\n",
-                 static_cast<unsigned long long>(c.samples_sent),
-                 static_cast<unsigned long long>(c.bytes_sent),
-                 static_cast<unsigned long long>(c.bytes_corrupted),
-                 static_cast<unsigned long long>(c.bytes_dropped),
-                 static_cast<unsigned long long>(c.bytes_unread),
-                 static_cast<unsigned long long>(c.disconnects));
-    return 0;
-  };
+  return [a] { return run_emulate(*a); };
 }
 
 }  // namespace imutrack

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "allan_command.hpp"
@@ -12,7 +13,7 @@
 #include "decode_command.hpp"
 #include "demo_command.hpp"
 #include "emulate_command.hpp"
-#include "imutrack/drivers/io_error.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "ports_command.hpp"
 #include "probe_command.hpp"
 #include "replay_command.hpp"
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   const std::string name = app.get_subcommands().front()->get_name();
   try {
     return actions.at(name)();
-  } catch (const imutrack::cli::UsageError& e) {
+  } catch (const std::invalid_argument& e) {  // cli::UsageError, or a library's
     std::fprintf(stderr, "imutrack %s: %s\n", name.c_str(), e.what());
     return 2;
   } catch (const imutrack::IoError& e) {

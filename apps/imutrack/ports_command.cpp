@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "imutrack/drivers/serial_port.hpp"
+#include "imutrack/drivers/serial/serial_port.hpp"
 
 namespace imutrack {
 

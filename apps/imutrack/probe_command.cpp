@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "cli_values.hpp"
-#include "imutrack/drivers/protocol_guess.hpp"
-#include "imutrack/drivers/serial_port.hpp"
+#include "imutrack/drivers/protocols/protocol_guess.hpp"
+#include "imutrack/drivers/serial/serial_port.hpp"
 #include "number_validators.hpp"
 
 namespace imutrack {
@@ -54,6 +54,38 @@ void report(const std::string& device, int baud, bool pty, const ProtocolGuess& 
               g.protocol.c_str(), baud);
 }
 
+// Runs the command as its arguments say; the options above only fill them in.
+int run_probe(ProbeArguments& a) {
+  const bool pty = is_pseudo_terminal(a.device);
+  // A pseudo-terminal has no baud rate: one listen tells all.
+  const std::vector<int> bauds = pty ? std::vector<int>{a.bauds.front()} : a.bauds;
+  ProtocolGuess best;
+  int best_baud = 0;
+  std::uint64_t bytes = 0;
+  for (const int baud : bauds) {
+    const ProtocolGuess g = listen(a.device, baud, a.seconds);
+    bytes += g.bytes;
+    if (confident(g)) {
+      report(a.device, baud, pty, g);
+      return 0;
+    }
+    if (!g.protocol.empty() && g.samples > best.samples) best = g, best_baud = baud;
+  }
+  if (!best.protocol.empty()) {
+    report(a.device, best_baud, pty, best);
+    std::printf("  (only %.0f%% of the bytes decode: line noise, or a rate not tried)\n",
+                100.0 * best.decoded_share);
+    return 0;
+  }
+  std::fprintf(stderr,
+               "imutrack probe: %s: nothing recognised: %llu bytes at %zu baud rate(s), none "
+               "decodes as %s (ascii: MotionCal lines)%s\n",
+               a.device.c_str(), static_cast<unsigned long long>(bytes), bauds.size(),
+               cli::protocol_list().c_str(),
+               bytes == 0 ? "; the device sent nothing: is it streaming?" : "");
+  return 1;
+}
+
 }  // namespace
 
 std::function<int()> add_probe_command(CLI::App& app) {
@@ -65,35 +97,7 @@ std::function<int()> add_probe_command(CLI::App& app) {
       ->check(cli::positive_number);
   cmd->add_option("--baud", a->bauds, "Baud rates to try, in order (default: the usual ones)")
       ->check(cli::positive_integer);
-  return [a]() {
-    const bool pty = is_pseudo_terminal(a->device);
-    // A pseudo-terminal has no baud rate: one listen tells all.
-    const std::vector<int> bauds = pty ? std::vector<int>{a->bauds.front()} : a->bauds;
-    ProtocolGuess best;
-    int best_baud = 0;
-    std::uint64_t bytes = 0;
-    for (const int baud : bauds) {
-      const ProtocolGuess g = listen(a->device, baud, a->seconds);
-      bytes += g.bytes;
-      if (confident(g)) {
-        report(a->device, baud, pty, g);
-        return 0;
-      }
-      if (!g.protocol.empty() && g.samples > best.samples) best = g, best_baud = baud;
-    }
-    if (!best.protocol.empty()) {
-      report(a->device, best_baud, pty, best);
-      std::printf("  (only %.0f%% of the bytes decode: line noise, or a rate not tried)\n",
-                  100.0 * best.decoded_share);
-      return 0;
-    }
-    std::fprintf(stderr,
-                 "imutrack probe: %s: nothing recognised: %llu bytes at %zu baud rate(s), none "
-                 "decodes as xsens, mip, vectornav, witmotion or ascii (MotionCal lines)%s\n",
-                 a->device.c_str(), static_cast<unsigned long long>(bytes), bauds.size(),
-                 bytes == 0 ? "; the device sent nothing: is it streaming?" : "");
-    return 1;
-  };
+  return [a] { return run_probe(*a); };
 }
 
 }  // namespace imutrack

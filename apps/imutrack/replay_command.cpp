@@ -8,8 +8,8 @@
 #include "cli_values.hpp"
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/replay/replay.hpp"
 #include "number_validators.hpp"
-#include "replay.hpp"
 #include "tracking_options.hpp"
 
 namespace imutrack {
@@ -47,7 +47,7 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
   }
   std::fprintf(out, "\n");
   const bool learned = r.mode != TrackingMode::gyro && options.tracker.drift.estimate_bias;
-  std::fprintf(out, "mode: %s\n", cli::tracking_mode_name(r.mode));
+  std::fprintf(out, "mode: %s\n", tracking_mode_name(r.mode));
   const Eigen::Vector3d b = r.gyro_bias_rad_s * 1e3;
   std::fprintf(out, "gyro bias: %.4f, %.4f, %.4f mrad/s", b.x(), b.y(), b.z());
   if (learned)
@@ -84,6 +84,42 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
   std::fprintf(out, "\n");
 }
 
+// Runs the command as its arguments say; the options above only fill them in.
+int run_replay_command(ReplayArguments& args) {
+  ReplayOptions& opt = args.options;
+  if (!args.bias.empty()) {
+    opt.tracker.gyro_bias_rad_s =
+        cli::parse_vector3("--bias", args.bias, "three numbers bx,by,bz in rad/s");
+  }
+  if (!args.bias_window.empty()) {
+    opt.bias_window = cli::parse_time_window("--bias-window", args.bias_window);
+  }
+  if (!args.calibration.empty()) {
+    const Calibration c = read_calibration_file(args.calibration);
+    if (!c.gyro && !c.accel) {
+      throw cli::UsageError("--calibration: " + args.calibration +
+                            " has neither a gyro nor an accel section");
+    }
+    apply_calibration(c, opt.tracker);
+  }
+  if (!args.init.empty())
+    opt.tracker.initial_orientation = cli::parse_quaternion("--init", args.init);
+  opt.tracker.integrator =
+      args.integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+  opt.alignment = args.align == "none"    ? ScoreAlignment::none
+                  : args.align == "first" ? ScoreAlignment::first_scored_row
+                                          : ScoreAlignment::automatic;
+  cli::finish_tracking_options(args.tracking);
+  if (!opt.at_path.empty() && opt.output_path.empty()) {
+    throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
+  }
+  const ReplayReport report = run_replay(opt);
+  cli::warn(report.cut_last_row);
+  // The report goes where the orientation CSV does not.
+  print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
+  return 0;
+}
+
 }  // namespace
 
 std::function<int()> add_replay_command(CLI::App& app) {
@@ -93,9 +129,8 @@ std::function<int()> add_replay_command(CLI::App& app) {
       "replay", "Run the tracker over a recorded sample log (plain or .gz) as fast as possible");
   cmd->add_option("LOG", o.log_path, "Sample log: t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]; - for stdin")
       ->required();
-  cmd->add_option("--protocol", o.protocol,
-                  "LOG is a raw capture or binary dump of this protocol: xsens, mip, vectornav, "
-                  "witmotion, ascii");
+  cli::add_protocol_option(*cmd, o.protocol,
+                           "LOG is a raw capture or binary dump of this protocol");
   cmd->add_option("--columns", o.protocol_options.ascii_columns,
                   "ascii line layout, e.g. t:ms,gx:dps,gy:dps,gz:dps (default: motioncal)");
   cmd->add_option("-o,--output", o.output_path,
@@ -144,40 +179,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "Write the orientation at these times (a CSV with a t_s column), by slerp "
                   "between estimates, instead of at every sample");
 
-  return [args]() {
-    ReplayOptions& opt = args->options;
-    if (!args->bias.empty()) {
-      opt.tracker.gyro_bias_rad_s =
-          cli::parse_vector3("--bias", args->bias, "three numbers bx,by,bz in rad/s");
-    }
-    if (!args->bias_window.empty()) {
-      opt.bias_window = cli::parse_time_window("--bias-window", args->bias_window);
-    }
-    if (!args->calibration.empty()) {
-      const Calibration c = read_calibration_file(args->calibration);
-      if (!c.gyro && !c.accel) {
-        throw cli::UsageError("--calibration: " + args->calibration +
-                              " has neither a gyro nor an accel section");
-      }
-      apply_calibration(c, opt.tracker);
-    }
-    if (!args->init.empty())
-      opt.tracker.initial_orientation = cli::parse_quaternion("--init", args->init);
-    opt.tracker.integrator =
-        args->integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
-    opt.alignment = args->align == "none"    ? ScoreAlignment::none
-                    : args->align == "first" ? ScoreAlignment::first_scored_row
-                                             : ScoreAlignment::automatic;
-    cli::finish_tracking_options(args->tracking);
-    if (!opt.at_path.empty() && opt.output_path.empty()) {
-      throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
-    }
-    const ReplayReport report = run_replay(opt);
-    cli::warn(report.cut_last_row);
-    // The report goes where the orientation CSV does not.
-    print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
-    return 0;
-  };
+  return [args] { return run_replay_command(*args); };
 }
 
 }  // namespace imutrack

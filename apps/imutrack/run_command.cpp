@@ -9,9 +9,10 @@
 
 #include "cli_values.hpp"
 #include "config_values.hpp"
-#include "daemon/daemon.hpp"
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/listen_address.hpp"
 #include "number_validators.hpp"
 #include "tracking_options.hpp"
 
@@ -34,6 +35,9 @@ struct RunArguments {
   std::string bias;
   std::string calibration;
   cli::TrackingOptions tracking;
+  std::string integrator = "first";
+  std::string socket_mode = "0660";  ///< octal, as given
+  CLI::App* cmd = nullptr;           ///< what was given on the command line, for the config file
 };
 
 // Keys of the TOML file: the long flags' names, with '_' for '-' (log_level, tau_accel), each
@@ -50,20 +54,76 @@ void apply_config_file(const std::string& path, CLI::App& cmd, RunArguments& a) 
   }
 }
 
+// Runs the daemon as its arguments say; the options below only fill them in.
+int run_daemon(RunArguments& a) {
+  if (!a.config_file.empty()) apply_config_file(a.config_file, *a.cmd, a);
+  if (a.cmd->count("--integrator")) {
+    a.config.tracker.integrator =
+        a.integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+  }
+  a.config.socket_mode = static_cast<unsigned>(std::stoul(a.socket_mode, nullptr, 8));
+  cli::finish_tracking_options(a.tracking);
+  if (a.config.device.empty())
+    throw cli::UsageError("--device is required (or device in --config)");
+  if (a.config.protocol.empty()) {
+    throw cli::UsageError("--protocol is required (or protocol in --config)");
+  }
+  if (!a.bias.empty()) {
+    a.config.tracker.gyro_bias_rad_s =
+        cli::parse_vector3("--bias", a.bias, "three numbers bx,by,bz in rad/s");
+  }
+  if (!a.calibration.empty()) {
+    const Calibration cal = read_calibration_file(a.calibration);
+    if (!cal.gyro && !cal.accel) {
+      throw cli::UsageError("--calibration: " + a.calibration +
+                            " has neither a gyro nor an accel section");
+    }
+    apply_calibration(cal, a.config.tracker);
+    a.config.calibration_path = a.calibration;
+  }
+  // Logs to stderr, coloured only on a terminal.
+  auto logger = spdlog::stderr_color_mt("imutrack");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(a.log_level));
+  spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+
+  daemon::Daemon d(a.config);
+  g_daemon = &d;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  std::signal(SIGHUP, on_hangup);
+  std::signal(SIGPIPE, SIG_IGN);
+  const int status = d.run();
+  g_daemon = nullptr;
+  return status;
+}
+
 }  // namespace
 
 std::function<int()> add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArguments>();
   auto& c = a->config;
-  auto integrator = std::make_shared<std::string>("first");
-  auto socket_mode = std::make_shared<std::string>("0660");
   CLI::App* cmd = app.add_subcommand("run", "Run the daemon next to a serial IMU");
+  a->cmd = cmd;
+  std::string* integrator = &a->integrator;
+  std::string* socket_mode = &a->socket_mode;
   cmd->add_option("--device", c.device, "Serial port path or usb:VID:PID[:SERIAL]");
-  cmd->add_option("--protocol", c.protocol, "xsens, mip, vectornav, witmotion or ascii");
+  cli::add_protocol_option(*cmd, c.protocol, "Protocol the device speaks");
   cmd->add_option("--baud", c.baud, "Baud rate")->default_val(115200)->check(cli::positive_integer);
   cmd->add_option("--columns", c.protocol_options.ascii_columns, "ascii line layout");
   cmd->add_option("--listen", c.listen,
-                  "Address for clients: HOST:PORT (default 127.0.0.1:2948) or unix:PATH");
+                  "Address for clients: HOST:PORT (default 127.0.0.1:2948), [IPV6]:PORT or "
+                  "unix:PATH")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            try {
+              daemon::parse_listen_address(text);
+            } catch (const std::invalid_argument& e) {
+              return e.what();
+            }
+            return {};
+          },
+          "ADDRESS"));
   cmd->add_option("--max-clients", c.max_clients,
                   "Most clients at once; one more is told so and closed (default 256)")
       ->check(cli::positive_integer);
@@ -95,53 +155,7 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--log-level", a->log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  return [a, cmd, integrator, socket_mode]() {
-    if (!a->config_file.empty()) apply_config_file(a->config_file, *cmd, *a);
-    if (cmd->count("--integrator")) {
-      a->config.tracker.integrator =
-          *integrator == "second" ? IntegratorOrder::second : IntegratorOrder::first;
-    }
-    a->config.socket_mode = static_cast<unsigned>(std::stoul(*socket_mode, nullptr, 8));
-    cli::finish_tracking_options(a->tracking);
-    if (a->config.device.empty())
-      throw cli::UsageError("--device is required (or device in --config)");
-    if (a->config.protocol.empty()) {
-      throw cli::UsageError("--protocol is required (or protocol in --config)");
-    }
-    const auto& known = decoder_protocols();
-    if (std::find(known.begin(), known.end(), a->config.protocol) == known.end()) {
-      throw cli::UsageError("--protocol: unknown protocol \"" + a->config.protocol +
-                            "\": expected xsens, mip, vectornav, witmotion or ascii");
-    }
-    if (!a->bias.empty()) {
-      a->config.tracker.gyro_bias_rad_s =
-          cli::parse_vector3("--bias", a->bias, "three numbers bx,by,bz in rad/s");
-    }
-    if (!a->calibration.empty()) {
-      const Calibration cal = read_calibration_file(a->calibration);
-      if (!cal.gyro && !cal.accel) {
-        throw cli::UsageError("--calibration: " + a->calibration +
-                              " has neither a gyro nor an accel section");
-      }
-      apply_calibration(cal, a->config.tracker);
-      a->config.calibration_path = a->calibration;
-    }
-    // Logs to stderr, coloured only on a terminal.
-    auto logger = spdlog::stderr_color_mt("imutrack");
-    spdlog::set_default_logger(logger);
-    spdlog::set_level(spdlog::level::from_str(a->log_level));
-    spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
-
-    daemon::Daemon d(a->config);
-    g_daemon = &d;
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-    std::signal(SIGHUP, on_hangup);
-    std::signal(SIGPIPE, SIG_IGN);
-    const int status = d.run();
-    g_daemon = nullptr;
-    return status;
-  };
+  return [a] { return run_daemon(*a); };
 }
 
 }  // namespace imutrack

@@ -99,20 +99,6 @@ TrackingMode parse_tracking_mode(std::string_view text) {
   throw UsageError("--mode: expected gyro, 6d, 9d or auto, got \"" + std::string(text) + "\"");
 }
 
-const char* tracking_mode_name(TrackingMode mode) {
-  switch (mode) {
-    case TrackingMode::gyro:
-      return "gyro";
-    case TrackingMode::six_d:
-      return "6d";
-    case TrackingMode::nine_d:
-      return "9d";
-    case TrackingMode::automatic:
-      return "auto";
-  }
-  return "?";
-}
-
 void add_tracking_options(CLI::App& cmd, TrackingOptions& o) {
   cmd.add_option("--mode", o.mode,
                  "gyro (integration only), 6d (+ accel: inclination), 9d (+ mag: heading) or "

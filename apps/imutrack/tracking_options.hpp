@@ -36,7 +36,5 @@ void finish_tracking_options(TrackingOptions& options);
 
 /// "gyro", "6d", "9d" or "auto".
 TrackingMode parse_tracking_mode(std::string_view text);
-/// The inverse, for reports and metadata.
-const char* tracking_mode_name(TrackingMode mode);
 
 }  // namespace imutrack::cli

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/output_file.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_file.hpp"
 
 namespace imutrack {
 

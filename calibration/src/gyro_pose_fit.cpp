@@ -79,7 +79,7 @@ Eigen::Vector3d transition_residual(const std::vector<ImuSample>& samples, const
     const double dt = samples[k].t_s - samples[k - 1].t_s;
     const Eigen::Vector3d u = samples[k].gyro_rad_s - bias;
     const Eigen::Vector3d phi = m * u * dt;
-    const Eigen::Quaterniond step = s3::exp<double>(0.5 * phi);
+    const Eigen::Quaterniond step = s3::exp_half<double>(0.5 * phi);
     dq = s3::compose(dq, step);
     if (want_jacobian) {
       Eigen::Matrix<double, 3, 9> dphi_dm = Eigen::Matrix<double, 3, 9>::Zero();

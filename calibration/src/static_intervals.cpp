@@ -1,10 +1,10 @@
 #include "imutrack/calibration/static_intervals.hpp"
 
-#include "imutrack/calibration/median.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+
+#include "imutrack/calibration/median.hpp"
 
 namespace imutrack {
 

@@ -6,15 +6,13 @@ foreach(protocol xsens mip vectornav witmotion ascii)
   target_link_options(fuzz_${protocol} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_executable(fuzz_sample_log sample_log_fuzzer.cpp)
-target_link_libraries(fuzz_sample_log PRIVATE imutrack::drivers)
+target_link_libraries(fuzz_sample_log PRIVATE imutrack::logs)
 target_link_options(fuzz_sample_log PRIVATE -fsanitize=fuzzer)
-# The daemon's request parser and replies, compiled from their source (the rest of the command
-# line is not needed to fuzz them).
-add_executable(fuzz_request request_fuzzer.cpp ${PROJECT_SOURCE_DIR}/apps/imutrack/daemon/json_protocol.cpp)
-target_include_directories(fuzz_request PRIVATE ${PROJECT_SOURCE_DIR}/apps/imutrack)
-target_link_libraries(fuzz_request PRIVATE imutrack::drivers nlohmann_json::nlohmann_json)
+# The daemon's request parser and replies.
+add_executable(fuzz_request request_fuzzer.cpp)
+target_link_libraries(fuzz_request PRIVATE imutrack::daemon nlohmann_json::nlohmann_json)
 target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)
 # The whole request path of a daemon: connection, line splitting, request, reply.
 add_executable(fuzz_daemon daemon_request_fuzzer.cpp)
-target_link_libraries(fuzz_daemon PRIVATE imutrack_commands)
+target_link_libraries(fuzz_daemon PRIVATE imutrack::daemon)
 target_link_options(fuzz_daemon PRIVATE -fsanitize=fuzzer)

@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/daemon.hpp"
+#include "imutrack/daemon/daemon.hpp"
 
 namespace {
 

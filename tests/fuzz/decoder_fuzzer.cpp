@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "imutrack/drivers/decoder.hpp"
+#include "imutrack/drivers/protocols/decoder.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/json_protocol.hpp"
+#include "imutrack/daemon/json_protocol.hpp"
 
 namespace {
 
@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       expect_one_json_line(imutrack::daemon::format_error(error));
     }
     // What the daemon echoes of a client or a device (a path, a request) is valid JSON too.
-    if (!nlohmann::json::accept(imutrack::daemon::json_string(line))) std::abort();
+    expect_one_json_line(imutrack::daemon::to_line({{"echo", std::string(line)}}));
     begin = end + 1;
   }
   return 0;

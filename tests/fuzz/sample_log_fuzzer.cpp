@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "imutrack/drivers/io_error.hpp"
-#include "imutrack/drivers/sample_log_reader.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const int fd = memfd_create("imutrack-fuzz-log", MFD_CLOEXEC);

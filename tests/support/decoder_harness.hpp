@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "imutrack/drivers/decoder.hpp"
+#include "imutrack/drivers/protocols/decoder.hpp"
 
 namespace imutrack::testing {
 

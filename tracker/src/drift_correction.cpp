@@ -35,7 +35,7 @@ double small_angle_atan2(double y, double x) {
     const double sinc = 1 - t2 * (1.0 / 6);
     return Eigen::Quaterniond(1 - t2 * 0.5, sinc * v.x(), sinc * v.y(), sinc * v.z());
   }
-  return s3::exp<double>(v);
+  return s3::exp_half<double>(v);
 }
 
 }  // namespace
@@ -70,7 +70,7 @@ Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
   const Eigen::Vector3d m = s3::rotate(q, mag);
   if (!m.allFinite() || !(m.x() * m.x() + m.y() * m.y() > 0)) return q;
   const double psi = std::atan2(m.x(), m.y());
-  return s3::compose(s3::exp<double>(Eigen::Vector3d(0, 0, psi / 2)), q);
+  return s3::compose(s3::exp_half<double>(Eigen::Vector3d(0, 0, psi / 2)), q);
 }
 
 void DriftCorrection::start_filters(const Eigen::Vector3d& omega, const Eigen::Vector3d* accel) {

@@ -239,7 +239,8 @@ void correct_heading(const std::vector<ImuSample>& samples, const TrackerParams&
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (refused(estimates[i])) continue;
     if (next < index.size() && index[next] == i) d = psi[next++];
-    estimates[i].q = s3::compose(s3::exp<double>(Eigen::Vector3d(0, 0, 0.5 * d)), estimates[i].q);
+    estimates[i].q =
+        s3::compose(s3::exp_half<double>(Eigen::Vector3d(0, 0, 0.5 * d)), estimates[i].q);
   }
 }
 

@@ -2,7 +2,7 @@
 // sensors correct the orientation, how fast, when a reading is ignored, and how the gyro bias is
 // learned. Every field has its unit and its default; the defaults are the same for every sensor
 // and recording (set on BROAD trials 02 and 07, never per trial, and checked unchanged on all
-// nine BROAD trials in recordings/broad/; README "Choosing parameters").
+// nine BROAD trials in recordings/broad/; docs/replay.md, "Choosing parameters").
 #pragma once
 
 namespace imutrack {
@@ -14,6 +14,21 @@ enum class TrackingMode : unsigned char {
   nine_d,     ///< + magnetometer: heading held to the horizontal magnetic field
   automatic,  ///< the richest the first sample's columns allow (resolved at the first sample)
 };
+
+/// "gyro", "6d", "9d" or "auto": how commands, reports and metadata spell a mode.
+constexpr const char* tracking_mode_name(TrackingMode mode) {
+  switch (mode) {
+    case TrackingMode::gyro:
+      return "gyro";
+    case TrackingMode::six_d:
+      return "6d";
+    case TrackingMode::nine_d:
+      return "9d";
+    case TrackingMode::automatic:
+      return "auto";
+  }
+  return "?";
+}
 
 struct DriftCorrectionParams {
   /// Time constant of the inclination correction, s: the tilt error decays as exp(−t/τ). Longer

@@ -62,7 +62,7 @@ class GyroIntegrator {
           0.5 * delta_theta + state_.previous_delta_theta_rad.cross(delta_theta) * (1.0 / 24.0);
       state_.previous_delta_theta_rad = delta_theta;
     }
-    state_.q = s3::compose(state_.q, s3::exp<double>(half_phi));
+    state_.q = s3::compose(state_.q, s3::exp_half<double>(half_phi));
     if (++state_.steps_since_norm_check < kNormCheckInterval) [[likely]] {
       return false;
     }

@@ -1,15 +1,17 @@
 // Lie-group operations on the unit-quaternion sphere S³.
 //
-// Conventions (see README "Conventions"; equation numbers refer to the quaternion preliminaries,
-// chapter 2, that the project's math follows):
+// Equation numbers refer to chapter 2 ("Preliminary") of the quaternion preliminaries the project
+// follows (the chapter that defines eq. 2.1-2.11; docs/conventions.md summarises it):
 //   * Hamilton quaternions, scalar first (w, x, y, z) in every file and message; Eigen::Quaternion
-//   in
-//     code (whose coefficient *storage* is x, y, z, w -- never index coeffs() by hand).
+//     in code (whose coefficient *storage* is x, y, z, w: never index coeffs() by hand).
 //   * A unit quaternion q maps body-frame vectors to the world frame: v_w = q v_b q⁻¹ (eq. 2.4).
-//   * Tangent vectors are the "half-angle" vectors of eq. 2.7: exp(v) rotates by 2|v| about v̂. A
-//   body
-//     rate ω held for Δt therefore enters as exp(ω Δt / 2) (eq. 2.5); rotation angles shown to
-//     users are 2·dist, in degrees.
+//   * Two kinds of tangent vector, each with its own names:
+//       exp(θ), log(q)            the rotation vector θ of manif and Sophus: exp(θ) rotates by |θ|
+//                                 about θ̂. A body rate ω held for Δt is exp(ω Δt).
+//       exp_half(v), log_half(q)  the half-angle vector v = θ/2 of eq. 2.7 and 2.8 themselves:
+//                                 exp_half(v) = (cos|v|, v̂ sin|v|) rotates by 2|v|. The integrator
+//                                 and the correction work in these (eq. 2.5: ω Δt / 2).
+//     Rotation angles shown to users are 2·dist, in degrees.
 //
 // The names follow manif and Sophus: compose, inverse, exp, log, dist, slerp. Everything is a
 // template on the scalar so that a float instantiation serves small targets; the tracker uses
@@ -70,10 +72,11 @@ Quaternion<Scalar> inverse(const Quaternion<Scalar>& q) {
   return q.inverse();
 }
 
-/// exp(v) = (cos|v|, v̂ sin|v|) (eq. 2.7), a unit quaternion rotating by 2|v| about v̂.
-/// Exact to rounding for every v; small |v| use series in |v|² that avoid sqrt, sin and cos.
+/// exp_half(v) = (cos|v|, v̂ sin|v|) (eq. 2.7) of a half-angle vector v: a unit quaternion rotating
+/// by 2|v| about v̂. Exact to rounding for every v; small |v| use series in |v|² that avoid sqrt,
+/// sin and cos.
 template <typename Scalar>
-[[gnu::always_inline]] inline Quaternion<Scalar> exp(const Vector3<Scalar>& v) {
+[[gnu::always_inline]] inline Quaternion<Scalar> exp_half(const Vector3<Scalar>& v) {
   const Scalar t2 = v.squaredNorm();
   Scalar cos_t;
   Scalar sin_t_over_t;
@@ -100,11 +103,11 @@ template <typename Scalar>
                             sin_t_over_t * v.z());
 }
 
-/// log(q) (eq. 2.8): the half-angle vector v with exp(v) = ±q and |v| ≤ π/2, i.e. the shortest of
-/// the two representatives q and −q of one rotation. Robust at w → 0 (|v| → π/2) and at w → ±1
-/// (v → 0, where atan(|v|/w)/|v| is replaced by its series). q must be of unit length.
+/// log_half(q) (eq. 2.8): the half-angle vector v with exp_half(v) = ±q and |v| ≤ π/2, i.e. the
+/// shortest of the two representatives q and −q of one rotation. Robust at w → 0 (|v| → π/2) and
+/// at w → ±1 (v → 0, where atan(|v|/w)/|v| is replaced by its series). q must be of unit length.
 template <typename Scalar>
-Vector3<Scalar> log(const Quaternion<Scalar>& q) {
+Vector3<Scalar> log_half(const Quaternion<Scalar>& q) {
   // q and −q are one rotation (eq. 2.4); taking w ≥ 0 picks the shorter geodesic.
   const Scalar sign = q.w() < Scalar(0) ? Scalar(-1) : Scalar(1);
   const Scalar w = sign * q.w();
@@ -122,8 +125,23 @@ Vector3<Scalar> log(const Quaternion<Scalar>& q) {
   return u * (std::atan2(n, w) / n);
 }
 
-/// Geodesic distance dist(q1, q2) = |log(q1⁻¹ q2)| (eq. 2.9), in [0, π/2]: half the angle of the
-/// rotation between them. Bi-invariant (eq. 2.10). Computed as atan2(|v|, |w|) of the relative
+/// exp(θ) of a rotation vector θ, as in manif and Sophus: the unit quaternion rotating by |θ|
+/// about θ̂, exp_half(θ/2) (eq. 2.7). Halving is exact in floating point, so exp(ω Δt) and
+/// exp_half(ω Δt / 2) are the same quaternion to the last bit.
+template <typename Scalar>
+[[gnu::always_inline]] inline Quaternion<Scalar> exp(const Vector3<Scalar>& theta) {
+  return exp_half<Scalar>(Scalar(0.5) * theta);
+}
+
+/// log(q), the inverse of exp: the rotation vector θ of q with |θ| ≤ π, i.e. 2·log_half(q)
+/// (eq. 2.8), the shorter of the two representatives q and −q. q must be of unit length.
+template <typename Scalar>
+Vector3<Scalar> log(const Quaternion<Scalar>& q) {
+  return Scalar(2) * log_half<Scalar>(q);
+}
+
+/// Geodesic distance dist(q1, q2) = |log_half(q1⁻¹ q2)| (eq. 2.9), in [0, π/2]: half the angle of
+/// the rotation between them. Bi-invariant (eq. 2.10). Computed as atan2(|v|, |w|) of the relative
 /// quaternion, which is accurate for both tiny and near-antipodal differences.
 template <typename Scalar>
 Scalar dist(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2) {
@@ -143,11 +161,11 @@ Scalar rotation_angle(const Quaternion<Scalar>& q) {
   return Scalar(2) * std::atan2(q.vec().norm(), std::abs(q.w()));
 }
 
-/// slerp_t(q1, q2) = q1 exp(t · log(q1⁻¹ q2)) (eq. 2.11): constant angular velocity along the
-/// shortest geodesic, slerp_0 = q1 and slerp_1 = ±q2 (the representative nearest q1).
+/// slerp_t(q1, q2) = q1 exp_half(t · log_half(q1⁻¹ q2)) (eq. 2.11): constant angular velocity along
+/// the shortest geodesic, slerp_0 = q1 and slerp_1 = ±q2 (the representative nearest q1).
 template <typename Scalar>
 Quaternion<Scalar> slerp(const Quaternion<Scalar>& q1, const Quaternion<Scalar>& q2, Scalar t) {
-  return q1 * exp<Scalar>(t * log<Scalar>(q1.conjugate() * q2));
+  return q1 * exp_half<Scalar>(t * log_half<Scalar>(q1.conjugate() * q2));
 }
 
 /// Rotates a body-frame vector into the world frame, v_w = q v_b q⁻¹ (eq. 2.4), for unit q.

@@ -1,0 +1,16 @@
+# The daemon: one poll() loop from the serial device through the tracker to the clients of its
+# JSON line protocol, with recordings, stream health warnings, and the client class of the protocol.
+add_library(imutrack_daemon
+  src/json_protocol.cpp
+  src/client_connection.cpp
+  src/listen_address.cpp
+  src/stream_server.cpp
+  src/recorder.cpp
+  src/stream_health.cpp
+  src/protocol_client.cpp
+  src/daemon.cpp)
+add_library(imutrack::daemon ALIAS imutrack_daemon)
+target_include_directories(imutrack_daemon PUBLIC include)
+target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
+                      nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog fmt::fmt imutrack_warnings)

@@ -1,0 +1,115 @@
+// The daemon: serial device → decoder → tracker → stream server and recorders, in one poll()
+// loop. It owns the device the way gpsd does, and survives what real devices do:
+//   * unplugging: the status says disconnected, the port is reopened with backoff (capped at
+//     reconnect_max_s) on the same path or USB identity, and the first estimate after it is
+//     flagged `resumed`;
+//   * line noise: the decoder resynchronises and counts;
+//   * slow clients: their bounded buffers drop the oldest lines.
+// Recordings are flushed at least once a second and on exit, and reopened on request (SIGHUP, for
+// logrotate); a reopen or restart never truncates one (see Recorder). stop() and
+// reopen_recordings() may be called from a signal handler. There is no allocation and no logging
+// per sample.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "imutrack/daemon/daemon_config.hpp"
+#include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/daemon/recorder.hpp"
+#include "imutrack/daemon/stream_health.hpp"
+#include "imutrack/daemon/stream_server.hpp"
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/drivers/protocols/protocol_guess.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
+#include "imutrack/drivers/timing/clockless_timing.hpp"
+#include "imutrack/tracker/rest_bias.hpp"
+#include "imutrack/tracker/tracker.hpp"
+
+namespace imutrack::daemon {
+
+class Daemon final : private SampleSink {
+ public:
+  /// Opens the listening socket and the recordings. The device is opened by run(), and reopened
+  /// as often as needed. Throws IoError (address in use, unwritable recording).
+  explicit Daemon(DaemonConfig config);
+  ~Daemon() override;
+
+  /// Runs until stop(). Returns 0, or 1 when the device was held by another process at start.
+  int run();
+  /// Async-signal-safe: makes run() return after flushing and closing everything.
+  void stop();
+  /// Async-signal-safe: reopens the recordings at their paths (after logrotate moved them).
+  void reopen_recordings();
+
+  const std::string& listen_address() const { return server_->bound_address(); }
+
+  /// Answers one request line of a client: queues the reply on it (or, for ?BIAS, registers it
+  /// for the answer to come). Total: any bytes, any length, never throws. The loop calls it for
+  /// every line the server receives; public so the fuzzer can drive the whole path.
+  void handle_request(ClientConnection& client, std::string_view line);
+
+ private:
+  void on_sample(const DeviceSample& s) override;  ///< a sample, timed (see ClocklessTiming)
+  void open_device();
+  void close_device(const char* why);
+  void read_device();
+  std::string device_report() const;
+  Reply timing_report() const;
+  void warn_about_stream(double now);  ///< once a flush interval: StreamHealth's warnings
+  void flush_recordings();
+  Recorder::Metadata recording_metadata() const;
+  void finish_bias();
+  void broadcast();
+
+  DaemonConfig config_;
+  std::unique_ptr<StreamServer> server_;
+  std::unique_ptr<ByteSource> device_;
+  std::unique_ptr<Decoder> decoder_;
+  ClocklessTiming timing_;  ///< times for a device without a clock, from the bytes' arrivals
+  TimeSource last_time_source_ = TimeSource::device;
+  DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
+  Tracker tracker_;
+  std::unique_ptr<Recorder> recorder_;
+  int wake_fd_ = -1;
+  std::atomic<bool> stop_{false};
+  int exit_status_ = 0;
+  std::atomic<bool> reopen_{false};
+
+  std::vector<std::uint8_t> chunk_;
+  char line_[1024];
+  Estimate latest_;
+  bool have_estimate_ = false;
+  Eigen::Quaterniond tare_inverse_ = Eigen::Quaterniond::Identity();
+  double previous_sample_t_s_ = 0.0;
+  bool have_previous_sample_ = false;
+  bool resume_pending_ = false;  ///< the next sample follows a reconnect
+  bool ever_connected_ = false;
+
+  std::uint64_t reconnects_ = 0;
+  std::uint64_t samples_ = 0;
+  std::uint64_t out_of_order_ = 0;
+  StreamHealth health_;
+  /// Until the first frame decodes: what the bytes look like, for the wrong-protocol warning.
+  std::unique_ptr<ProtocolSniffer> sniffer_;
+  std::uint64_t connection_bytes_ = 0;         ///< received since the device was opened
+  std::uint64_t connection_samples_ = 0;       ///< with a rate, since then
+  std::uint64_t connection_out_of_order_ = 0;  ///< dropped as out of order, since then
+  double next_open_attempt_s_ = 0.0;
+  double backoff_s_ = 0.1;
+  std::string last_open_error_;
+  double rate_window_start_s_ = 0.0;  ///< measured rate: samples over a sliding second
+  std::uint64_t rate_window_samples_ = 0;
+  double measured_rate_hz_ = 0.0;
+  double last_flush_s_ = 0.0;
+
+  struct BiasRequest {
+    std::optional<RestBiasAccumulator> rest;
+    bool pending_start = false;  ///< the window starts at the next sample
+  } bias_;  ///< the clients waiting for its answer are flagged (ClientConnection::waiting_for_bias)
+};
+
+}  // namespace imutrack::daemon

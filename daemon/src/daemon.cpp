@@ -1,0 +1,369 @@
+#include "imutrack/daemon/daemon.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/drivers/serial/serial_port.hpp"
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack::daemon {
+
+namespace {
+
+Reply json_vector(const Eigen::Vector3d& v) {
+  return Reply::array({v.x(), v.y(), v.z()});
+}
+
+}  // namespace
+
+Daemon::Daemon(DaemonConfig config)
+    : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
+  if (!make_decoder(config_.protocol, config_.protocol_options)) {
+    throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
+  }
+  server_ =
+      std::make_unique<StreamServer>(config_.listen, config_.max_clients, config_.socket_mode);
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  recorder_ =
+      std::make_unique<Recorder>(config_.record_path, config_.capture_path, recording_metadata());
+  spdlog::info("listening on {}", server_->bound_address());
+}
+
+Recorder::Metadata Daemon::recording_metadata() const {
+  Recorder::Metadata m{
+      {"device", config_.device},
+      {"protocol", config_.protocol},
+      {"baud", std::to_string(config_.baud)},
+      {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path}};
+  // A field in no physical unit is said so: mx,my,mz are µT otherwise.
+  const auto decoder = make_decoder(config_.protocol, config_.protocol_options);
+  if (decoder->mag_unit() != "uT") m.emplace_back("mag_unit", std::string(decoder->mag_unit()));
+  return m;
+}
+
+Daemon::~Daemon() {
+  if (wake_fd_ >= 0) ::close(wake_fd_);
+}
+
+void Daemon::stop() {
+  stop_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Daemon::reopen_recordings() {
+  reopen_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Daemon::flush_recordings() {
+  try {
+    recorder_->flush();
+  } catch (const IoError& e) {
+    spdlog::error("{}", e.what());
+  }
+}
+
+void Daemon::open_device() {
+  const double now = host_monotonic_s();
+  try {
+    device_ = open_serial_port(config_.device, config_.baud);
+    decoder_ = make_decoder(config_.protocol, config_.protocol_options);
+  } catch (const IoError& e) {
+    device_.reset();
+    if (dynamic_cast<const SerialPortBusy*>(&e) && !ever_connected_) {
+      // Another daemon (or a terminal program) reads this port: two readers would each get
+      // part of the bytes. At start that is a mistake to stop on; after a replug, wait for it.
+      spdlog::error("{}", e.what());
+      exit_status_ = 1;
+      stop_.store(true);
+      return;
+    }
+    if (last_open_error_ != e.what()) spdlog::warn("{} (retrying)", e.what());
+    last_open_error_ = e.what();
+    next_open_attempt_s_ = now + backoff_s_;
+    backoff_s_ = std::min(backoff_s_ * 2, config_.reconnect_max_s);
+    return;
+  }
+  spdlog::info("device connected: {}", device_->describe());
+  timing_.restart();
+  health_.connected(now, tracker_.counters());
+  sniffer_ = std::make_unique<ProtocolSniffer>();
+  connection_bytes_ = connection_samples_ = connection_out_of_order_ = 0;
+  last_open_error_.clear();
+  backoff_s_ = 0.1;
+  if (ever_connected_) {
+    ++reconnects_;
+    resume_pending_ = true;
+    tracker_.resume();
+  }
+  ever_connected_ = true;
+}
+
+void Daemon::close_device(const char* why) {
+  past_counters_ += decoder_->counters();
+  spdlog::warn("device {}: {}; reconnecting", config_.device, why);
+  device_.reset();
+  decoder_.reset();
+  next_open_attempt_s_ = host_monotonic_s() + backoff_s_;
+}
+
+void Daemon::read_device() {
+  const ReadResult r = device_->read(chunk_, 0.0);
+  if (r.status == ReadResult::data) {
+    const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
+    recorder_->record_bytes(bytes, r.host_time_s);
+    connection_bytes_ += r.bytes;
+    // Sniffing costs five decoders: the first 64 KiB of a stream that does not decode tell enough.
+    if (sniffer_ && connection_bytes_ <= 65536) sniffer_->feed(bytes, r.host_time_s);
+    timing_.feed(*decoder_, bytes, r.host_time_s, *this);
+  } else if (r.status == ReadResult::gone) {
+    close_device("went away");
+  } else if (r.status == ReadResult::error) {
+    close_device(r.message.c_str());
+  }
+}
+
+void Daemon::on_sample(const DeviceSample& s) {
+  if (!s.has_gyro) return;
+  last_time_source_ = s.imu.time_source;
+  ++connection_samples_;
+  if (have_previous_sample_ && !resume_pending_ && !(s.imu.t_s > previous_sample_t_s_)) {
+    ++out_of_order_;
+    ++connection_out_of_order_;
+    return;
+  }
+  previous_sample_t_s_ = s.imu.t_s;
+  have_previous_sample_ = true;
+  recorder_->record_sample(s.imu);
+
+  const Estimate& e = tracker_.update(s.imu);
+  if (e.status & kStatusRejected) return;
+  resume_pending_ = false;
+  ++samples_;
+  latest_ = e;
+  latest_.q = tare_inverse_ * e.q;
+  have_estimate_ = true;
+
+  // Rate measured over the last second of host time.
+  const double now = host_monotonic_s();
+  ++rate_window_samples_;
+  if (now - rate_window_start_s_ >= 1.0) {
+    measured_rate_hz_ = static_cast<double>(rate_window_samples_) / (now - rate_window_start_s_);
+    rate_window_start_s_ = now;
+    rate_window_samples_ = 0;
+  }
+
+  if (bias_.pending_start) {
+    bias_.pending_start = false;
+    bias_.rest.emplace(TimeWindow{s.imu.t_s, s.imu.t_s + config_.bias_rest_s});
+  }
+  if (bias_.rest) {
+    bias_.rest->add(s.imu);
+    if (bias_.rest->past_window()) finish_bias();
+  }
+  broadcast();
+}
+
+void Daemon::broadcast() {
+  const std::size_t n = format_estimate(line_, "ATT", latest_);
+  const std::string_view line(line_, n);
+  for (auto& c : server_->clients()) {
+    if (!c->watching || latest_.t_s < c->next_due_t_s) continue;
+    c->enqueue(line);
+    c->next_due_t_s = c->watch_interval_s > 0 ? latest_.t_s + c->watch_interval_s : -1e300;
+  }
+}
+
+void Daemon::finish_bias() {
+  const RestBiasAccumulator& rest = *bias_.rest;
+  const Eigen::Vector3d mean = rest.mean_rad_s(), spread = rest.stddev_rad_s();
+  const bool still = rest.count() >= 10 && spread.maxCoeff() <= config_.bias_rest_max_stddev_rad_s;
+  if (still) tracker_.set_gyro_bias(mean);
+  Reply reply{{"class", "BIAS"},
+              {"applied", still},
+              {"bias", json_vector(mean)},
+              {"stddev", json_vector(spread)},
+              {"samples", rest.count()}};
+  if (!still) {
+    reply["message"] = rest.count() < 10
+                           ? "too few samples"
+                           : "not at rest: the gyro varied more than " +
+                                 std::to_string(config_.bias_rest_max_stddev_rad_s) + " rad/s";
+  }
+  const std::string line = to_line(reply);
+  for (auto& c : server_->clients()) {
+    if (c->waiting_for_bias) c->enqueue(line);
+    c->waiting_for_bias = false;
+  }
+  spdlog::info("gyro bias re-estimate: {}", line.substr(0, line.size() - 1));
+  bias_ = BiasRequest{};
+}
+
+Reply Daemon::timing_report() const {
+  const SampleClock& clock = timing_.clock();
+  return {{"from", last_time_source_ == TimeSource::device ? "device clock" : "arrivals"},
+          {"period_s", clock.period_s()},
+          {"missing_periods", clock.counters().missing_periods},
+          {"pauses", clock.counters().pauses}};
+}
+
+std::string Daemon::device_report() const {
+  DecoderCounters c = past_counters_;
+  if (decoder_) c += decoder_->counters();
+  const TrackerCounters& t = tracker_.counters();
+  Reply r{{"class", "DEVICE"},
+          {"path", config_.device},
+          {"protocol", config_.protocol},
+          {"connected", device_ != nullptr},
+          {"backend", device_ ? device_->describe() : ""},
+          {"rate_hz", measured_rate_hz_},
+          {"samples", samples_},
+          {"reconnects", reconnects_},
+          {"out_of_order", out_of_order_},
+          {"decoder",
+           {{"frames", c.frames},
+            {"checksum_errors", c.checksum_errors},
+            {"bytes_skipped", c.bytes_skipped},
+            {"unknown_messages", c.unknown_messages},
+            {"truncated_frames", c.truncated_frames}}},
+          {"tracker",
+           {{"mode", tracking_mode_name(tracker_.mode())},
+            {"rejected_non_finite", t.rejected_non_finite},
+            {"rejected_implausible", t.rejected_implausible},
+            {"state_restorations", t.state_restorations},
+            {"rejected_time", t.rejected_time},
+            {"gaps", t.gaps}}},
+          {"clients", server_->clients().size()},
+          {"refused_clients", server_->refused_clients()},
+          {"dropped_lines", server_->dropped_lines()},
+          {"recording", recorder_->report()},
+          {"timing", timing_report()}};
+  if (!last_open_error_.empty()) r["error"] = last_open_error_;
+  return to_line(r);
+}
+
+void Daemon::handle_request(ClientConnection& client, std::string_view line) {
+  std::string error;
+  const auto request = parse_request(line, error);
+  if (!request) {
+    client.enqueue(format_error(error));
+    return;
+  }
+  switch (request->kind) {
+    case Request::watch: {
+      client.watching = request->watch_enable;
+      client.watch_interval_s = request->watch_rate_hz > 0 ? 1.0 / request->watch_rate_hz : 0.0;
+      client.next_due_t_s = -1e300;
+      client.enqueue(to_line({{"class", "WATCH"},
+                              {"enable", request->watch_enable},
+                              {"rate", request->watch_rate_hz}}));
+      break;
+    }
+    case Request::poll:
+      if (have_estimate_) {
+        client.enqueue(std::string_view(line_, format_estimate(line_, "POLL", latest_)));
+      } else {
+        client.enqueue(
+            to_line({{"class", "POLL"}, {"time", nullptr}, {"message", "no estimate yet"}}));
+      }
+      break;
+    case Request::device:
+      client.enqueue(device_report());
+      break;
+    case Request::tare: {
+      tare_inverse_ = tracker_.estimate().q.conjugate();
+      latest_.q = tare_inverse_ * tracker_.estimate().q;  // a ?POLL now already sees the tare
+      const Eigen::Quaterniond& r = tracker_.estimate().q;
+      client.enqueue(
+          to_line({{"class", "TARE"}, {"reference", Reply::array({r.w(), r.x(), r.y(), r.z()})}}));
+      break;
+    }
+    case Request::bias:
+      if (!bias_.rest) bias_.pending_start = true;
+      client.waiting_for_bias = true;  // answered once, however often asked; gone with the client
+      break;
+  }
+}
+
+void Daemon::warn_about_stream(double now) {
+  const std::string warning =
+      health_.check(now,
+                    {connection_bytes_, decoder_->counters(), connection_samples_,
+                     connection_out_of_order_, tracker_.counters()},
+                    config_.protocol);
+  const bool decoding = decoder_->counters().frames > 0;
+  if (!warning.empty()) {
+    std::string hint;
+    if (sniffer_ && !decoding) {
+      const ProtocolGuess g = sniffer_->best(config_.flush_interval_s);
+      if (!g.protocol.empty()) {
+        hint = " The bytes look like " + g.protocol + " (`imutrack probe " + config_.device +
+               "` tells more).";
+      }
+    }
+    spdlog::warn("{}: {}{}", config_.device, warning, hint);
+    if (!decoding) sniffer_.reset();  // said: its decoders are no longer needed
+  }
+  if (decoding) sniffer_.reset();
+}
+
+int Daemon::run() {
+  spdlog::info("opening {} ({} at {} baud)", config_.device, config_.protocol, config_.baud);
+  last_flush_s_ = rate_window_start_s_ = host_monotonic_s();
+  std::vector<pollfd> fds;
+  while (!stop_.load()) {
+    double now = host_monotonic_s();
+    if (!device_ && now >= next_open_attempt_s_) open_device();
+    if (reopen_.exchange(false)) {
+      try {
+        recorder_->reopen();
+        spdlog::info("recordings reopened: {}", recorder_->report().dump());
+      } catch (const IoError& e) {
+        spdlog::error("reopening recordings: {}", e.what());
+      }
+    }
+    fds.clear();
+    fds.push_back({wake_fd_, POLLIN, 0});
+    const bool polling_device = device_ && device_->poll_fd() >= 0;
+    if (polling_device) fds.push_back({device_->poll_fd(), POLLIN, 0});
+    const std::size_t server_first = fds.size();
+    server_->add_pollfds(fds);
+    double wait_s = config_.flush_interval_s - (now - last_flush_s_);
+    if (!device_) wait_s = std::min(wait_s, next_open_attempt_s_ - now);
+    const int timeout_ms = static_cast<int>(std::clamp(wait_s, 0.0, 0.2) * 1000) + 1;
+    if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) {
+      spdlog::error("poll failed: {}", std::strerror(errno));
+      break;
+    }
+    if (fds[0].revents & POLLIN) {
+      std::uint64_t ignored;
+      [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &ignored, sizeof ignored);
+    }
+    if (polling_device && fds[1].revents) read_device();
+    server_->handle(fds, server_first, [this](ClientConnection& c, std::string_view line) {
+      handle_request(c, line);
+    });
+    for (auto& c : server_->clients()) {
+      if (c->has_output()) c->flush();  // estimates queued by this round's samples, sent now
+    }
+    now = host_monotonic_s();
+    if (now - last_flush_s_ >= config_.flush_interval_s) {
+      flush_recordings();
+      last_flush_s_ = now;
+      if (decoder_) warn_about_stream(now);
+    }
+  }
+  flush_recordings();
+  spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
+  return exit_status_;
+}
+
+}  // namespace imutrack::daemon

@@ -1,0 +1,245 @@
+#include "imutrack/daemon/stream_server.hpp"
+
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/daemon/listen_address.hpp"
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack::daemon {
+
+namespace {
+
+constexpr double kAcceptPause_s = 0.1;           ///< after running out of descriptors
+constexpr double kResourceLogInterval_s = 10.0;  ///< at most one warning about it this often
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+[[noreturn]] void fail(const std::string& address, const std::string& what) {
+  throw IoError(address + ": cannot listen: " + what + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void StreamServer::listen_unix(const std::string& address, unsigned mode) {
+  unix_path_ = address.substr(5);
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  if (unix_path_.empty() || unix_path_.size() >= sizeof sa.sun_path) {
+    errno = ENAMETOOLONG;
+    fail(address, "bad socket path");
+  }
+  std::memcpy(sa.sun_path, unix_path_.c_str(), unix_path_.size() + 1);
+  // Only a stale socket (one nobody listens on) is removed: any other file at the path is the
+  // user's, and a live socket is another daemon's.
+  struct stat st {};
+  if (::lstat(unix_path_.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode)) {
+      errno = EEXIST;
+      fail(address, "the path exists and is not a socket (not removed)");
+    }
+    const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const bool live =
+        probe >= 0 && ::connect(probe, reinterpret_cast<sockaddr*>(&sa), sizeof sa) == 0;
+    const int probe_errno = errno;
+    if (probe >= 0) ::close(probe);
+    if (live) {
+      errno = EADDRINUSE;
+      fail(address, "another daemon is listening on it");
+    }
+    if (probe_errno != ECONNREFUSED) {
+      errno = probe_errno;
+      fail(address, "cannot tell whether the socket there is stale");
+    }
+    ::unlink(unix_path_.c_str());
+  }
+  listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) fail(address, "socket");
+  // bind() creates the socket file with the umask's mode; the umask is set for that one call so
+  // no other mode exists even for an instant (the daemon has no other thread yet).
+  const mode_t previous = ::umask(static_cast<mode_t>(~mode & 0777));
+  const int bound = ::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa);
+  ::umask(previous);
+  if (bound != 0) fail(address, "bind");
+  if (::chmod(unix_path_.c_str(), static_cast<mode_t>(mode)) != 0) fail(address, "chmod");
+  if (::lstat(unix_path_.c_str(), &st) == 0) {
+    unix_device_ = st.st_dev;
+    unix_inode_ = st.st_ino;
+  }
+  bound_ = address;
+}
+
+void StreamServer::listen_tcp(const std::string& address, const ListenAddress& where) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  const int resolved = ::getaddrinfo(where.host.c_str(), where.port.c_str(), &hints, &found);
+  if (resolved != 0) {
+    throw IoError(address + ": cannot listen: cannot resolve \"" + where.host +
+                  "\": " + ::gai_strerror(resolved));
+  }
+  // The first of the host's addresses that binds, as a name like "localhost" may have two.
+  int bind_errno = 0;
+  for (const addrinfo* a = found; a && listen_fd_ < 0; a = a->ai_next) {
+    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (fd < 0) continue;
+    const int one = 1;
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    if (::bind(fd, a->ai_addr, a->ai_addrlen) == 0) {
+      listen_fd_ = fd;
+    } else {
+      bind_errno = errno;
+      ::close(fd);
+    }
+  }
+  ::freeaddrinfo(found);
+  if (listen_fd_ < 0) {
+    errno = bind_errno;
+    fail(address, "bind");
+  }
+  sockaddr_storage got{};
+  socklen_t got_len = sizeof got;
+  ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&got), &got_len);
+  char host[NI_MAXHOST], port[NI_MAXSERV];
+  ::getnameinfo(reinterpret_cast<sockaddr*>(&got), got_len, host, sizeof host, port, sizeof port,
+                NI_NUMERICHOST | NI_NUMERICSERV);
+  port_ = ntohs(got.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&got)->sin6_port
+                                          : reinterpret_cast<sockaddr_in*>(&got)->sin_port);
+  bound_ =
+      (got.ss_family == AF_INET6 ? "[" + std::string(host) + "]" : std::string(host)) + ":" + port;
+}
+
+StreamServer::StreamServer(const std::string& address, std::size_t max_clients,
+                           unsigned unix_socket_mode)
+    : max_clients_(max_clients) {
+  ListenAddress where;
+  try {
+    where = parse_listen_address(address);
+  } catch (const std::invalid_argument& e) {
+    throw IoError(std::string("cannot listen on ") + e.what());
+  }
+  if (where.kind == ListenAddress::Kind::unix_socket) {
+    listen_unix(address, unix_socket_mode);
+  } else {
+    listen_tcp(address, where);
+  }
+  // The kernel's cap on the queue of connections not yet accepted: a burst of connects waits for
+  // the next round of the loop, not for a SYN retry a second later.
+  if (::listen(listen_fd_, SOMAXCONN) != 0) fail(address, "listen");
+}
+
+StreamServer::~StreamServer() {
+  clients_.clear();
+  if (listen_fd_ >= 0) ::close(listen_fd_);
+  // Removed only if it is still ours (not another daemon's that replaced it).
+  struct stat st {};
+  if (!unix_path_.empty() && ::lstat(unix_path_.c_str(), &st) == 0 && st.st_dev == unix_device_ &&
+      st.st_ino == unix_inode_) {
+    ::unlink(unix_path_.c_str());
+  }
+}
+
+void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
+  const bool accepting = steady_seconds() >= accept_paused_until_s_;
+  fds.push_back({listen_fd_, static_cast<short>(accepting ? POLLIN : 0), 0});
+  for (const auto& c : clients_) {
+    fds.push_back({c->fd(), static_cast<short>(POLLIN | (c->has_output() ? POLLOUT : 0)), 0});
+  }
+}
+
+void StreamServer::accept_clients() {
+  for (;;) {
+    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) {
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+        pause_accepting(errno);
+      }
+      return;
+    }
+    if (clients_.size() >= max_clients_) {
+      ++refused_clients_;
+      const std::string refusal = format_error("too many clients (the limit is " +
+                                               std::to_string(max_clients_) + "): closing");
+      [[maybe_unused]] const ssize_t n =
+          ::send(fd, refusal.data(), refusal.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+      ::close(fd);
+      continue;
+    }
+    // Estimates are small lines sent as they are made: Nagle's algorithm would hold them back
+    // for the peer's delayed ACK, 40 ms at a time.
+    if (unix_path_.empty()) {
+      const int one = 1;
+      ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    }
+    auto client = std::make_unique<ClientConnection>(fd);
+    client->enqueue(format_version());
+    client->flush();
+    clients_.push_back(std::move(client));
+  }
+}
+
+void StreamServer::pause_accepting(int error) {
+  const double now = steady_seconds();
+  accept_paused_until_s_ = now + kAcceptPause_s;
+  ++resource_failures_;
+  if (now - resource_logged_at_s_ >= kResourceLogInterval_s) {
+    spdlog::warn(
+        "cannot accept clients: {} ({} times since the last warning); pausing {} s, {} "
+        "clients connected",
+        std::strerror(error), resource_failures_, kAcceptPause_s, clients_.size());
+    resource_logged_at_s_ = now;
+    resource_failures_ = 0;
+  }
+}
+
+void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
+                          const std::function<void(ClientConnection&, std::string_view)>& on_line) {
+  const bool listen_ready = fds[first].revents & POLLIN;
+  // Clients in the order add_pollfds listed them; closed ones are removed afterwards.
+  const std::size_t listed = fds.size() - first - 1;
+  std::vector<char>& gone = gone_;  // reused: no allocation per round of the loop
+  gone.assign(clients_.size(), 0);
+  for (std::size_t i = 0; i < listed && i < clients_.size(); ++i) {
+    const short ev = fds[first + 1 + i].revents;
+    ClientConnection& c = *clients_[i];
+    if (ev & POLLIN) {
+      if (!c.receive([&](std::string_view line) { on_line(c, line); })) gone[i] = 1;
+    } else if (ev & (POLLHUP | POLLERR | POLLNVAL)) {
+      gone[i] = 1;
+    }
+    if (!gone[i] && !c.flush()) gone[i] = 1;
+  }
+  for (std::size_t i = clients_.size(); i-- > 0;) {
+    if (gone[i]) {
+      dropped_by_past_clients_ += clients_[i]->dropped_lines();
+      clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+  }
+  if (listen_ready) accept_clients();
+}
+
+std::uint64_t StreamServer::dropped_lines() const {
+  std::uint64_t n = dropped_by_past_clients_;
+  for (const auto& c : clients_) n += c->dropped_lines();
+  return n;
+}
+
+}  // namespace imutrack::daemon

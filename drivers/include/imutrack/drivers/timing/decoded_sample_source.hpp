@@ -1,0 +1,54 @@
+// Samples decoded from a byte source: a raw capture or plain dump offline, for `decode` and
+// `replay --protocol`. Only samples with a rate reach the caller. A device without a clock gets
+// its times from the capture's receive times as the daemon gives them (ClocklessTiming). A sample
+// whose device time does not advance (real Xsens streams interleave messages slightly out of
+// order) is dropped and counted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
+#include "imutrack/drivers/timing/clockless_timing.hpp"
+#include "imutrack/logs/sample_source.hpp"
+
+namespace imutrack {
+
+class DecodedSampleSource final : public SampleSource, private SampleSink {
+ public:
+  /// `has_receive_times`: whether the source's chunks carry real receive times (a capture does,
+  /// a plain dump does not; a protocol without a device clock then cannot be timed).
+  DecodedSampleSource(std::unique_ptr<ByteSource> bytes, std::unique_ptr<Decoder> decoder,
+                      bool has_receive_times);
+
+  bool next(ImuSample& sample) override;
+
+  const DecoderCounters& decoder_counters() const { return decoder_->counters(); }
+  std::string mag_unit() const { return std::string(decoder_->mag_unit()); }
+  std::uint64_t out_of_order() const { return out_of_order_; }
+  std::uint64_t without_gyro() const { return without_gyro_; }
+  const SampleClock& clock() const { return timing_.clock(); }
+  const ByteSource& bytes() const { return *bytes_; }
+
+ private:
+  void on_sample(const DeviceSample& s) override;
+
+  std::unique_ptr<ByteSource> bytes_;
+  std::unique_ptr<Decoder> decoder_;
+  ClocklessTiming timing_;
+  bool has_receive_times_;
+  std::vector<std::uint8_t> chunk_;
+  std::vector<ImuSample> ready_;
+  std::size_t next_ready_ = 0;
+  bool ended_ = false;
+  bool untimed_ = false;  ///< a host-timed sample came from a source without receive times
+  bool has_previous_ = false;
+  double previous_t_s_ = 0.0;
+  std::uint64_t out_of_order_ = 0;
+  std::uint64_t without_gyro_ = 0;
+};
+
+}  // namespace imutrack

@@ -1,0 +1,61 @@
+#include "imutrack/drivers/timing/decoded_sample_source.hpp"
+
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack {
+
+DecodedSampleSource::DecodedSampleSource(std::unique_ptr<ByteSource> bytes,
+                                         std::unique_ptr<Decoder> decoder, bool has_receive_times)
+    : bytes_(std::move(bytes)),
+      decoder_(std::move(decoder)),
+      has_receive_times_(has_receive_times),
+      chunk_(64 * 1024) {}
+
+void DecodedSampleSource::on_sample(const DeviceSample& s) {
+  if (!s.has_gyro) {
+    ++without_gyro_;
+    return;
+  }
+  if (s.imu.time_source == TimeSource::host && !has_receive_times_) {
+    untimed_ = true;  // reported by next(): the decoder's feed() must not be thrown through
+    return;
+  }
+  if (has_previous_ && !(s.imu.t_s > previous_t_s_)) {
+    ++out_of_order_;
+    return;
+  }
+  has_previous_ = true;
+  previous_t_s_ = s.imu.t_s;
+  ready_.push_back(s.imu);
+}
+
+bool DecodedSampleSource::next(ImuSample& sample) {
+  while (next_ready_ == ready_.size()) {
+    ready_.clear();
+    next_ready_ = 0;
+    if (ended_) return false;
+    const ReadResult r = bytes_->read(chunk_, 1.0);
+    if (r.status == ReadResult::error) throw IoError(bytes_->describe() + ": " + r.message);
+    if (r.status == ReadResult::gone) {
+      ended_ = true;
+      continue;
+    }
+    if (r.status == ReadResult::data) {
+      const auto bytes = std::span(chunk_).first(r.bytes);
+      if (has_receive_times_) {
+        timing_.feed(*decoder_, bytes, r.host_time_s, *this);
+      } else {
+        decoder_->feed(bytes, r.host_time_s, *this);  // device times, or none to be had
+      }
+      if (untimed_) {
+        throw IoError(bytes_->describe() + ": " + std::string(decoder_->protocol()) +
+                      " samples carry no device time, and a plain dump has no receive times: "
+                      "record a raw capture instead");
+      }
+    }
+  }
+  sample = ready_[next_ready_++];
+  return true;
+}
+
+}  // namespace imutrack

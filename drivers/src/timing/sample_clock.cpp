@@ -1,0 +1,157 @@
+#include "imutrack/drivers/timing/sample_clock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imutrack {
+
+namespace {
+// Two samples never share a time, even when a chunk arrives at the very time of the one before
+// (a coarse host clock): they are then this far apart, s.
+constexpr double kMinSpacing_s = 1e-9;
+}  // namespace
+
+std::size_t SampleClock::time_chunk(double arrival_s, std::size_t n, std::span<double> out,
+                                    bool bytes_lost) {
+  if (bytes_lost && started_) {
+    // Watch the lateness of the next two windows, from now: only what arrives after the loss
+    // tells whether a frame went with it.
+    loss_blocks_left_ = 4;
+    loss_blocks_seen_ = 0;
+    block_min_s_ = previous_block_min_s_ = 1e300;
+    block_start_s_ = arrival_s;
+  }
+  if (n == 0) return 0;
+  if (!started_) {
+    const std::size_t total = pending_n_ + n;
+    if (total == 1) {
+      out[0] = arrival_s;
+      started_ = true;
+      last_t_s_ = arrival_s;
+      index_ = 0.0;
+      fit(arrival_s, index_);
+      counters_.samples = 1;
+      return 1;
+    }
+    if (pending_n_ == 0 || !(arrival_s > pending_arrival_s_)) {
+      // One chunk with several samples tells no period: they wait for the next chunk.
+      pending_n_ = total;
+      pending_arrival_s_ = arrival_s;
+      return 0;
+    }
+    // The new chunk's samples were taken after the pending ones: the time between the chunks
+    // over their count is the first estimate of the period.
+    period_s_ = (arrival_s - pending_arrival_s_) / static_cast<double>(n);
+    for (std::size_t j = 0; j < pending_n_; ++j) {
+      out[j] = pending_arrival_s_ - static_cast<double>(pending_n_ - 1 - j) * period_s_;
+    }
+    started_ = true;
+    last_t_s_ = pending_arrival_s_;
+    index_ = static_cast<double>(pending_n_ - 1);
+    fit(pending_arrival_s_, index_);
+    counters_.samples = pending_n_;
+    const std::size_t first = pending_n_;
+    pending_n_ = 0;
+    return first + time_with_period(arrival_s, n, out.data() + first);
+  }
+  return time_with_period(arrival_s, n, out.data());
+}
+
+std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, double* out) {
+  if (!(period_s_ > 0.0)) {  // one sample so far: the first chunk after it tells the period
+    period_s_ = std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
+  }
+  const double period = period_s_;
+  const double step = period * (1.0 + creep_);
+  const auto latest = [&](std::size_t j) {  // sample j of the chunk was taken no later than this
+    return arrival_s - static_cast<double>(n - 1 - j) * period;
+  };
+  const double earliest_first = last_t_s_ + (1.0 + skip_) * step;
+  if (latest(0) - earliest_first > params_.max_delay_s) {
+    // A pause (or a long loss): the chunk's samples are placed at their latest, and the periods
+    // between are counted as missing.
+    const double missing = std::max(0.0, std::round((latest(0) - last_t_s_) / period) - 1.0);
+    ++counters_.pauses;
+    counters_.missing_periods += static_cast<std::uint64_t>(missing);
+    index_ += missing;
+    for (std::size_t j = 0; j < n; ++j) out[j] = latest(j);
+  } else if (latest(0) <= last_t_s_) {
+    // More samples than the period fits between the previous sample and this arrival (the fit
+    // is off, early on): spread them evenly up to the arrival.
+    const double spacing =
+        std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
+    for (std::size_t j = 0; j < n; ++j) out[j] = last_t_s_ + static_cast<double>(j + 1) * spacing;
+  } else {
+    double t = last_t_s_ + skip_ * period + raise_s_;
+    for (std::size_t j = 0; j < n; ++j) {
+      t = std::min(t + step, latest(j));
+      out[j] = t;
+    }
+  }
+  index_ += skip_ + static_cast<double>(n);
+  skip_ = 0.0;
+  raise_s_ = 0.0;
+  last_t_s_ = out[n - 1];
+  counters_.samples += n;
+  watch_for_loss(arrival_s, arrival_s - last_t_s_);
+  fit(arrival_s, index_);
+  return n;
+}
+
+void SampleClock::watch_for_loss(double arrival_s, double lateness_s) {
+  const bool settled = arrival_s - fit_start_s_ >= params_.settle_s;
+  if (loss_blocks_left_ == 0 && settled) return;
+  block_min_s_ = std::min(block_min_s_, lateness_s);
+  if (arrival_s - block_start_s_ < 0.5 * params_.gap_window_s) return;
+  const double window_min_s = std::min(block_min_s_, previous_block_min_s_);
+  if (loss_blocks_left_ == 0) {
+    // Young: every chunk of the window came late by this, so the estimate runs early of them.
+    if (window_min_s < 1e299 && window_min_s > 0.0)
+      raise_s_ = std::min(window_min_s, 0.5 * period_s_);
+    previous_block_min_s_ = block_min_s_ - raise_s_;
+    block_min_s_ = 1e300;
+    block_start_s_ = arrival_s;
+    return;
+  }
+  ++loss_blocks_seen_;
+  --loss_blocks_left_;
+  if (settled && loss_blocks_seen_ >= 2 && window_min_s > params_.gap_threshold * period_s_) {
+    // Every chunk of the window came late by at least this: the index is behind by as many
+    // periods (frames lost with the bytes).
+    skip_ = std::max(1.0, std::round(window_min_s / period_s_));
+    counters_.missing_periods += static_cast<std::uint64_t>(skip_);
+    loss_blocks_left_ = 0;
+  }
+  previous_block_min_s_ = block_min_s_;
+  block_min_s_ = 1e300;
+  block_start_s_ = arrival_s;
+}
+
+void SampleClock::fit(double arrival_s, double index) {
+  if (weight_ == 0.0) {
+    weight_ = 1.0;
+    mean_index_ = index;
+    mean_arrival_s_ = arrival_s;
+    fit_start_s_ = fit_last_s_ = block_start_s_ = arrival_s;
+    return;
+  }
+  const double forget = std::exp(-(arrival_s - fit_last_s_) / params_.tau_period_s);
+  fit_last_s_ = arrival_s;
+  weight_ = forget * weight_ + 1.0;
+  const double d_index = index - mean_index_;
+  const double d_arrival_s = arrival_s - mean_arrival_s_;
+  mean_index_ += d_index / weight_;
+  mean_arrival_s_ += d_arrival_s / weight_;
+  index_var_ = forget * index_var_ + d_index * (index - mean_index_);
+  covariance_ = forget * covariance_ + d_index * (arrival_s - mean_arrival_s_);
+  arrival_var_ = forget * arrival_var_ + d_arrival_s * (arrival_s - mean_arrival_s_);
+  if (weight_ >= 3.0 && index_var_ > 0.0 && covariance_ > 0.0) {
+    period_s_ = covariance_ / index_var_;
+    // Standard error of the slope: the residuals' variance over the spread of the indices.
+    const double residual_var = std::max(0.0, arrival_var_ - covariance_ * period_s_);
+    const double se = std::sqrt(residual_var / ((weight_ - 2.0) * index_var_));
+    creep_ = std::clamp(3.0 * se / period_s_, params_.creep, 1e-2);
+  }
+}
+
+}  // namespace imutrack

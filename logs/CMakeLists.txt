@@ -1,0 +1,21 @@
+# File formats: sample logs (plain or gzip), orientation and truth logs, segments, query times, CSV
+# tables with file:line diagnostics, the number parser and printer, outputs that are replaced only
+# when complete, and IoError, the one exception type of every I/O boundary.
+add_library(imutrack_logs
+  src/io_error.cpp
+  src/line_source.cpp
+  src/csv_numbers.cpp
+  src/csv_table_reader.cpp
+  src/sample_log_reader.cpp
+  src/sample_log_writer.cpp
+  src/truth_log_reader.cpp
+  src/movement_segments.cpp
+  src/query_times_reader.cpp
+  src/output_file.cpp
+  src/output_paths.cpp
+  src/csv_file_writer.cpp
+  src/orientation_csv_writer.cpp
+  src/utc_time.cpp)
+add_library(imutrack::logs ALIAS imutrack_logs)
+target_include_directories(imutrack_logs PUBLIC include)
+target_link_libraries(imutrack_logs PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)

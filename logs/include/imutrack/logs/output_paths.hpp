@@ -1,0 +1,18 @@
+// Outputs that would destroy an input. `replay -o LOG LOG` used to truncate the log it was about
+// to read and exit 0; every command that writes files checks its outputs against its inputs
+// before it opens anything.
+#pragma once
+
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+namespace imutrack {
+
+/// Throws std::invalid_argument when `output` (given with `flag`) is the same file as one of
+/// `inputs`, by any spelling, symbolic or hard link. Empty paths and "-" (standard input or output)
+/// are no files.
+void refuse_output_over_input(std::string_view flag, const std::string& output,
+                              std::initializer_list<std::string_view> inputs);
+
+}  // namespace imutrack

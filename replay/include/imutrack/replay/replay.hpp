@@ -1,0 +1,92 @@
+// `imutrack replay`: the tracker run over a recorded sample log as fast as the machine allows, with
+// the estimates written as orientation CSV (at every sample, or resampled at query times) and,
+// given ground truth, scored the BROAD way.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/logs/sample_source.hpp"
+#include "imutrack/replay/orientation_error.hpp"
+#include "imutrack/tracker/rest_bias.hpp"
+#include "imutrack/tracker/tracker.hpp"
+
+namespace imutrack {
+
+/// How the estimate's world frame is matched to the truth's before scoring.
+enum class ScoreAlignment {
+  /// Rotate the estimate's world frame onto the truth's at the first scored row. Needed whenever
+  /// the estimate's heading is arbitrary (gyro-only, 6D), as the BROAD figures for those are made.
+  first_scored_row,
+  none,  ///< score the estimate as it is
+  /// none in 9D (its world frame is x east, y magnetic north, z up, as BROAD's truth), else
+  /// first_scored_row.
+  automatic,
+};
+
+struct ReplayOptions {
+  std::string log_path;  ///< sample log (plain or .gz, "-" for standard input)
+  /// When set, log_path is a raw capture or plain binary dump of this protocol, decoded on the way.
+  std::string protocol;
+  DecoderOptions protocol_options;  ///< the ascii layout
+  std::string output_path;          ///< orientation CSV ("-" for standard output); empty: none
+  TrackerParams tracker;  ///< integrator, bias, gyro matrix, initial orientation, gap limit
+  /// When set, the bias is the mean gyro over this window of the log (an initial rest), read in a
+  /// first pass; it replaces tracker.gyro_bias_rad_s.
+  std::optional<TimeWindow> bias_window;
+  bool init_from_truth = false;  ///< initial orientation: the truth's first valid row
+  std::string truth_path;        ///< truth log to score against; empty: no scoring
+  std::string segments_path;     ///< score only inside these segments; empty: every valid row
+  std::string at_path;  ///< write estimates at these query times instead of at every sample
+  ScoreAlignment alignment = ScoreAlignment::automatic;
+  /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), read into
+  /// memory first: the most accurate answer, not a causal one. Gyro mode is unaffected.
+  bool offline = false;
+};
+
+struct ReplayScore {
+  RmsErrorAccumulator rms;             ///< over the scored rows, degrees
+  std::uint64_t truth_rows = 0;        ///< rows read from the truth log
+  std::uint64_t truth_valid_rows = 0;  ///< of those, without nan
+  std::uint64_t segments = 0;          ///< segments given (0: none, every valid row is scored)
+  /// Of the scored rows, how many had each of the drift correction's flags: why a recording
+  /// scores as it does (a rest the bias was learned in, readings the filter did not use).
+  std::uint64_t at_rest_rows = 0;
+  std::uint64_t accel_rejected_rows = 0;
+  std::uint64_t mag_rejected_rows = 0;
+  std::optional<double> aligned_at_s;  ///< time of the row the world frames were aligned at
+  Eigen::Quaterniond world_alignment = Eigen::Quaterniond::Identity();  ///< applied to estimates
+};
+
+struct ReplayReport {
+  TrackerCounters counters;
+  TrackingMode mode = TrackingMode::gyro;           ///< the mode the tracker used
+  ScoreAlignment alignment = ScoreAlignment::none;  ///< the alignment used (automatic resolved)
+  /// The bias the tracker subtracted at the end (in 6D and 9D, as learned), raw units
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  std::uint64_t bias_window_samples = 0;  ///< samples averaged for it (with bias_window)
+  Eigen::Vector3d bias_window_stddev_rad_s = Eigen::Vector3d::Zero();
+  double first_t_s = 0.0;
+  double last_t_s = 0.0;
+  std::uint64_t rows_written = 0;  ///< orientation rows in the output
+  Eigen::Quaterniond initial_orientation = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond final_orientation = Eigen::Quaterniond::Identity();
+  std::optional<ReplayScore> score;  ///< with a truth log
+  std::string cut_last_row;          ///< the log's cut last row, not read (see SampleSource)
+};
+
+/// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.
+/// Throws IoError, or std::invalid_argument (a usage error) for an unknown protocol or a bad ascii
+/// layout.
+std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options);
+
+/// Runs the replay. Throws IoError for bad input or output (naming file, line and column) and
+/// std::invalid_argument (a usage error) for options that contradict the data; output rows written
+/// before an error stay complete and readable.
+ReplayReport run_replay(const ReplayOptions& options);
+
+}  // namespace imutrack

@@ -1,0 +1,249 @@
+#include "imutrack/replay/replay.hpp"
+
+#include <memory>
+
+#include "imutrack/drivers/serial/raw_capture.hpp"
+#include "imutrack/drivers/timing/decoded_sample_source.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/movement_segments.hpp"
+#include "imutrack/logs/orientation_csv_writer.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/logs/query_times_reader.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/truth_log_reader.hpp"
+#include "imutrack/tracker/estimate_resampler.hpp"
+#include "imutrack/tracker/forward_backward_smoother.hpp"
+
+namespace imutrack {
+
+namespace {
+
+RestBiasAccumulator mean_gyro_over_window(const ReplayOptions& options, TimeWindow window) {
+  const auto samples = open_samples(options);
+  RestBiasAccumulator rest(window);
+  ImuSample sample;
+  while (!rest.past_window() && samples->next(sample)) rest.add(sample);
+  if (rest.count() == 0) {
+    throw std::invalid_argument("--bias-window: no sample of " + options.log_path + " lies in " +
+                                std::to_string(window.begin_s) + ":" +
+                                std::to_string(window.end_s) + " s");
+  }
+  return rest;
+}
+
+Eigen::Quaterniond first_valid_truth(const std::string& truth_path) {
+  TruthLogReader truth(truth_path);
+  TruthSample row;
+  while (truth.next(row)) {
+    if (row.valid) return row.q;
+  }
+  throw IoError::in_file(truth_path, "--init-from-truth: no valid (non-nan) row in the truth log");
+}
+
+// Scores estimates against a truth log read alongside them: each truth row is compared with the
+// estimate resampled at its time.
+class TruthScorer {
+ public:
+  TruthScorer(const std::string& truth_path, const std::string& segments_path,
+              ScoreAlignment alignment)
+      : truth_(truth_path), alignment_(alignment) {
+    if (!segments_path.empty()) segments_ = read_movement_segments(segments_path);
+    score_.segments = segments_.size();
+    advance();
+  }
+
+  /// Scores every truth row the resampler can now answer.
+  void drain(const EstimateResampler& estimates) {
+    while (pending_ && row_.t_s <= estimates.newest_t()) {
+      if (row_.valid && in_segments(row_.t_s)) score(estimates.at(row_.t_s));
+      advance();
+    }
+  }
+
+  ReplayScore take() { return score_; }
+
+  /// Resolves an automatic alignment once the tracker's mode is known (before the first score).
+  ScoreAlignment resolve_alignment(TrackingMode mode) {
+    if (alignment_ == ScoreAlignment::automatic) {
+      alignment_ =
+          mode == TrackingMode::nine_d ? ScoreAlignment::none : ScoreAlignment::first_scored_row;
+    }
+    return alignment_;
+  }
+
+ private:
+  void advance() {
+    pending_ = truth_.next(row_);
+    if (pending_) {
+      ++score_.truth_rows;
+      if (row_.valid) ++score_.truth_valid_rows;
+    }
+  }
+
+  bool in_segments(double t) const {
+    if (segments_.empty()) return true;
+    for (const auto& s : segments_) {
+      if (s.contains(t)) return true;
+    }
+    return false;
+  }
+
+  void score(const Estimate& e) {
+    if (e.status & kStatusOutOfRange) return;
+    if (!score_.aligned_at_s) {
+      score_.aligned_at_s = row_.t_s;
+      // World-frame rotation that takes the estimate onto the truth: truth = A ⊗ estimate.
+      if (alignment_ == ScoreAlignment::first_scored_row) {
+        score_.world_alignment = (row_.q * e.q.conjugate()).normalized();
+      }
+    }
+    score_.rms.add(orientation_error(score_.world_alignment * e.q, row_.q));
+    score_.at_rest_rows += (e.status & kStatusAtRest) != 0;
+    score_.accel_rejected_rows += (e.status & kStatusAccelRejected) != 0;
+    score_.mag_rejected_rows += (e.status & kStatusMagRejected) != 0;
+  }
+
+  TruthLogReader truth_;
+  std::vector<TimeSegment> segments_;
+  ScoreAlignment alignment_;
+  TruthSample row_;
+  bool pending_ = false;
+  ReplayScore score_;
+};
+
+// A mode asked for explicitly needs the readings it corrects with.
+void check_mode_has_readings(const ReplayOptions& options, const ImuSample& first) {
+  const TrackingMode mode = options.tracker.mode;
+  if ((mode == TrackingMode::six_d || mode == TrackingMode::nine_d) && !first.accel_m_s2) {
+    throw std::invalid_argument("--mode " + std::string(tracking_mode_name(mode)) + ": " +
+                                options.log_path + " has no accelerometer (ax,ay,az)");
+  }
+  if (mode == TrackingMode::nine_d && !first.mag_uT) {
+    throw std::invalid_argument("--mode 9d: " + options.log_path +
+                                " has no magnetometer (mx,my,mz)");
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
+  if (options.protocol.empty()) return std::make_unique<SampleLogReader>(options.log_path);
+  std::unique_ptr<Decoder> decoder;
+  try {
+    decoder = make_decoder(options.protocol, options.protocol_options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--columns: ") + e.what());
+  }
+  if (!decoder)
+    throw std::invalid_argument("--protocol: unknown protocol \"" + options.protocol + "\"");
+  auto bytes = std::make_unique<FileByteSource>(options.log_path);
+  const bool timed = bytes->has_receive_times();
+  return std::make_unique<DecodedSampleSource>(std::move(bytes), std::move(decoder), timed);
+}
+
+ReplayReport run_replay(const ReplayOptions& options) {
+  refuse_output_over_input(
+      "--output", options.output_path,
+      {options.log_path, options.truth_path, options.segments_path, options.at_path});
+  ReplayReport report;
+  TrackerParams params = options.tracker;
+  if (options.bias_window) {
+    if (options.log_path == "-") {
+      throw std::invalid_argument(
+          "--bias-window reads the log twice and cannot be used with stdin");
+    }
+    const RestBiasAccumulator rest = mean_gyro_over_window(options, *options.bias_window);
+    params.gyro_bias_rad_s = rest.mean_rad_s();
+    report.bias_window_samples = rest.count();
+    report.bias_window_stddev_rad_s = rest.stddev_rad_s();
+  }
+  if (options.init_from_truth) {
+    if (options.truth_path.empty()) throw std::invalid_argument("--init-from-truth needs --truth");
+    params.initial_orientation = first_valid_truth(options.truth_path);
+  }
+  if (!options.segments_path.empty() && options.truth_path.empty()) {
+    throw std::invalid_argument("--segments needs --truth");
+  }
+
+  // Inputs first, so that a missing or malformed input never truncates an existing output file.
+  const std::unique_ptr<SampleSource> reader = open_samples(options);
+  std::unique_ptr<TruthScorer> scorer;
+  if (!options.truth_path.empty()) {
+    scorer =
+        std::make_unique<TruthScorer>(options.truth_path, options.segments_path, options.alignment);
+  }
+  std::unique_ptr<QueryTimesReader> queries;
+  if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
+  // --offline needs the whole log anyway: read it before the output is opened, so that a bad
+  // row leaves an existing output file as it was.
+  std::vector<ImuSample> samples;
+  if (options.offline) {
+    for (ImuSample s; reader->next(s);) samples.push_back(s);
+    if (!samples.empty()) check_mode_has_readings(options, samples.front());
+  }
+  std::unique_ptr<OrientationCsvWriter> writer;
+  if (!options.output_path.empty()) {
+    writer = std::make_unique<OrientationCsvWriter>(options.output_path);
+  }
+
+  EstimateResampler resampler;
+  double query_t = 0.0;
+  bool query_pending = queries && queries->next(query_t);
+  bool first = true;
+  const auto consume = [&](const Estimate& e, TrackingMode mode) {
+    if (e.status & kStatusRejected) return;
+    if (first) {
+      report.first_t_s = e.t_s;
+      report.initial_orientation = e.q;
+      report.mode = mode;
+      if (scorer) report.alignment = scorer->resolve_alignment(mode);
+      first = false;
+    }
+    resampler.push(e);
+    if (scorer) scorer->drain(resampler);
+    if (queries) {
+      while (query_pending && query_t <= resampler.newest_t()) {
+        if (writer) writer->write(resampler.at(query_t));
+        ++report.rows_written;
+        query_pending = queries->next(query_t);
+      }
+    } else if (writer) {
+      writer->write(e);
+      ++report.rows_written;
+    }
+  };
+  if (options.offline) {
+    const SmoothedRun run = smooth_forward_backward(samples, params);
+    for (const Estimate& e : run.estimates) consume(e, run.mode);
+    report.counters = run.counters;
+    report.gyro_bias_rad_s = run.final_bias;
+    report.last_t_s = run.estimates.empty() ? 0.0 : run.estimates.back().t_s;
+    report.final_orientation =
+        run.estimates.empty() ? report.final_orientation : run.estimates.back().q;
+  } else {
+    Tracker tracker(params);
+    for (ImuSample sample; reader->next(sample);) {
+      if (tracker.counters().samples == 0) check_mode_has_readings(options, sample);
+      const Estimate& e = tracker.update(sample);  // resolves an automatic mode
+      consume(e, tracker.mode());
+    }
+    report.counters = tracker.counters();
+    report.gyro_bias_rad_s = tracker.params().gyro_bias_rad_s;
+    report.last_t_s = tracker.estimate().t_s;
+    report.final_orientation = tracker.estimate().q;
+  }
+  // Query times after the last estimate cannot be interpolated; they are still answered, so the
+  // output has one row per query.
+  while (query_pending) {
+    if (writer) writer->write(EstimateResampler::out_of_range(query_t));
+    ++report.rows_written;
+    query_pending = queries->next(query_t);
+  }
+  if (writer) writer->close();
+  report.cut_last_row = reader->cut_last_row();
+
+  if (scorer) report.score = scorer->take();
+  return report;
+}
+
+}  // namespace imutrack

@@ -1,0 +1,155 @@
+// The daemon's replies are JSON a strict parser accepts, whatever the numbers: sequence numbers
+// past 2^53 stay integers, non-finite values become null, bytes from outside that are not UTF-8
+// become U+FFFD. Each line is parsed back with nlohmann-json.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/daemon/listen_address.hpp"
+#include "imutrack/daemon/protocol_client.hpp"
+#include "imutrack/daemon/stream_server.hpp"
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack {
+namespace {
+
+using nlohmann::json;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One line, newline-terminated, holding one JSON object.
+json parse_line(const std::string& line) {
+  EXPECT_FALSE(line.empty());
+  EXPECT_EQ(line.find('\n'), line.size() - 1) << line;
+  return json::parse(line.substr(0, line.size() - 1));  // throws on invalid JSON
+}
+
+std::string estimate_line(const Estimate& e) {
+  char out[daemon::kMaxLineBytes];
+  const std::size_t n = daemon::format_estimate(out, "ATT", e);
+  EXPECT_LE(n, sizeof out);
+  return std::string(out, n);
+}
+
+TEST(JsonProtocol, SequenceNumbersPastTwoToThe33AreWrittenAsIntegers) {
+  for (const std::uint64_t seq :
+       {(std::uint64_t{1} << 33) + 3, std::uint64_t{9'007'199'254'740'993},
+        std::numeric_limits<std::uint64_t>::max()}) {
+    Estimate e;
+    e.sequence = seq;
+    e.status = 0xffffffffu;
+    const std::string line = estimate_line(e);
+    EXPECT_NE(line.find("\"seq\":" + std::to_string(seq) + "}"), std::string::npos) << line;
+    const json j = parse_line(line);
+    ASSERT_TRUE(j["seq"].is_number_unsigned());
+    EXPECT_EQ(j["seq"].get<std::uint64_t>(), seq);
+    EXPECT_EQ(j["status"].get<std::uint64_t>(), 0xffffffffu);
+  }
+}
+
+TEST(JsonProtocol, NonFiniteEstimateFieldsAreNullAndHugeOnesStayNumbers) {
+  Estimate e;
+  e.t_s = kNan;
+  e.q = Eigen::Quaterniond(kNan, kInf, -kInf, kNan);
+  e.omega_rad_s = {kInf, 0.5, kNan};
+  e.bias_rad_s = {-kInf, kNan, 1e-3};
+  e.bias_sigma_rad_s = kNan;
+  e.inclination_error_deg = kInf;
+  e.heading_error_deg = -kInf;
+  const json j = parse_line(estimate_line(e));
+  EXPECT_TRUE(j["time"].is_null());
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(j["q"][i].is_null()) << i;
+  EXPECT_TRUE(j["roll"].is_null() || j["roll"].is_number());
+  EXPECT_TRUE(j["omega"][0].is_null());
+  EXPECT_DOUBLE_EQ(j["omega"][1].get<double>(), 0.5);
+  EXPECT_TRUE(j["bias"][0].is_null());
+  EXPECT_TRUE(j["bias_sigma"].is_null());
+  EXPECT_TRUE(j["inclination_error"].is_null());
+  EXPECT_TRUE(j["heading_error"].is_null());
+
+  Estimate huge;
+  huge.t_s = 1e300;  // a corrupt device clock: a number still, and the line still fits
+  huge.omega_rad_s = {-1e200, 1e16, 0};
+  const json h = parse_line(estimate_line(huge));
+  EXPECT_NEAR(h["time"].get<double>() / 1e300, 1.0, 1e-9);
+  EXPECT_NEAR(h["omega"][0].get<double>() / -1e200, 1.0, 1e-9);
+}
+
+TEST(JsonProtocol, RepliesWriteNonFiniteNumbersAsNullAndBadBytesAsReplacements) {
+  const daemon::Reply reply{{"class", "DEVICE"},
+                            {"rate_hz", kNan},
+                            {"timing", {{"period_s", kInf}}},
+                            {"bias", daemon::Reply::array({-kInf, 1.5, kNan})},
+                            {"samples", std::numeric_limits<std::uint64_t>::max()},
+                            {"path", std::string("/dev/\xff\xfe", 7)}};
+  const std::string line = daemon::to_line(reply);
+  EXPECT_EQ(line.rfind("{\"class\":\"DEVICE\",", 0), 0u) << line;  // keys keep their order
+  const json j = parse_line(line);
+  EXPECT_TRUE(j["rate_hz"].is_null());
+  EXPECT_TRUE(j["timing"]["period_s"].is_null());
+  EXPECT_TRUE(j["bias"][0].is_null());
+  EXPECT_DOUBLE_EQ(j["bias"][1].get<double>(), 1.5);
+  EXPECT_EQ(j["samples"].get<std::uint64_t>(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(j["path"].get<std::string>(), "/dev/\xef\xbf\xbd\xef\xbf\xbd");
+
+  const json error = parse_line(daemon::format_error(std::string("bad \xc3 request\n\"x\"", 18)));
+  EXPECT_EQ(error["class"], "ERROR");
+  const json version = parse_line(daemon::format_version());
+  EXPECT_EQ(version["proto_major"], daemon::kProtocolMajor);
+  EXPECT_EQ(version["proto_minor"], daemon::kProtocolMinor);
+}
+
+TEST(JsonProtocol, WatchRefusesARateThatIsNotAFiniteNumber) {
+  std::string error;
+  EXPECT_FALSE(daemon::parse_request("?WATCH={\"rate\":1e999};", error));
+  EXPECT_NE(error.find("rate"), std::string::npos) << error;
+  const auto ok = daemon::parse_request("?WATCH={\"enable\":true,\"rate\":10};", error);
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->watch_rate_hz, 10.0);
+}
+
+TEST(ListenAddress, BadPortsAndHostsAreRefusedWithTheirReason) {
+  const auto reason = [](const char* text) {
+    try {
+      daemon::parse_listen_address(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(reason(":abc").find("no host"), std::string::npos) << reason(":abc");
+  EXPECT_NE(reason("127.0.0.1:abc").find("port \"abc\" is not a number from 0 to 65535"),
+            std::string::npos);
+  EXPECT_NE(reason("127.0.0.1:70000").find("port \"70000\""), std::string::npos);
+  EXPECT_NE(reason("127.0.0.1:").find("port \"\""), std::string::npos);
+  EXPECT_NE(reason("127.0.0.1:-1").find("port \"-1\""), std::string::npos);
+  EXPECT_NE(reason("127.0.0.1").find("no port"), std::string::npos);
+  EXPECT_NE(reason("::1:2948").find("brackets"), std::string::npos);
+  EXPECT_NE(reason("unix:").find("no socket path"), std::string::npos);
+
+  const auto a = daemon::parse_listen_address("localhost:2948");
+  EXPECT_EQ(a.host, "localhost");
+  EXPECT_EQ(a.port, "2948");
+  const auto v6 = daemon::parse_listen_address("[::1]:0");
+  EXPECT_EQ(v6.host, "::1");
+  const auto u = daemon::parse_listen_address("unix:/run/imutrack.sock");
+  EXPECT_EQ(u.kind, daemon::ListenAddress::Kind::unix_socket);
+  EXPECT_EQ(u.path, "/run/imutrack.sock");
+}
+
+TEST(ListenAddress, AHostNameIsResolvedAndTheBoundAddressIsNumeric) {
+  daemon::StreamServer server("localhost:0", 4, 0660);
+  const std::string& bound = server.bound_address();
+  EXPECT_TRUE(bound.rfind("127.0.0.1:", 0) == 0 || bound.rfind("[::1]:", 0) == 0) << bound;
+  EXPECT_GT(server.port(), 0);
+  EXPECT_THROW(daemon::StreamServer("no-such-host.invalid:0", 4, 0660), IoError);
+  EXPECT_THROW(daemon::StreamServer("127.0.0.1:99999", 4, 0660), IoError);
+}
+
+}  // namespace
+}  // namespace imutrack
