@@ -20,6 +20,10 @@ target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_S
 add_executable(daemon_latency daemon_latency.cpp)
 target_link_libraries(daemon_latency PRIVATE imutrack::daemon spdlog::spdlog imutrack_warnings)
 
+add_executable(json_protocol_bench json_protocol_bench.cpp)
+target_link_libraries(json_protocol_bench PRIVATE imutrack::daemon benchmark::benchmark
+                                                  imutrack_warnings)
+
 add_executable(calibration_bench calibration_bench.cpp)
 target_link_libraries(calibration_bench PRIVATE imutrack::calibration benchmark::benchmark
                                                 imutrack_warnings)
@@ -36,6 +40,8 @@ if(IMUTRACK_BUILD_TESTS)
            COMMAND replay_bench --benchmark_min_time=0.001)
   add_test(NAME bench_smoke_decode
            COMMAND decode_bench --benchmark_min_time=0.001)
+  add_test(NAME bench_smoke_json_protocol
+           COMMAND json_protocol_bench --benchmark_min_time=0.001)
   add_test(NAME bench_smoke_tracker_modes
            COMMAND tracker_modes_bench --benchmark_min_time=0.001)
 endif()

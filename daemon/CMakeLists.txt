@@ -13,4 +13,4 @@ add_library(imutrack::daemon ALIAS imutrack_daemon)
 target_include_directories(imutrack_daemon PUBLIC include)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json
-                      PRIVATE spdlog::spdlog fmt::fmt imutrack_warnings)
+                      PRIVATE spdlog::spdlog imutrack_warnings)

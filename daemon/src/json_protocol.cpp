@@ -1,12 +1,12 @@
 #include "imutrack/daemon/json_protocol.hpp"
 
-#include <fmt/format.h>
-
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
 
+#include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
 
 namespace imutrack::daemon {
@@ -31,18 +31,18 @@ struct LineWriter {
     p += s.size();
   }
   // A JSON number, or null where it is not finite (JSON has no NaN). Fixed-point with this many
-  // decimals below 1e15; beyond that (a corrupt device clock) in exponent form, so no number
-  // takes more than 32 characters.
+  // decimals by the CSV writers' printer: fmt's fixed-precision path cost 1.2 µs a line against
+  // 0.2 µs (bench/json_protocol_bench), and beyond ±9e9 (a corrupt device clock) it falls back to
+  // the shortest exact form, "1e+300", which is JSON too. At most 32 characters a number.
   void number(double x, int decimals) {
-    if (!std::isfinite(x)) {
-      text("null");
-    } else if (std::abs(x) < 1e15) {
-      p = fmt::format_to(p, FMT_STRING("{:.{}f}"), x, decimals);
+    if (std::isfinite(x)) {
+      p = append_fixed(p, x, decimals);
     } else {
-      p = fmt::format_to(p, FMT_STRING("{:.9e}"), x);
+      text("null");
     }
   }
-  void integer(std::uint64_t v) { p = fmt::format_to(p, FMT_STRING("{}"), v); }
+  // Integers as integers, whatever their size: a double's 9e+09 once stood for a seq.
+  void integer(std::uint64_t v) { p = std::to_chars(p, p + 20, v).ptr; }
   void array3(const Eigen::Vector3d& v, int decimals) {
     text("[");
     for (int i = 0; i < 3; ++i) {

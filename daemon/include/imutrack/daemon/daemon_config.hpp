@@ -12,7 +12,7 @@ namespace imutrack::daemon {
 
 struct DaemonConfig {
   std::string device;               ///< serial port path or usb:VID:PID[:SERIAL] (required)
-  std::string protocol;             ///< xsens, mip, vectornav, witmotion, ascii (required)
+  std::string protocol;             ///< one of decoder_protocols() (required)
   DecoderOptions protocol_options;  ///< the ascii line layout (`columns`)
   int baud = 115200;                ///< serial baud rate
   /// Where clients connect: "127.0.0.1:2948" by default (loopback only; other addresses only

@@ -12,7 +12,8 @@
 // Every reply is one line of valid JSON: numbers that are not finite are written as null (JSON
 // has no NaN), integers as integers at any size (a seq past 2^53 too), and bytes from outside
 // that are not UTF-8 as U+FFFD. The replies are built with nlohmann-json; the per-sample ATT line
-// is formatted with fmt into a fixed buffer, with no allocation.
+// is formatted into a fixed buffer with no allocation (integers by std::to_chars, fixed-point
+// numbers by the CSV writers' printer, six times faster than fmt's: bench/json_protocol_bench).
 #pragma once
 
 #include <nlohmann/json.hpp>
