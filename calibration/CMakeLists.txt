@@ -3,6 +3,7 @@
 # calibration file (written through logs' OutputFile).
 add_library(imutrack_calibration
   src/allan_deviation.cpp
+  src/allan_report.cpp
   src/calibration_file.cpp
   src/static_intervals.cpp
   src/gyro_bias_fit.cpp

@@ -254,18 +254,29 @@ TEST(Daemon, TareMakesTheCurrentOrientationTheReferenceAndUnixSocketsWork) {
   EXPECT_GT(s3::rotation_angle(reference.normalized()), 0.1);  // the coning pose it replaced
 }
 
-TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
-  std::vector<ImuSample> rest(600);
-  for (std::size_t k = 0; k < rest.size(); ++k) {
-    rest[k].t_s = 0.005 * static_cast<double>(k);
-    rest[k].gyro_rad_s = {0.003 + 1e-4 * std::sin(k), -0.002, 0.004};
-    rest[k].accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
-  }
-  EmulatorOptions e;
-  e.protocol = "mip";
-  e.speed = 4.0;
+// 3 s at rest at 200 Hz, gyro bias (3, −2, 4) mrad/s with a little noise on x, played at 4×, and
+// a daemon that estimates the bias over 0.5 s.
+struct RestRig {
+  EmulatorOptions emulator;
   daemon::DaemonConfig config;
-  config.bias_rest_s = 0.5;
+  std::vector<ImuSample> rest = std::vector<ImuSample>(600);
+  RestRig() {
+    for (std::size_t k = 0; k < rest.size(); ++k) {
+      rest[k].t_s = 0.005 * static_cast<double>(k);
+      rest[k].gyro_rad_s = {0.003 + 1e-4 * std::sin(k), -0.002, 0.004};
+      rest[k].accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
+    }
+    emulator.protocol = "mip";
+    emulator.speed = 4.0;
+    config.bias_rest_s = 0.5;
+  }
+};
+
+TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
+  RestRig r;
+  const EmulatorOptions& e = r.emulator;
+  const std::vector<ImuSample>& rest = r.rest;
+  daemon::DaemonConfig& config = r.config;
   config.tracker.mode = TrackingMode::gyro;  // the bias as set, not as learned since
   Rig rig(e, rest, config);
   ProtocolClient client(rig.address());
@@ -295,18 +306,8 @@ TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
 // its descriptor next (the kernel hands out the lowest free one) is answered only for itself,
 // once however often it asked.
 TEST(Daemon, ABiasWaiterThatLeftIsNotAnsweredOnItsReusedDescriptor) {
-  std::vector<ImuSample> rest(600);
-  for (std::size_t k = 0; k < rest.size(); ++k) {
-    rest[k].t_s = 0.005 * static_cast<double>(k);
-    rest[k].gyro_rad_s = {0.003, -0.002, 0.004};
-    rest[k].accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
-  }
-  EmulatorOptions e;
-  e.protocol = "mip";
-  e.speed = 4.0;
-  daemon::DaemonConfig config;
-  config.bias_rest_s = 0.5;
-  Rig rig(e, rest, config);
+  const RestRig r;
+  Rig rig(r.emulator, r.rest, r.config);
   auto leaver = std::make_unique<ProtocolClient>(rig.address());
   leaver->send("?BIAS;\n?POLL;\n");
   ASSERT_FALSE(wait_for(*leaver, "POLL").is_null());  // the ?BIAS before it was handled
