@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(imutrack VERSION 0.1.0 LANGUAGES CXX)
+project(imutrack VERSION 0.2.0 LANGUAGES CXX)
 
 # One library per top-level folder, each depending only downwards (docs/README.md has the tour):
 #   tracker (Eigen only)  <-  logs (zlib)  <-  drivers (libserialport)  <-  replay, daemon
@@ -17,18 +17,31 @@ endif()
 # with AVX-512 on the CI CPU, and the shipped flags are the ones the tests run under.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
+# Only the Eigen-only tracker (no logs, devices, Ceres, daemon, command line, tests or benchmarks):
+# for a project that wants the filter and nothing else.
+option(IMUTRACK_TRACKER_ONLY "Build and install only imutrack::tracker" OFF)
 option(IMUTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(IMUTRACK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(IMUTRACK_WERROR "Treat warnings as errors" OFF)
 option(IMUTRACK_FUZZ "Build the libFuzzer targets (clang only; scripts/fuzz)" OFF)
 set(IMUTRACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
-add_library(imutrack_warnings INTERFACE)
-target_compile_options(imutrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                   -Wnon-virtual-dtor -Wold-style-cast)
+include(GNUInstallDirs)
+set(imutrack_warning_flags -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
 if(IMUTRACK_WERROR)
-  target_compile_options(imutrack_warnings INTERFACE -Werror)
+  list(APPEND imutrack_warning_flags -Werror)
 endif()
+# The project's warnings on one of its own targets (not carried to projects that link it).
+function(imutrack_set_warnings target)
+  target_compile_options(${target} PRIVATE ${imutrack_warning_flags})
+endfunction()
+# The same for tests and benchmarks, which are not installed.
+add_library(imutrack_warnings INTERFACE)
+target_compile_options(imutrack_warnings INTERFACE ${imutrack_warning_flags})
+
+# imutrack/version.hpp, from project(VERSION): the one place the version is written.
+set(IMUTRACK_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${IMUTRACK_GENERATED_INCLUDE_DIR}/imutrack/version.hpp @ONLY)
 
 if(IMUTRACK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -46,6 +59,12 @@ if(IMUTRACK_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_subdirectory(tracker)
+if(IMUTRACK_TRACKER_ONLY)
+  include(cmake/install.cmake)
+  return()
+endif()
+
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -55,13 +74,13 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
-add_subdirectory(tracker)
 add_subdirectory(logs)
 add_subdirectory(drivers)
 add_subdirectory(calibration)
 add_subdirectory(replay)
 add_subdirectory(daemon)
 add_subdirectory(apps/imutrack)
+include(cmake/install.cmake)
 
 if(IMUTRACK_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,9 @@ add_library(imutrack_calibration
   src/multi_position_calibration.cpp
   src/mag_fit.cpp)
 add_library(imutrack::calibration ALIAS imutrack_calibration)
-target_include_directories(imutrack_calibration PUBLIC include)
+target_include_directories(imutrack_calibration PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(imutrack_calibration PROPERTIES EXPORT_NAME calibration)
+imutrack_set_warnings(imutrack_calibration)
 target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::logs
-                      PRIVATE Ceres::ceres nlohmann_json::nlohmann_json imutrack_warnings)
+                      PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

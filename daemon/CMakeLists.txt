@@ -10,7 +10,10 @@ add_library(imutrack_daemon
   src/protocol_client.cpp
   src/daemon.cpp)
 add_library(imutrack::daemon ALIAS imutrack_daemon)
-target_include_directories(imutrack_daemon PUBLIC include)
+target_include_directories(imutrack_daemon PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(imutrack_daemon PROPERTIES EXPORT_NAME daemon)
+imutrack_set_warnings(imutrack_daemon)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json
-                      PRIVATE spdlog::spdlog imutrack_warnings)
+                      PRIVATE spdlog::spdlog)

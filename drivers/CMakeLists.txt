@@ -18,6 +18,9 @@ add_library(imutrack_drivers
   src/timing/clockless_timing.cpp
   src/timing/decoded_sample_source.cpp)
 add_library(imutrack::drivers ALIAS imutrack_drivers)
-target_include_directories(imutrack_drivers PUBLIC include)
+target_include_directories(imutrack_drivers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(imutrack_drivers PROPERTIES EXPORT_NAME drivers)
+imutrack_set_warnings(imutrack_drivers)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker imutrack::logs
-                      PRIVATE PkgConfig::libserialport imutrack_warnings)
+                      PRIVATE PkgConfig::libserialport)

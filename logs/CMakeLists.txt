@@ -17,5 +17,8 @@ add_library(imutrack_logs
   src/orientation_csv_writer.cpp
   src/utc_time.cpp)
 add_library(imutrack::logs ALIAS imutrack_logs)
-target_include_directories(imutrack_logs PUBLIC include)
-target_link_libraries(imutrack_logs PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB imutrack_warnings)
+target_include_directories(imutrack_logs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(imutrack_logs PROPERTIES EXPORT_NAME logs)
+imutrack_set_warnings(imutrack_logs)
+target_link_libraries(imutrack_logs PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB)

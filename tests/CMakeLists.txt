@@ -73,3 +73,13 @@ gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
 add_test(NAME StandaloneTracker.BuildsWithEigenAlone
   COMMAND ${CMAKE_COMMAND} -E env --unset=CXXFLAGS --unset=LDFLAGS
           sh -c "${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/standalone_tracker -B standalone_tracker -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUTRACK_TRACKER_DIR=${PROJECT_SOURCE_DIR}/tracker -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} >/dev/null && ${CMAKE_COMMAND} --build standalone_tracker && standalone_tracker/spin")
+
+# The package as another project finds it: the build installed into a scratch prefix, then
+# examples/ configured against it with find_package(imutrack), built, and run. (Not in a sanitizer
+# build: the examples are built without the sanitizers its libraries need.)
+if(NOT IMUTRACK_SANITIZE)
+add_test(NAME InstalledPackage.ExamplesBuildAndRunAgainstIt
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/installed_package_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(InstalledPackage.ExamplesBuildAndRunAgainstIt PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 namespace imutrack {
@@ -59,6 +60,7 @@ TEST(AllanDeviation, ClusterSizesAreLogSpacedAndBounded) {
 }  // namespace
 }  // namespace imutrack
 
+#include "imutrack/calibration/allan_report.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
@@ -105,6 +107,79 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
   const auto s = testing::run_imutrack("allan " + short_log);
   EXPECT_EQ(s.exit_code, 2);
   EXPECT_NE(s.err.find("needs a long rest"), std::string::npos) << s.err;
+}
+
+// Kalibr's file read back by a YAML parser (python3-yaml): every figure a float, `.nan` (not the
+// string "nan") for the one white noise cannot show, the topic asked for, and --window keeping
+// the rest out of a log that moves afterwards.
+TEST(AllanCli, KalibrYamlParsesWithNanAsAFloatTheTopicAndOnlyTheWindow) {
+  testing::TempDir dir;
+  const auto log = dir.file("rest_then_motion.csv");
+  const double sigma = 0.002;  // rad/s per sample at 200 Hz
+  {
+    SampleLogWriter w(log, {.accel = true});
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, sigma);
+    for (int k = 0; k < 60000; ++k) {
+      ImuSample s;
+      s.t_s = k / 200.0;
+      // 200 s at rest, then 100 s of turning that would swamp the noise.
+      const double turn = k < 40000 ? 0.0 : 1.5 * std::sin(0.01 * k);
+      s.gyro_rad_s = {n(rng) + turn, n(rng), n(rng)};
+      s.accel_m_s2 = Eigen::Vector3d(n(rng), n(rng), 9.81 + n(rng));
+      w.write(s);
+    }
+    w.close();
+  }
+  const auto yaml = dir.file("imu.yaml");
+  const auto r = testing::run_imutrack("allan " + log + " --window 0:199.99 --rostopic /rig/imu " +
+                                       "--kalibr " + yaml);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("39999 samples at 200 Hz"), std::string::npos) << r.out;
+  const auto check = testing::run_command(
+      "python3 -c 'import math, sys, yaml\n"
+      "d = yaml.safe_load(open(sys.argv[1]))\n"
+      "assert d[\"rostopic\"] == \"/rig/imu\", d\n"
+      "for k in (\"update_rate\", \"gyroscope_noise_density\", \"gyroscope_random_walk\",\n"
+      "          \"accelerometer_noise_density\", \"accelerometer_random_walk\"):\n"
+      "    assert isinstance(d[k], float), (k, d[k])\n"
+      "print(d[\"gyroscope_noise_density\"] / (" +
+      std::to_string(sigma) + " * math.sqrt(1 / 200.0)))' " + yaml);
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NEAR(std::stod(check.out), 1.0, 0.05) << "the window's noise, not the motion's";
+  const auto empty = testing::run_imutrack("allan " + log + " --window 400:500");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("0 samples in 400:500 s"), std::string::npos) << empty.err;
+}
+
+// A figure no axis lets fit is YAML's .nan, which a YAML parser reads as a float NaN (a bare
+// "nan" is a string to it), and is named so the command can say why.
+TEST(AllanKalibr, AnUnfittedFigureIsYamlsNanAndNamed) {
+  RestLogAllan allan;
+  allan.tau0_s = 0.01;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const char* name : {"gx", "gy", "gz", "ax", "ay", "az"}) {
+    allan.axes.push_back({name,
+                          {},
+                          {.angle_random_walk = 1e-4,
+                           .bias_instability = 1e-5,
+                           .rate_random_walk = nan,
+                           .tau_at_minimum_s = 10}});
+  }
+  allan.axes[1].noise.rate_random_walk = 3e-6;  // one gyro axis fits: the gyro's figure is it
+  const KalibrNoiseModel model = kalibr_imu_yaml(allan, "rest.csv", "/imu1");
+  EXPECT_EQ(model.unfitted, std::vector<std::string>{"accelerometer_random_walk"});
+  testing::TempDir dir;
+  const auto file = dir.write("imu.yaml", model.yaml);
+  const auto check = testing::run_command(
+      "python3 -c 'import math, sys, yaml\n"
+      "d = yaml.safe_load(open(sys.argv[1]))\n"
+      "assert d[\"rostopic\"] == \"/imu1\" and d[\"update_rate\"] == 100.0, d\n"
+      "assert isinstance(d[\"accelerometer_random_walk\"], float), d\n"
+      "assert math.isnan(d[\"accelerometer_random_walk\"]), d\n"
+      "assert d[\"gyroscope_random_walk\"] == 3e-6, d' " +
+      file);
+  EXPECT_EQ(check.exit_code, 0) << check.err << model.yaml;
 }
 
 TEST(AllanCli, RefusesACorruptedSampleAndWritesNothing) {

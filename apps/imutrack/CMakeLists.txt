@@ -5,6 +5,7 @@ add_executable(imutrack
   cli_values.cpp
   config_values.cpp
   tracking_options.cpp
+  share_data.cpp
   replay_command.cpp
   decode_command.cpp
   emulate_command.cpp
@@ -17,7 +18,7 @@ add_executable(imutrack
   calibrate_command.cpp
   calibrate_multipos_command.cpp
   calibrate_mag_command.cpp)
-# The demo plays a bundled recording from the source tree.
+# The demo plays a bundled recording: installed under share/imutrack, else from the source tree.
 target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(imutrack PRIVATE
   imutrack::tracker imutrack::logs imutrack::drivers imutrack::calibration imutrack::replay

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string_view>
 
 #include "cli_values.hpp"
@@ -17,6 +18,8 @@ namespace {
 
 struct AllanArguments {
   std::string log, csv, svg, kalibr;
+  std::string window;              ///< "T0:T1", seconds; empty: the whole log
+  std::string rostopic = "/imu0";  ///< Kalibr's topic of the IMU
 };
 
 // Runs the command as its arguments say; the options above only fill them in.
@@ -29,8 +32,10 @@ int run_allan(AllanArguments& a) {
     std::fprintf(stderr, "\r%.*s", static_cast<int>(what.size()), what.data());
     progress_shown = true;
   };
-  const RestLogAllan allan =
-      ::isatty(STDERR_FILENO) ? allan_of_rest_log(a.log, progress) : allan_of_rest_log(a.log);
+  std::optional<TimeWindow> window;
+  if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
+  const RestLogAllan allan = ::isatty(STDERR_FILENO) ? allan_of_rest_log(a.log, window, progress)
+                                                     : allan_of_rest_log(a.log, window);
   if (progress_shown) std::fprintf(stderr, "\n");
   cli::warn(allan.cut_last_row);
   const double tau0 = allan.tau0_s;
@@ -55,7 +60,18 @@ int run_allan(AllanArguments& a) {
   }
   if (!a.csv.empty()) write_file_replacing(a.csv, allan_curves_csv(allan));
   if (!a.svg.empty()) write_file_replacing(a.svg, allan_svg(axes, "Allan deviation of " + a.log));
-  if (!a.kalibr.empty()) write_file_replacing(a.kalibr, kalibr_imu_yaml(allan, a.log));
+  if (!a.kalibr.empty()) {
+    const KalibrNoiseModel model = kalibr_imu_yaml(allan, a.log, a.rostopic);
+    for (const std::string& key : model.unfitted) {
+      std::fprintf(stderr,
+                   "warning: %s: %s is .nan: no axis's Allan deviation %s within the %.3g s of "
+                   "cluster time this recording allows (record longer)\n",
+                   a.log.c_str(), key.c_str(),
+                   key.find("random_walk") != std::string::npos ? "rises at +1/2" : "falls at -1/2",
+                   axes[0].curve.tau_s.back());
+    }
+    write_file_replacing(a.kalibr, model.yaml);
+  }
   return 0;
 }
 
@@ -69,6 +85,10 @@ std::function<int()> add_allan_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->csv, "Write the curves as CSV: tau_s,gx,gy,gz[,ax,ay,az]");
   cmd->add_option("--svg", a->svg, "Write a log-log plot with the fitted slopes");
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
+  cmd->add_option("--rostopic", a->rostopic, "The IMU's topic in Kalibr's imu.yaml")
+      ->default_val("/imu0");
+  cmd->add_option("--window", a->window,
+                  "Use only the samples in T0:T1 s (the rest within a longer log)");
 
   return [a] { return run_allan(*a); };
 }

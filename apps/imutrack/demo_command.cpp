@@ -17,13 +17,14 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "number_validators.hpp"
+#include "share_data.hpp"
 
 namespace imutrack {
 
 namespace {
 
 struct DemoArguments {
-  std::string from = std::string(IMUTRACK_SOURCE_DIR) + "/recordings/xio_fusion/sensor_data.csv.gz";
+  std::string from = cli::share_data_path("recordings/xio_fusion/sensor_data.csv.gz");
   std::string protocol = "mip";
   double seconds = 5.0;
   double start_s = 12.5;  ///< the default recording rests until 12.9 s: start near its motion

@@ -14,6 +14,7 @@
 #include "demo_command.hpp"
 #include "emulate_command.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/version.hpp"
 #include "ports_command.hpp"
 #include "probe_command.hpp"
 #include "replay_command.hpp"
@@ -22,7 +23,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"imutrack: IMU orientation tracking on S³"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "imutrack 0.1.0");
+  app.set_version_flag("--version", std::string("imutrack ") + imutrack::kVersion);
   std::map<std::string, std::function<int()>> actions;
   actions["replay"] = imutrack::add_replay_command(app);
   actions["decode"] = imutrack::add_decode_command(app);

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include "imutrack/calibration/median.hpp"
+#include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
@@ -22,6 +24,7 @@ struct RestRates {
 };
 
 RestRates read_rest_rates(SampleLogReader& reader, const std::string& path,
+                          const std::optional<TimeWindow>& window,
                           const std::function<void(std::string_view)>& on_progress) {
   RestRates r;
   r.axes.resize(reader.has_accel() ? 6 : 3);
@@ -29,6 +32,7 @@ RestRates read_rest_rates(SampleLogReader& reader, const std::string& path,
   ImuSample s;
   const TrackerParams bounds;
   while (reader.next(s)) {
+    if (window && (s.t_s < window->begin_s || s.t_s > window->end_s)) continue;
     const std::size_t n = r.axes[0].size();
     // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
     // (The reader has already refused a time that is not finite.)
@@ -56,17 +60,19 @@ RestRates read_rest_rates(SampleLogReader& reader, const std::string& path,
 
 }  // namespace
 
-RestLogAllan allan_of_rest_log(const std::string& path,
+RestLogAllan allan_of_rest_log(const std::string& path, const std::optional<TimeWindow>& window,
                                const std::function<void(std::string_view)>& on_progress) {
   SampleLogReader reader(path);
-  const RestRates rates = read_rest_rates(reader, path, on_progress);
+  const RestRates rates = read_rest_rates(reader, path, window, on_progress);
   RestLogAllan allan;
   allan.cut_last_row = reader.cut_last_row();
   allan.samples = rates.axes[0].size();
   if (allan.samples < 100) {
-    throw std::invalid_argument(path + ": " + std::to_string(allan.samples) +
-                                " samples: the Allan deviation needs a long rest (hours for B "
-                                "and K)");
+    const std::string where = window ? " in " + format_shortest(window->begin_s) + ":" +
+                                           format_shortest(window->end_s) + " s"
+                                     : "";
+    throw std::invalid_argument(path + ": " + std::to_string(allan.samples) + " samples" + where +
+                                ": the Allan deviation needs a long rest (hours for B and K)");
   }
   // The sample period is measured: the median interval. Allan deviation assumes it is uniform.
   allan.tau0_s = median(rates.intervals_s);
@@ -105,33 +111,54 @@ std::string allan_curves_csv(const RestLogAllan& allan) {
   return text;
 }
 
-std::string kalibr_imu_yaml(const RestLogAllan& allan, const std::string& source) {
+KalibrNoiseModel kalibr_imu_yaml(const RestLogAllan& allan, const std::string& source,
+                                 const std::string& rostopic) {
   const auto& axes = allan.axes;
-  // The worst axis of each sensor, as Kalibr takes one number per sensor.
-  const auto worst = [&](std::size_t first, double NoiseParameters::*field) {
+  KalibrNoiseModel model;
+  // The worst axis of each sensor, as Kalibr takes one number per sensor; YAML's .nan where no
+  // axis gives one.
+  const auto worst = [&](std::size_t first, double NoiseParameters::*field, const char* key) {
     double v = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = first; k < first + 3 && k < axes.size(); ++k) {
       const double x = axes[k].noise.*field;
       if (std::isfinite(x) && !(x <= v)) v = x;
     }
-    return v;
+    if (std::isfinite(v)) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.6e", v);
+      return std::string(number);
+    }
+    model.unfitted.emplace_back(key);
+    return std::string(".nan");
   };
+  const std::string gyro_n =
+      worst(0, &NoiseParameters::angle_random_walk, "gyroscope_noise_density");
+  const std::string gyro_k = worst(0, &NoiseParameters::rate_random_walk, "gyroscope_random_walk");
+  const std::string accel_n =
+      worst(3, &NoiseParameters::angle_random_walk, "accelerometer_noise_density");
+  const std::string accel_k =
+      worst(3, &NoiseParameters::rate_random_walk, "accelerometer_random_walk");
+  // A YAML float always: "200" would be read as an integer.
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", 1.0 / allan.tau0_s);
+  if (std::string_view(rate).find_first_of(".en") == std::string_view::npos) {
+    std::strcat(rate, ".0");
+  }
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "# Kalibr IMU noise model from imutrack allan %s\n"
-                "# continuous-time densities; worst axis of each sensor; nan: not observable "
+                "# continuous-time densities; worst axis of each sensor; .nan: not observable "
                 "in this recording (record longer)\n"
-                "rostopic: /imu0\n"
-                "update_rate: %.6g  # Hz\n"
-                "gyroscope_noise_density: %.6e  # rad/s/sqrt(Hz)\n"
-                "gyroscope_random_walk: %.6e  # rad/s^2/sqrt(Hz)\n"
-                "accelerometer_noise_density: %.6e  # m/s^2/sqrt(Hz)\n"
-                "accelerometer_random_walk: %.6e  # m/s^3/sqrt(Hz)\n",
-                source.c_str(), 1.0 / allan.tau0_s, worst(0, &NoiseParameters::angle_random_walk),
-                worst(0, &NoiseParameters::rate_random_walk),
-                worst(3, &NoiseParameters::angle_random_walk),
-                worst(3, &NoiseParameters::rate_random_walk));
-  return buf;
+                "rostopic: %s\n"
+                "update_rate: %s  # Hz, measured: the median sample interval\n"
+                "gyroscope_noise_density: %s  # rad/s/sqrt(Hz)\n"
+                "gyroscope_random_walk: %s  # rad/s^2/sqrt(Hz)\n"
+                "accelerometer_noise_density: %s  # m/s^2/sqrt(Hz)\n"
+                "accelerometer_random_walk: %s  # m/s^3/sqrt(Hz)\n",
+                source.c_str(), rostopic.c_str(), rate, gyro_n.c_str(), gyro_k.c_str(),
+                accel_n.c_str(), accel_k.c_str());
+  model.yaml = buf;
+  return model;
 }
 
 std::string allan_svg(const std::vector<AllanAxis>& axes, const std::string& title) {

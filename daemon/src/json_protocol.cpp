@@ -8,6 +8,7 @@
 
 #include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
+#include "imutrack/version.hpp"
 
 namespace imutrack::daemon {
 
@@ -165,7 +166,7 @@ std::string format_error(std::string_view message) {
 
 std::string format_version() {
   return to_line({{"class", "VERSION"},
-                  {"release", "0.1.0"},
+                  {"release", kVersion},
                   {"proto_major", kProtocolMajor},
                   {"proto_minor", kProtocolMinor}});
 }

@@ -13,5 +13,7 @@ struct CommandResult {
 
 /// Runs `imutrack ARGS` through the shell (ARGS is shell text) with stdin from /dev/null.
 CommandResult run_imutrack(const std::string& args);
+/// Runs any shell text the same way (a checker such as python3 -c '...').
+CommandResult run_command(const std::string& shell_text);
 
 }  // namespace imutrack::testing

@@ -5,11 +5,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "imutrack/calibration/allan_deviation.hpp"
+#include "imutrack/tracker/rest_bias.hpp"
 
 namespace imutrack {
 
@@ -34,7 +36,10 @@ struct RestLogAllan {
 /// std::invalid_argument naming the log (every sample of the rest is needed: none is skipped);
 /// bad rows throw IoError. on_progress, if set, is told what is being done ("reading LOG: 3 M
 /// samples", "computing gy (2 of 6)") as it goes, for logs of hours.
+/// window, if set, keeps only the samples with window->begin_s ≤ t ≤ window->end_s (the rest of
+/// a longer log); none there is std::invalid_argument too.
 RestLogAllan allan_of_rest_log(const std::string& path,
+                               const std::optional<TimeWindow>& window = std::nullopt,
                                const std::function<void(std::string_view)>& on_progress = {});
 
 /// The curves as CSV: tau_s,gx,gy,gz[,ax,ay,az], one row per cluster time.
@@ -42,7 +47,14 @@ std::string allan_curves_csv(const RestLogAllan& allan);
 /// A log-log plot: one polyline per axis, the fitted ±½ slopes dashed in the same colour.
 std::string allan_svg(const std::vector<AllanAxis>& axes, const std::string& title);
 /// Kalibr's IMU noise model (imu.yaml): continuous-time densities of the worst axis of each
-/// sensor, nan where the recording is too short to observe one.
-std::string kalibr_imu_yaml(const RestLogAllan& allan, const std::string& source);
+/// sensor, and the log's measured rate. A figure no axis of a sensor lets fit (the curve never
+/// falls at −½ or never rises at +½ within the recording) is YAML's `.nan` (a bare `nan` is a
+/// string to YAML), and named in `unfitted`.
+struct KalibrNoiseModel {
+  std::string yaml;
+  std::vector<std::string> unfitted;  ///< e.g. "gyroscope_random_walk"
+};
+KalibrNoiseModel kalibr_imu_yaml(const RestLogAllan& allan, const std::string& source,
+                                 const std::string& rostopic = "/imu0");
 
 }  // namespace imutrack

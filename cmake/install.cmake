@@ -1,0 +1,51 @@
+# What `cmake --install` puts where, and the package other projects find:
+#   find_package(imutrack 0.2 REQUIRED COMPONENTS tracker)   # or logs, drivers, calibration, ...
+#   target_link_libraries(app PRIVATE imutrack::tracker)
+# Each library is its own export set, so a project that asks for the tracker needs Eigen alone.
+include(CMakePackageConfigHelpers)
+set(IMUTRACK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/imutrack)
+
+if(IMUTRACK_TRACKER_ONLY)
+  set(imutrack_components tracker)
+else()
+  set(imutrack_components tracker logs drivers calibration replay daemon)
+endif()
+foreach(component IN LISTS imutrack_components)
+  install(TARGETS imutrack_${component} EXPORT imutrack_${component}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${component}/include/ TYPE INCLUDE)
+  install(EXPORT imutrack_${component} NAMESPACE imutrack:: DESTINATION ${IMUTRACK_CMAKE_DIR}
+          FILE imutrack-${component}-targets.cmake)
+endforeach()
+install(FILES ${IMUTRACK_GENERATED_INCLUDE_DIR}/imutrack/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/imutrack)
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/imutrack-config.cmake.in
+                              ${PROJECT_BINARY_DIR}/imutrack-config.cmake
+                              INSTALL_DESTINATION ${IMUTRACK_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/imutrack-config-version.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/imutrack-config.cmake
+              ${PROJECT_BINARY_DIR}/imutrack-config-version.cmake
+        DESTINATION ${IMUTRACK_CMAKE_DIR})
+
+# pkg-config for the tracker, for builds that do not use CMake.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/imutrack-tracker.pc.in
+               ${PROJECT_BINARY_DIR}/imutrack-tracker.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/imutrack-tracker.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+if(NOT IMUTRACK_TRACKER_ONLY)
+  install(TARGETS imutrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # What the executable reads at run time: the demo's recording, found by
+  # share_data_path() beside the executable (../share/imutrack/...).
+  install(FILES ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/sensor_data.csv.gz
+                ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/LICENSE_MIT.md
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/recordings/xio_fusion)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.example.toml
+          DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+endif()

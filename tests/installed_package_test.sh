@@ -1,0 +1,41 @@
+#!/bin/sh
+# Installs the build in $1 into a scratch prefix and builds examples/ against it as another
+# project would (find_package(imutrack 0.2 COMPONENTS ...)), then runs the examples: the tracker,
+# and a replay scored against a bundled trial's truth. Then the same with only the tracker
+# configured, installed and found (-DIMUTRACK_TRACKER_ONLY=ON: Eigen alone).
+set -eu
+build=$1 source=$2 cxx=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+unset CXXFLAGS LDFLAGS
+
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+test -f "$work/prefix/lib/cmake/imutrack/imutrack-config.cmake"
+test -f "$work/prefix/include/imutrack/version.hpp"
+test -f "$work/prefix/share/imutrack/recordings/xio_fusion/sensor_data.csv.gz"
+cmake -S "$source/examples" -B "$work/examples" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/examples" >/dev/null
+"$work/examples/track_gyro" | grep -q "turned by 57.296 deg"
+trial=$source/recordings/broad/02_undisturbed_slow_rotation_B
+"$work/examples/replay_log" "$trial.csv.gz" "${trial}_truth.csv.gz" \
+  "${trial}_movement_segments.csv" >"$work/replay.txt"
+# The same figures as `imutrack replay` prints for this trial.
+"$build/apps/imutrack/imutrack" replay "$trial.csv.gz" --truth "${trial}_truth.csv.gz" \
+  --segments "${trial}_movement_segments.csv" | grep "^RMS error" >"$work/cli.txt"
+grep "^RMS error" "$work/replay.txt" | cmp - "$work/cli.txt"
+test -x "$work/examples/watch_daemon"
+# The installed executable finds its demo recording under share/, not in the source tree.
+"$work/prefix/bin/imutrack" --version | grep -q "^imutrack [0-9]"
+
+cmake -S "$source" -B "$work/tracker-only" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" -DIMUTRACK_TRACKER_ONLY=ON >/dev/null
+cmake --build "$work/tracker-only" >/dev/null
+cmake --install "$work/tracker-only" --prefix "$work/tracker-prefix" >/dev/null
+test ! -e "$work/tracker-prefix/bin/imutrack"
+cmake -S "$source/examples" -B "$work/tracker-examples" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$work/tracker-prefix" >/dev/null
+cmake --build "$work/tracker-examples" >/dev/null
+"$work/tracker-examples/track_gyro" | grep -q "turned by 57.296 deg"
+test ! -e "$work/tracker-examples/replay_log"
+echo "installed package: examples built and run against the full and the tracker-only install"
