@@ -1,0 +1,255 @@
+// `import imutrack`: the tracker, sample logs, the calibration fits and scored replays, with
+// numpy arrays in and out. Units as everywhere in imutrack: SI (rad/s, m/s², µT, s), quaternions
+// (w, x, y, z) body → world. A batch call runs its loop in C++ with the GIL released.
+// Errors keep imutrack's messages: IoError (bad files) is imutrack.IoError, a subclass of
+// OSError; std::invalid_argument (options that contradict the data, bad shapes) is ValueError.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "arrays.hpp"
+#include "imutrack/calibration/allan_report.hpp"
+#include "imutrack/calibration/apply_calibration.hpp"
+#include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/calibration/gyro_bias_fit.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/logs/sample_log_writer.hpp"
+#include "imutrack/replay/replay.hpp"
+#include "imutrack/tracker/tracker.hpp"
+#include "imutrack/version.hpp"
+
+namespace imutrack::python {
+namespace {
+
+TrackingMode mode_from_name(const std::string& name) {
+  for (const TrackingMode m :
+       {TrackingMode::gyro, TrackingMode::six_d, TrackingMode::nine_d, TrackingMode::automatic}) {
+    if (name == tracking_mode_name(m)) return m;
+  }
+  throw std::invalid_argument("mode: expected gyro, 6d, 9d or auto, got \"" + name + "\"");
+}
+
+// The whole stream through one tracker: (N,4) q, (N,3) omega and bias, (N,) status. Each
+// sample is read from the arrays as it is fed: no copy of the stream.
+py::dict track(const Array& t, const Array& gyro, const std::optional<Array>& accel,
+               const std::optional<Array>& mag, const TrackerParams& params) {
+  const py::ssize_t n = check_stream(t, gyro, accel, mag);
+  py::array_t<double> q({n, py::ssize_t{4}}), omega({n, py::ssize_t{3}}), bias({n, py::ssize_t{3}});
+  py::array_t<std::uint32_t> status(n);
+  // Raw pointers into C-contiguous arrays (Array forces that): the loop is the tracker's alone.
+  double* qp = q.mutable_data();
+  double* wp = omega.mutable_data();
+  double* bp = bias.mutable_data();
+  std::uint32_t* sp = status.mutable_data();
+  const double* tp = t.data();
+  const double* gp = gyro.data();
+  const double* ap = accel ? accel->data() : nullptr;
+  const double* mp = mag ? mag->data() : nullptr;
+  Tracker tracker(params);
+  {
+    py::gil_scoped_release unlocked;
+    ImuSample s;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      s.t_s = tp[k];
+      s.gyro_rad_s = Eigen::Map<const Eigen::Vector3d>(gp + 3 * k);
+      if (ap) s.accel_m_s2 = Eigen::Map<const Eigen::Vector3d>(ap + 3 * k);
+      if (mp) s.mag_uT = Eigen::Map<const Eigen::Vector3d>(mp + 3 * k);
+      const Estimate& e = tracker.update(s);
+      qp[4 * k] = e.q.w(), qp[4 * k + 1] = e.q.x(), qp[4 * k + 2] = e.q.y(),
+             qp[4 * k + 3] = e.q.z();
+      Eigen::Map<Eigen::Vector3d>(wp + 3 * k) = e.omega_rad_s;
+      Eigen::Map<Eigen::Vector3d>(bp + 3 * k) = e.bias_rad_s;
+      sp[k] = e.status;
+    }
+  }
+  py::dict d;
+  d["q"] = q;
+  d["omega"] = omega;
+  d["bias"] = bias;
+  d["status"] = status;
+  d["mode"] = tracking_mode_name(tracker.mode());
+  return d;
+}
+
+py::dict replay(const std::string& log, const std::string& truth, const std::string& segments,
+                const std::string& mode, bool offline, const std::string& output,
+                const std::string& calibration) {
+  ReplayOptions o;
+  o.log_path = log;
+  o.truth_path = truth;
+  o.segments_path = segments;
+  o.output_path = output;
+  o.offline = offline;
+  o.tracker.mode = mode_from_name(mode);
+  if (!calibration.empty()) apply_calibration(read_calibration_file(calibration), o.tracker);
+  ReplayReport r;
+  {
+    py::gil_scoped_release unlocked;
+    r = run_replay(o);
+  }
+  py::dict d;
+  d["samples"] = r.counters.samples;
+  d["integrated"] = r.counters.integrated;
+  d["mode"] = tracking_mode_name(r.mode);
+  d["gyro_bias"] = vector3(r.gyro_bias_rad_s);
+  d["final_orientation"] = quaternion_wxyz(r.final_orientation);
+  if (r.score) {
+    d["total_deg"] = r.score->rms.total_deg();
+    d["heading_deg"] = r.score->rms.heading_deg();
+    d["inclination_deg"] = r.score->rms.inclination_deg();
+    d["scored_rows"] = r.score->rms.count();
+  }
+  return d;
+}
+
+void bind_params(py::module_& m) {
+  py::class_<DriftCorrectionParams> drift(m, "DriftCorrectionParams",
+                                          "The 6D/9D correction's parameters (see "
+                                          "drift_correction_params.hpp for units and defaults)");
+  drift.def(py::init<>())
+      .def_readwrite("tau_accel_s", &DriftCorrectionParams::tau_accel_s)
+      .def_readwrite("tau_mag_s", &DriftCorrectionParams::tau_mag_s)
+      .def_readwrite("correction_period_s", &DriftCorrectionParams::correction_period_s)
+      .def_readwrite("gravity_m_s2", &DriftCorrectionParams::gravity_m_s2)
+      .def_readwrite("accel_reject_m_s2", &DriftCorrectionParams::accel_reject_m_s2)
+      .def_readwrite("accel_reject_max_s", &DriftCorrectionParams::accel_reject_max_s)
+      .def_readwrite("tau_mag_reference_s", &DriftCorrectionParams::tau_mag_reference_s)
+      .def_readwrite("mag_norm_reject", &DriftCorrectionParams::mag_norm_reject)
+      .def_readwrite("mag_dip_reject_deg", &DriftCorrectionParams::mag_dip_reject_deg)
+      .def_readwrite("mag_reject_max_s", &DriftCorrectionParams::mag_reject_max_s)
+      .def_readwrite("estimate_bias", &DriftCorrectionParams::estimate_bias)
+      .def_readwrite("rest_gyro_rad_s", &DriftCorrectionParams::rest_gyro_rad_s)
+      .def_readwrite("rest_min_s", &DriftCorrectionParams::rest_min_s)
+      .def_readwrite("tau_motion_bias_s", &DriftCorrectionParams::tau_motion_bias_s)
+      .def_readwrite("bias_limit_rad_s", &DriftCorrectionParams::bias_limit_rad_s);
+  py::class_<TrackerParams>(m, "TrackerParams", "The tracker's parameters (tracker_params.hpp)")
+      .def(py::init<>())
+      .def_property(
+          "mode", [](const TrackerParams& p) { return std::string(tracking_mode_name(p.mode)); },
+          [](TrackerParams& p, const std::string& name) { p.mode = mode_from_name(name); },
+          "\"gyro\", \"6d\", \"9d\" or \"auto\" (default)")
+      .def_readwrite("drift", &TrackerParams::drift)
+      .def_readwrite("gyro_bias_rad_s", &TrackerParams::gyro_bias_rad_s)
+      .def_readwrite("gyro_matrix", &TrackerParams::gyro_matrix)
+      .def_readwrite("max_gap_s", &TrackerParams::max_gap_s)
+      .def_property(
+          "initial_orientation",
+          [](const TrackerParams& p) -> py::object {
+            if (!p.initial_orientation) return py::none();
+            return quaternion_wxyz(*p.initial_orientation);
+          },
+          [](TrackerParams& p, const Array& q) {
+            if (q.ndim() != 1 || q.shape(0) != 4)
+              throw std::invalid_argument("initial_orientation: expected w, x, y, z");
+            p.initial_orientation = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3));
+          },
+          "w, x, y, z body → world; None: from the first accelerometer reading");
+}
+
+void bind_tracker(py::module_& m) {
+  py::class_<Estimate>(m, "Estimate", "One sample's estimate (estimate.hpp)")
+      .def_readonly("t_s", &Estimate::t_s)
+      .def_property_readonly("q", [](const Estimate& e) { return quaternion_wxyz(e.q); })
+      .def_property_readonly("omega_rad_s",
+                             [](const Estimate& e) { return vector3(e.omega_rad_s); })
+      .def_property_readonly("bias_rad_s", [](const Estimate& e) { return vector3(e.bias_rad_s); })
+      .def_readonly("bias_sigma_rad_s", &Estimate::bias_sigma_rad_s)
+      .def_readonly("inclination_error_deg", &Estimate::inclination_error_deg)
+      .def_readonly("heading_error_deg", &Estimate::heading_error_deg)
+      .def_readonly("status", &Estimate::status)
+      .def_readonly("sequence", &Estimate::sequence);
+  py::class_<Tracker>(m, "Tracker", "The tracker, one sample at a time (see also track())")
+      .def(py::init<const TrackerParams&>(), py::arg("params") = TrackerParams{})
+      .def(
+          "update",
+          [](Tracker& t, double t_s, const Array& gyro, const std::optional<Array>& accel,
+             const std::optional<Array>& mag) {
+            ImuSample s;
+            s.t_s = t_s;
+            s.gyro_rad_s = to_vector3(gyro, "gyro");
+            if (accel) s.accel_m_s2 = to_vector3(*accel, "accel");
+            if (mag) s.mag_uT = to_vector3(*mag, "mag");
+            return t.update(s);
+          },
+          py::arg("t_s"), py::arg("gyro"), py::arg("accel") = py::none(),
+          py::arg("mag") = py::none())
+      .def_property_readonly("estimate", &Tracker::estimate)
+      .def_property_readonly("mode", [](const Tracker& t) { return tracking_mode_name(t.mode()); });
+  m.def("track", &track, py::arg("t"), py::arg("gyro"), py::arg("accel") = py::none(),
+        py::arg("mag") = py::none(), py::arg("params") = TrackerParams{},
+        "Tracks a whole stream: t (N,) s, gyro (N,3) rad/s, accel (N,3) m/s², mag (N,3) µT. "
+        "Returns q (N,4) w,x,y,z, omega (N,3), bias (N,3), status (N,) and the mode used.");
+}
+
+void bind_logs_and_calibration(py::module_& m) {
+  m.def(
+      "read_sample_log",
+      [](const std::string& path) { return arrays_from_samples(read_sample_log(path)); },
+      py::arg("path"), "A sample log (plain or .gz) as arrays: t, gyro[, accel][, mag]");
+  m.def(
+      "write_sample_log",
+      [](const std::string& path, const Array& t, const Array& gyro,
+         const std::optional<Array>& accel, const std::optional<Array>& mag) {
+        const auto samples = samples_from_arrays(t, gyro, accel, mag);
+        SampleLogWriter w(path, SampleLogLayout{accel.has_value(), mag.has_value()});
+        for (const ImuSample& s : samples) w.write(s);
+        w.close();
+      },
+      py::arg("path"), py::arg("t"), py::arg("gyro"), py::arg("accel") = py::none(),
+      py::arg("mag") = py::none(), "Writes a sample log (complete, or not at all)");
+  m.def(
+      "fit_gyro_bias",
+      [](const Array& t, const Array& gyro, double tau0_s) {
+        const GyroBiasFit f = fit_gyro_bias(samples_from_arrays(t, gyro, {}, {}), tau0_s);
+        py::dict d;
+        d["bias_rad_s"] = vector3(f.bias_rad_s);
+        d["standard_error_rad_s"] = vector3(f.standard_error_rad_s);
+        d["noise_density_rad_s_sqrt_hz"] = vector3(f.noise_density_rad_s_sqrt_hz);
+        d["samples"] = f.samples;
+        d["warnings"] = f.warnings;
+        return d;
+      },
+      py::arg("t"), py::arg("gyro"), py::arg("tau0_s"),
+      "The gyro bias from samples at rest (robust Ceres fit), as `imutrack calibrate bias`");
+  m.def(
+      "allan",
+      [](const std::string& path) {
+        const RestLogAllan a = allan_of_rest_log(path);
+        py::dict d;
+        d["tau0_s"] = a.tau0_s;
+        for (const AllanAxis& x : a.axes) {
+          py::dict axis;
+          axis["tau_s"] = x.curve.tau_s;
+          axis["adev"] = x.curve.adev;
+          axis["N"] = x.noise.angle_random_walk;
+          axis["B"] = x.noise.bias_instability;
+          axis["K"] = x.noise.rate_random_walk;
+          d[x.name.c_str()] = axis;
+        }
+        return d;
+      },
+      py::arg("path"), "Allan deviation and N, B, K of every axis of a log at rest");
+  m.def("replay", &replay, py::arg("log"), py::arg("truth") = "", py::arg("segments") = "",
+        py::arg("mode") = "auto", py::arg("offline") = false, py::arg("output") = "",
+        py::arg("calibration") = "",
+        "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
+        "inclination_deg when a truth log is given)");
+}
+
+}  // namespace
+}  // namespace imutrack::python
+
+PYBIND11_MODULE(imutrack, m) {
+  namespace py = pybind11;
+  m.doc() = "imutrack: IMU orientation tracking on S³";
+  m.attr("__version__") = imutrack::kVersion;
+  py::register_exception<imutrack::IoError>(m, "IoError", PyExc_OSError);
+  imutrack::python::bind_params(m);
+  imutrack::python::bind_tracker(m);
+  imutrack::python::bind_logs_and_calibration(m);
+}

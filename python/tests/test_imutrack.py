@@ -1,0 +1,112 @@
+"""The Python module against the C++ library and the command line: same conventions, same
+numbers, same errors. Run by ctest (Python.PytestSuite) with PYTHONPATH at the built module."""
+import math
+import os
+import pathlib
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import imutrack
+
+SOURCE = pathlib.Path(os.environ.get("IMUTRACK_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
+BINARY = os.environ.get("IMUTRACK_BINARY", str(SOURCE / "build/apps/imutrack/imutrack"))
+BROAD = SOURCE / "recordings" / "broad"
+TRIALS = sorted(p.name[: -len("_truth.csv.gz")] for p in BROAD.glob("*_truth.csv.gz"))
+
+
+def cli_scores(trial, *mode):
+    out = subprocess.run(
+        [BINARY, "replay", str(BROAD / f"{trial}.csv.gz"),
+         "--truth", str(BROAD / f"{trial}_truth.csv.gz"),
+         "--segments", str(BROAD / f"{trial}_movement_segments.csv"), "--mode", *mode],
+        check=True, capture_output=True, text=True).stdout
+    m = re.search(r"RMS error: total ([0-9.]+) deg, heading ([0-9.]+) deg, "
+                  r"inclination ([0-9.]+) deg", out)
+    return m.groups()
+
+
+def test_version_is_the_command_lines():
+    out = subprocess.run([BINARY, "--version"], check=True, capture_output=True, text=True)
+    assert out.stdout.strip() == f"imutrack {imutrack.__version__}"
+
+
+def test_a_body_rate_held_for_its_interval_turns_by_rate_times_time():
+    # 1 rad/s about z for π/2 s is a quarter turn: q = (cos π/4, 0, 0, sin π/4), not a half turn.
+    n = 158
+    t = np.linspace(0.0, math.pi / 2, n)
+    gyro = np.tile([0.0, 0.0, 1.0], (n, 1))
+    params = imutrack.TrackerParams()
+    params.mode = "gyro"
+    out = imutrack.track(t, gyro, params=params)
+    np.testing.assert_allclose(out["q"][-1], [math.cos(math.pi / 4), 0, 0, math.sin(math.pi / 4)],
+                               atol=1e-12)
+    assert out["mode"] == "gyro"
+    assert out["status"][0] & 1  # the first sample starts the stream
+
+
+def test_the_batch_call_equals_the_tracker_sample_by_sample():
+    log = imutrack.read_sample_log(str(BROAD / f"{TRIALS[0]}.csv.gz"))
+    batch = imutrack.track(log["t"], log["gyro"], log["accel"], log["mag"])
+    tracker = imutrack.Tracker(imutrack.TrackerParams())
+    for k in range(0, len(log["t"])):
+        e = tracker.update(log["t"][k], log["gyro"][k], log["accel"][k], log["mag"][k])
+        if k % 997 == 0:
+            np.testing.assert_array_equal(batch["q"][k], e.q)
+            np.testing.assert_array_equal(batch["bias"][k], e.bias_rad_s)
+            assert batch["status"][k] == e.status
+    assert tracker.mode == batch["mode"] == "9d"
+
+
+@pytest.mark.parametrize("trial", TRIALS)
+def test_scores_are_the_command_lines_on_every_bundled_broad_trial(trial):
+    for mode, offline in (("6d", False), ("9d", False), ("9d", True)):
+        r = imutrack.replay(str(BROAD / f"{trial}.csv.gz"),
+                            truth=str(BROAD / f"{trial}_truth.csv.gz"),
+                            segments=str(BROAD / f"{trial}_movement_segments.csv"),
+                            mode=mode, offline=offline)
+        ours = tuple(f"{r[k]:.3f}" for k in ("total_deg", "heading_deg", "inclination_deg"))
+        assert ours == cli_scores(trial, mode, *(["--offline"] if offline else [])), (mode, offline)
+
+
+def test_sample_logs_round_trip(tmp_path):
+    rng = np.random.default_rng(1)
+    t = np.arange(200) * 0.01
+    gyro, accel = rng.normal(size=(200, 3)), rng.normal(size=(200, 3))
+    path = str(tmp_path / "log.csv.gz")
+    imutrack.write_sample_log(path, t, gyro, accel)
+    back = imutrack.read_sample_log(path)
+    assert sorted(back) == ["accel", "gyro", "t"]
+    np.testing.assert_array_equal(back["t"], t)
+    np.testing.assert_allclose(back["gyro"], gyro, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(back["accel"], accel, rtol=1e-9, atol=1e-12)
+
+
+def test_the_gyro_bias_fit_recovers_a_known_bias():
+    rng = np.random.default_rng(2)
+    n, bias = 20000, np.array([0.003, -0.002, 0.004])
+    t = np.arange(n) / 200.0
+    gyro = bias + rng.normal(scale=0.002, size=(n, 3))
+    fit = imutrack.fit_gyro_bias(t, gyro, 1 / 200.0)
+    assert np.all(np.abs(fit["bias_rad_s"] - bias) < 4 * fit["standard_error_rad_s"])
+    assert fit["samples"] == n
+
+
+def test_errors_are_exceptions_with_the_command_lines_messages(tmp_path):
+    with pytest.raises(imutrack.IoError, match="nowhere.csv"):
+        imutrack.read_sample_log(str(tmp_path / "nowhere.csv"))
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t_s,gx,gy,gz\n0,0,0,0\n0.01,1.2.3,0,0\n")
+    with pytest.raises(OSError, match=r"bad.csv:3: column 2 \(gx\): expected a number"):
+        imutrack.read_sample_log(str(bad))
+    with pytest.raises(ValueError, match=r"gyro: expected shape \(3, 3\)"):
+        imutrack.track(np.zeros(3), np.zeros((3, 2)))
+    params = imutrack.TrackerParams()
+    with pytest.raises(ValueError, match="expected gyro, 6d, 9d or auto"):
+        params.mode = "7d"
+    gyro_only = tmp_path / "gyro_only.csv"
+    gyro_only.write_text("t_s,gx,gy,gz\n0,0,0,0\n0.01,0,0,0\n")
+    with pytest.raises(ValueError, match=r"--mode 9d: .*gyro_only.csv has no accelerometer"):
+        imutrack.replay(str(gyro_only), mode="9d")
