@@ -47,5 +47,8 @@ if(NOT IMUTRACK_TRACKER_ONLY)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/recordings/xio_fusion)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
   install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.example.toml
+                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.service
+                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.socket
+                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.logrotate
           DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 endif()

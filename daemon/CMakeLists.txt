@@ -8,6 +8,7 @@ add_library(imutrack_daemon
   src/recorder.cpp
   src/stream_health.cpp
   src/protocol_client.cpp
+  src/service_manager.cpp
   src/daemon.cpp)
 add_library(imutrack::daemon ALIAS imutrack_daemon)
 target_include_directories(imutrack_daemon PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -16,4 +17,4 @@ set_target_properties(imutrack_daemon PROPERTIES EXPORT_NAME daemon)
 imutrack_set_warnings(imutrack_daemon)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json
-                      PRIVATE spdlog::spdlog)
+                      PRIVATE spdlog::spdlog PkgConfig::libsystemd)

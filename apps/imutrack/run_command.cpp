@@ -13,6 +13,7 @@
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/daemon/daemon.hpp"
 #include "imutrack/daemon/listen_address.hpp"
+#include "imutrack/daemon/service_manager.hpp"
 #include "number_validators.hpp"
 #include "tracking_options.hpp"
 
@@ -87,6 +88,8 @@ int run_daemon(RunArguments& a) {
   spdlog::set_level(spdlog::level::from_str(a.log_level));
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
 
+  // Socket activation: systemd's socket is used instead of --listen.
+  a.config.listen_fd = daemon::take_socket_from_service_manager();
   daemon::Daemon d(a.config);
   g_daemon = &d;
   std::signal(SIGINT, on_stop_signal);

@@ -27,8 +27,10 @@ Daemon::Daemon(DaemonConfig config)
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
   }
-  server_ =
-      std::make_unique<StreamServer>(config_.listen, config_.max_clients, config_.socket_mode);
+  server_ = config_.listen_fd >= 0
+                ? std::make_unique<StreamServer>(config_.listen_fd, config_.max_clients)
+                : std::make_unique<StreamServer>(config_.listen, config_.max_clients,
+                                                 config_.socket_mode);
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   recorder_ =
       std::make_unique<Recorder>(config_.record_path, config_.capture_path, recording_metadata());
@@ -318,9 +320,12 @@ void Daemon::warn_about_stream(double now) {
 int Daemon::run() {
   spdlog::info("opening {} ({} at {} baud)", config_.device, config_.protocol, config_.baud);
   last_flush_s_ = rate_window_start_s_ = host_monotonic_s();
+  // Listening and recording: what Type=notify waits for (the device may come later).
+  service_.ready("listening on " + server_->bound_address() + ", device " + config_.device);
   std::vector<pollfd> fds;
   while (!stop_.load()) {
     double now = host_monotonic_s();
+    service_.keep_alive(now);
     if (!device_ && now >= next_open_attempt_s_) open_device();
     if (reopen_.exchange(false)) {
       try {
@@ -338,6 +343,7 @@ int Daemon::run() {
     server_->add_pollfds(fds);
     double wait_s = config_.flush_interval_s - (now - last_flush_s_);
     if (!device_) wait_s = std::min(wait_s, next_open_attempt_s_ - now);
+    wait_s = std::min(wait_s, service_.longest_sleep_s());
     const int timeout_ms = static_cast<int>(std::clamp(wait_s, 0.0, 0.2) * 1000) + 1;
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) {
       spdlog::error("poll failed: {}", std::strerror(errno));
@@ -361,6 +367,7 @@ int Daemon::run() {
       if (decoder_) warn_about_stream(now);
     }
   }
+  service_.stopping();
   flush_recordings();
   spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
   return exit_status_;

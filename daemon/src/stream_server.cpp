@@ -115,9 +115,17 @@ void StreamServer::listen_tcp(const std::string& address, const ListenAddress& w
     errno = bind_errno;
     fail(address, "bind");
   }
+  describe_bound_socket();
+}
+
+void StreamServer::describe_bound_socket() {
   sockaddr_storage got{};
   socklen_t got_len = sizeof got;
   ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&got), &got_len);
+  if (got.ss_family == AF_UNIX) {
+    bound_ = std::string("unix:") + reinterpret_cast<sockaddr_un*>(&got)->sun_path;
+    return;
+  }
   char host[NI_MAXHOST], port[NI_MAXSERV];
   ::getnameinfo(reinterpret_cast<sockaddr*>(&got), got_len, host, sizeof host, port, sizeof port,
                 NI_NUMERICHOST | NI_NUMERICSERV);
@@ -125,6 +133,18 @@ void StreamServer::listen_tcp(const std::string& address, const ListenAddress& w
                                           : reinterpret_cast<sockaddr_in*>(&got)->sin_port);
   bound_ =
       (got.ss_family == AF_INET6 ? "[" + std::string(host) + "]" : std::string(host)) + ":" + port;
+}
+
+StreamServer::StreamServer(int listening_fd, std::size_t max_clients)
+    : listen_fd_(listening_fd), max_clients_(max_clients) {
+  // Already bound and listening (systemd's socket unit owns its address and its file): only made
+  // non-blocking here, and never unlinked.
+  const int flags = ::fcntl(listen_fd_, F_GETFL);
+  if (flags < 0 || ::fcntl(listen_fd_, F_SETFL, flags | O_NONBLOCK) != 0) {
+    fail("the socket systemd passed", "fcntl");
+  }
+  ::fcntl(listen_fd_, F_SETFD, FD_CLOEXEC);
+  describe_bound_socket();
 }
 
 StreamServer::StreamServer(const std::string& address, std::size_t max_clients,

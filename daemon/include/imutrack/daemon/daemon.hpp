@@ -20,6 +20,7 @@
 #include "imutrack/daemon/daemon_config.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/recorder.hpp"
+#include "imutrack/daemon/service_manager.hpp"
 #include "imutrack/daemon/stream_health.hpp"
 #include "imutrack/daemon/stream_server.hpp"
 #include "imutrack/drivers/protocols/decoder.hpp"
@@ -74,6 +75,7 @@ class Daemon final : private SampleSink {
   DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
   Tracker tracker_;
   std::unique_ptr<Recorder> recorder_;
+  ServiceManager service_;  ///< readiness and watchdog under systemd (nothing outside it)
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false};
   int exit_status_ = 0;

@@ -18,6 +18,9 @@ struct DaemonConfig {
   /// Where clients connect: "127.0.0.1:2948" by default (loopback only; other addresses only
   /// when given), "[::1]:2948", or "unix:/run/imutrack/imutrack.sock".
   std::string listen = "127.0.0.1:2948";
+  /// A socket already bound and listening to serve on instead of `listen`: the one systemd
+  /// passes to a socket-activated service (take_socket_from_service_manager()); -1: none.
+  int listen_fd = -1;
   /// Most clients connected at once; one more is told so and closed. Each costs a few hundred
   /// bytes idle, at most 256 KiB when it does not read (ClientConnection::kOutputBytes).
   std::size_t max_clients = 256;

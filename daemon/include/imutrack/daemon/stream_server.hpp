@@ -28,6 +28,8 @@ class StreamServer {
   /// Throws IoError naming the address if it cannot listen.
   /// At most max_clients at once: one more is sent an ERROR saying so, and closed.
   StreamServer(const std::string& address, std::size_t max_clients, unsigned unix_socket_mode);
+  /// Serves on a socket that is already bound and listening (systemd's socket activation).
+  StreamServer(int listening_fd, std::size_t max_clients);
   ~StreamServer();
 
   /// The address actually bound, e.g. "127.0.0.1:40711" (with the port chosen for port 0).
@@ -49,6 +51,7 @@ class StreamServer {
   void accept_clients();
   void listen_unix(const std::string& address, unsigned mode);
   void listen_tcp(const std::string& address, const ListenAddress& where);
+  void describe_bound_socket();  ///< bound_ and port_ from the socket itself
   void pause_accepting(int error);
 
   int listen_fd_ = -1;
