@@ -37,7 +37,19 @@ endif()
 function(imutrack_set_warnings target)
   target_compile_options(${target} PRIVATE ${imutrack_warning_flags})
 endfunction()
-# The same for tests and benchmarks, which are not installed.
+# One of imutrack's libraries: imutrack_NAME from the sources given, known as imutrack::NAME here
+# and when installed, its headers in NAME/include. (The tracker, which builds on its own from
+# another project too, spells this out in tracker/CMakeLists.txt.)
+function(imutrack_library name)
+  add_library(imutrack_${name} ${ARGN})
+  add_library(imutrack::${name} ALIAS imutrack_${name})
+  target_include_directories(imutrack_${name} PUBLIC
+                             $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(imutrack_${name} PROPERTIES EXPORT_NAME ${name})
+  imutrack_set_warnings(imutrack_${name})
+endfunction()
+# The warnings for tests and benchmarks, which are not installed.
 add_library(imutrack_warnings INTERFACE)
 target_compile_options(imutrack_warnings INTERFACE ${imutrack_warning_flags})
 

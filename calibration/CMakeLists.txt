@@ -1,7 +1,7 @@
 # Turning recorded samples into a calibration: rest-window means, static intervals, the gyro bias
 # fitted with Ceres, the multi-position and magnetometer fits, Allan deviation, and the
 # calibration file (written through logs' OutputFile).
-add_library(imutrack_calibration
+imutrack_library(calibration
   src/allan_deviation.cpp
   src/allan_report.cpp
   src/calibration_file.cpp
@@ -11,10 +11,5 @@ add_library(imutrack_calibration
   src/gyro_pose_fit.cpp
   src/multi_position_calibration.cpp
   src/mag_fit.cpp)
-add_library(imutrack::calibration ALIAS imutrack_calibration)
-target_include_directories(imutrack_calibration PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(imutrack_calibration PROPERTIES EXPORT_NAME calibration)
-imutrack_set_warnings(imutrack_calibration)
 target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 # Devices: their protocols (one FrameDecoder per protocol, with the encoders the emulator and the
 # tests use), the serial transport (ports, raw captures, the emulator) and the time of samples from
 # devices without a clock.
-add_library(imutrack_drivers
+imutrack_library(drivers
   src/protocols/xsens_mtdata2.cpp
   src/protocols/mip.cpp
   src/protocols/vectornav.cpp
@@ -17,10 +17,5 @@ add_library(imutrack_drivers
   src/timing/sample_clock.cpp
   src/timing/clockless_timing.cpp
   src/timing/decoded_sample_source.cpp)
-add_library(imutrack::drivers ALIAS imutrack_drivers)
-target_include_directories(imutrack_drivers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(imutrack_drivers PROPERTIES EXPORT_NAME drivers)
-imutrack_set_warnings(imutrack_drivers)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE PkgConfig::libserialport)
