@@ -25,8 +25,12 @@ trial=$source/recordings/broad/02_undisturbed_slow_rotation_B
   --segments "${trial}_movement_segments.csv" | grep "^RMS error" >"$work/cli.txt"
 grep "^RMS error" "$work/replay.txt" | cmp - "$work/cli.txt"
 test -x "$work/examples/watch_daemon"
-# The installed executable finds its demo recording under share/, not in the source tree.
 "$work/prefix/bin/imutrack" --version | grep -q "^imutrack [0-9]"
+# The Python module, when it was built, imports from the install.
+if ls "$build"/python/imutrack*.so >/dev/null 2>&1; then
+  (cd "$work" && PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c \
+    "import imutrack; assert imutrack.__version__ == '$("$build/apps/imutrack/imutrack" --version | cut -d' ' -f2)'")
+fi
 
 cmake -S "$source" -B "$work/tracker-only" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER="$cxx" -DIMUTRACK_TRACKER_ONLY=ON >/dev/null
