@@ -19,7 +19,7 @@ int take_socket_from_service_manager();
 
 class ServiceManager {
  public:
-  ServiceManager();  ///< reads WATCHDOG_USEC (for this process only)
+  ServiceManager();  ///< reads WATCHDOG_USEC (and WATCHDOG_PID, when set, must be this process)
 
   void ready(const std::string& status) const;  ///< READY=1 and STATUS=status
   void stopping() const;                        ///< STOPPING=1
