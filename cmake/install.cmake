@@ -10,16 +10,21 @@ if(IMUTRACK_TRACKER_ONLY)
 else()
   set(imutrack_components tracker logs drivers calibration replay daemon)
 endif()
+# Three install components, which are also the Debian packages (cmake/package.cmake):
+#   runtime      the imutrack command, its man pages and completion, data, docs, service files
+#   development  the libraries, headers, CMake package and pkg-config file
+#   python       the Python module (python/CMakeLists.txt)
 foreach(component IN LISTS imutrack_components)
   install(TARGETS imutrack_${component} EXPORT imutrack_${component}
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${component}/include/ TYPE INCLUDE)
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${component}/include/ TYPE INCLUDE
+          COMPONENT development)
   install(EXPORT imutrack_${component} NAMESPACE imutrack:: DESTINATION ${IMUTRACK_CMAKE_DIR}
-          FILE imutrack-${component}-targets.cmake)
+          FILE imutrack-${component}-targets.cmake COMPONENT development)
 endforeach()
 install(FILES ${IMUTRACK_GENERATED_INCLUDE_DIR}/imutrack/version.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/imutrack)
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/imutrack COMPONENT development)
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/imutrack-config.cmake.in
                               ${PROJECT_BINARY_DIR}/imutrack-config.cmake
@@ -28,27 +33,36 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/imutrack-config-version.c
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/imutrack-config.cmake
               ${PROJECT_BINARY_DIR}/imutrack-config-version.cmake
-        DESTINATION ${IMUTRACK_CMAKE_DIR})
+        DESTINATION ${IMUTRACK_CMAKE_DIR} COMPONENT development)
 
 # pkg-config for the tracker, for builds that do not use CMake.
 configure_file(${PROJECT_SOURCE_DIR}/cmake/imutrack-tracker.pc.in
                ${PROJECT_BINARY_DIR}/imutrack-tracker.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/imutrack-tracker.pc
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT development)
 
-install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md
-        DESTINATION ${CMAKE_INSTALL_DOCDIR})
-if(NOT IMUTRACK_TRACKER_ONLY)
-  install(TARGETS imutrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  # What the executable reads at run time: the demo's recording, found by
-  # share_data_path() beside the executable (../share/imutrack/...).
-  install(FILES ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/sensor_data.csv.gz
-                ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/LICENSE_MIT.md
-          DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/recordings/xio_fusion)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
-  install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.example.toml
-                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.service
-                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.socket
-                ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.logrotate
-          DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+if(IMUTRACK_TRACKER_ONLY)
+  install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md
+          DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT development)
+  return()
 endif()
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
+install(TARGETS imutrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+# What the executable reads at run time: the demo's recording, found by
+# share_data_path() beside the executable (../share/imutrack/...).
+install(FILES ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/sensor_data.csv.gz
+              ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/LICENSE_MIT.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/recordings/xio_fusion COMPONENT runtime)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.example.toml
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME imutrack
+        COMPONENT runtime)
+# The systemd units, /etc/imutrack/imutrack.toml and the logrotate snippet: where they go depends
+# on the prefix installed to, so a script decides at install time.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/install_service.cmake.in
+               ${PROJECT_BINARY_DIR}/install_service.cmake @ONLY)
+install(SCRIPT ${PROJECT_BINARY_DIR}/install_service.cmake COMPONENT runtime)

@@ -27,8 +27,11 @@ set_target_properties(imutrack_python PROPERTIES OUTPUT_NAME imutrack)
 target_link_libraries(imutrack_python PRIVATE imutrack::tracker imutrack::logs
                                               imutrack::calibration imutrack::replay)
 imutrack_set_warnings(imutrack_python)
+# For the Debian package's dependency on this one Python version (cmake/package.cmake).
+set(IMUTRACK_PYTHON_VERSION ${Python_VERSION} PARENT_SCOPE)
+# Where Debian's python3 looks for a package's modules: PREFIX/lib/python3/dist-packages.
 install(TARGETS imutrack_python
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+        LIBRARY DESTINATION lib/python3/dist-packages COMPONENT python)
 
 if(IMUTRACK_BUILD_TESTS)
   add_test(NAME Python.PytestSuite

@@ -83,4 +83,16 @@ add_test(NAME InstalledPackage.ExamplesBuildAndRunAgainstIt
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/installed_package_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(InstalledPackage.ExamplesBuildAndRunAgainstIt PROPERTIES RUN_SERIAL TRUE)
+# The Debian packages (cmake/package.cmake) built with cpack, unpacked and run; lintian on them.
+# Needs the man pages, so help2man (scripts/setup installs it).
+if(TARGET imutrack_man_pages)
+add_test(NAME DebianPackage.BuildsUnpacksAndRunsTheDemo
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/debian_package_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(DebianPackage.BuildsUnpacksAndRunsTheDemo PROPERTIES RUN_SERIAL TRUE)
 endif()
+endif()
+
+# The bash completion, read from the commands' --help: subcommands, options, option values.
+add_test(NAME BashCompletion.CompletesFromTheHelp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bash_completion_test.sh
+          ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.bash-completion $<TARGET_FILE:imutrack>)

@@ -13,6 +13,19 @@ cmake --install "$build" --prefix "$work/prefix" >/dev/null
 test -f "$work/prefix/lib/cmake/imutrack/imutrack-config.cmake"
 test -f "$work/prefix/include/imutrack/version.hpp"
 test -f "$work/prefix/share/imutrack/recordings/xio_fusion/sensor_data.csv.gz"
+# The service files under the prefix, the units pointing at the prefix's executable and config.
+grep -qx "ExecStart=$work/prefix/bin/imutrack run --config $work/prefix/etc/imutrack/imutrack.toml" \
+  "$work/prefix/lib/systemd/system/imutrack.service"
+test -f "$work/prefix/lib/systemd/system/imutrack.socket"
+test -f "$work/prefix/etc/imutrack/imutrack.toml"
+test -f "$work/prefix/etc/logrotate.d/imutrack"
+test -f "$work/prefix/share/bash-completion/completions/imutrack"
+# A configuration already there is the user's: installing again keeps it.
+echo '# edited' >>"$work/prefix/etc/imutrack/imutrack.toml"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+grep -qx '# edited' "$work/prefix/etc/imutrack/imutrack.toml"
+# The Debian-only files are not in a plain install.
+test ! -e "$work/prefix/share/doc/imutrack/copyright"
 cmake -S "$source/examples" -B "$work/examples" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/examples" >/dev/null

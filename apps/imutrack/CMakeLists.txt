@@ -23,3 +23,26 @@ target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURC
 target_link_libraries(imutrack PRIVATE
   imutrack::tracker imutrack::logs imutrack::drivers imutrack::calibration imutrack::replay
   imutrack::daemon CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_warnings)
+
+# Man pages from the commands' --help (help2man), built with the executable when help2man is
+# there: build/man/imutrack.1.gz, imutrack-replay.1.gz, ... (cmake/man_pages.cmake).
+find_program(IMUTRACK_HELP2MAN help2man)
+find_program(IMUTRACK_GZIP gzip)
+# (Not in sanitizer or fuzzing builds, which are not installed.)
+if(IMUTRACK_HELP2MAN AND IMUTRACK_GZIP AND NOT CMAKE_CROSSCOMPILING AND NOT IMUTRACK_SANITIZE
+   AND NOT IMUTRACK_FUZZ)
+  set(man_dir ${PROJECT_BINARY_DIR}/man)
+  add_custom_command(
+    OUTPUT ${man_dir}/imutrack.1.gz
+    COMMAND ${CMAKE_COMMAND} -DIMUTRACK=$<TARGET_FILE:imutrack> -DHELP2MAN=${IMUTRACK_HELP2MAN}
+            -DGZIP=${IMUTRACK_GZIP} -DVERSION=${PROJECT_VERSION} -DOUT=${man_dir}
+            -P ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+    DEPENDS imutrack ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+    COMMENT "Writing the man pages with help2man"
+    VERBATIM)
+  add_custom_target(imutrack_man_pages ALL DEPENDS ${man_dir}/imutrack.1.gz)
+  install(DIRECTORY ${man_dir}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime
+          FILES_MATCHING PATTERN "*.1.gz")
+else()
+  message(STATUS "imutrack: no help2man, the man pages are not built")
+endif()

@@ -81,6 +81,11 @@ std::string protocol_list() {
 }
 
 CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std::string& help) {
+  // Shown as TEXT:{xsens,mip,...}, the form CLI11 gives its own sets, which the bash completion
+  // (apps/imutrack/imutrack.bash-completion) offers as the option's values.
+  std::string choices = "{";
+  for (const auto& name : decoder_protocols()) choices += (choices.size() > 1 ? "," : "") + name;
+  choices += "}";
   return cmd.add_option("--protocol", protocol, help + ": " + protocol_list())
       ->check(CLI::Validator(
           [](std::string& name) -> std::string {
@@ -88,7 +93,7 @@ CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std
             if (std::find(known.begin(), known.end(), name) != known.end()) return {};
             return "unknown protocol \"" + name + "\": expected " + protocol_list();
           },
-          "PROTOCOL"));
+          choices));
 }
 
 }  // namespace imutrack::cli
