@@ -6,6 +6,7 @@ imutrack_library(logs
   src/line_source.cpp
   src/csv_numbers.cpp
   src/csv_table_reader.cpp
+  src/column_layout.cpp
   src/sample_log_reader.cpp
   src/sample_log_writer.cpp
   src/truth_log_reader.cpp

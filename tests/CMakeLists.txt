@@ -7,6 +7,8 @@ add_executable(imutrack_tests
   gyro_integrator_test.cpp
   tracker_test.cpp
   sample_log_test.cpp
+  column_layout_test.cpp
+  foreign_csv_cli_test.cpp
   replay_test.cpp
   replay_cli_test.cpp
   xsens_decoder_test.cpp

@@ -68,7 +68,7 @@ TEST(AsciiDecoder, BadColumnListsAreRefusedWithTheirReason) {
     ascii::parse_layout("t:min,gx,gy,gz");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "column t: unit \"min\" is not one of s|ms|us");
+    EXPECT_STREQ(e.what(), "column t: unit \"min\" is not one of s|ms|us|ns");
   }
   EXPECT_THROW(ascii::parse_layout("gx,gy,gz,speed"), std::invalid_argument);
 }

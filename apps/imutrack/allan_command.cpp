@@ -20,6 +20,7 @@ struct AllanArguments {
   std::string log, csv, svg, kalibr;
   std::string window;              ///< "T0:T1", seconds; empty: the whole log
   std::string rostopic = "/imu0";  ///< Kalibr's topic of the IMU
+  std::string columns;             ///< --columns: the log's layout; empty: by name
 };
 
 // Runs the command as its arguments say; the options above only fill them in.
@@ -34,9 +35,15 @@ int run_allan(AllanArguments& a) {
   };
   std::optional<TimeWindow> window;
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
-  const RestLogAllan allan = ::isatty(STDERR_FILENO) ? allan_of_rest_log(a.log, window, progress)
-                                                     : allan_of_rest_log(a.log, window);
+  const std::optional<ColumnLayout> columns = cli::parse_columns_option(a.columns);
+  const ColumnLayout* layout = columns ? &*columns : nullptr;
+  const RestLogAllan allan = ::isatty(STDERR_FILENO)
+                                 ? allan_of_rest_log(a.log, window, progress, layout)
+                                 : allan_of_rest_log(a.log, window, {}, layout);
   if (progress_shown) std::fprintf(stderr, "\n");
+  if (!allan.columns_note.empty()) {
+    std::fprintf(stderr, "%s: columns read as: %s\n", a.log.c_str(), allan.columns_note.c_str());
+  }
   cli::warn(allan.cut_last_row);
   const double tau0 = allan.tau0_s;
   if (allan.longest_interval_s > 1.5 * tau0 || allan.shortest_interval_s < 0.5 * tau0) {
@@ -83,6 +90,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
       "allan", "Allan deviation of each gyro and accel axis, and the noise parameters N, B, K");
   cmd->add_option("LOG", a->log, "Sample log recorded at rest (plain or .gz)")->required();
   cmd->add_option("-o,--output", a->csv, "Write the curves as CSV: tau_s,gx,gy,gz[,ax,ay,az]");
+  cli::add_columns_option(*cmd, a->columns, false);
   cmd->add_option("--svg", a->svg, "Write a log-log plot with the fitted slopes");
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
   cmd->add_option("--rostopic", a->rostopic, "The IMU's topic in Kalibr's imu.yaml")

@@ -23,7 +23,7 @@ namespace imutrack {
 namespace {
 
 struct BiasArguments {
-  std::string log, output, window;
+  std::string log, output, window, columns;
 };
 
 // The sample period is measured, never assumed: the median interval of the log.
@@ -51,9 +51,8 @@ std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const s
 
 int calibrate_bias(const BiasArguments& a) {
   refuse_output_over_input("--output", a.output, {a.log});
-  std::string cut_row;
-  const std::vector<ImuSample> all = plausible_samples(read_sample_log(a.log, &cut_row), a.log);
-  cli::warn(cut_row);
+  const std::vector<ImuSample> all =
+      plausible_samples(cli::read_log_with_columns(a.log, a.columns).samples, a.log);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
   std::vector<ImuSample> rest;
   std::string where;
@@ -120,6 +119,7 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
   b->add_option("--window", bias->window,
                 "Use the samples in T0:T1 s (default: the static intervals found)");
   b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
+  cli::add_columns_option(*b, bias->columns, false);
   auto multipos = add_calibrate_multipos_command(*cmd);
   // (Not a structured binding: clang 14 cannot capture one.)
   const auto mag = add_calibrate_mag_command(*cmd);

@@ -21,14 +21,12 @@ namespace imutrack {
 namespace {
 
 struct MagArguments {
-  std::string log, output, window;
+  std::string log, output, window, columns;
 };
 
 int calibrate_mag(const MagArguments& a) {
   refuse_output_over_input("--output", a.output, {a.log});
-  std::string cut_row;
-  const std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
-  cli::warn(cut_row);
+  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
   std::optional<TimeWindow> window;
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
   std::vector<Eigen::Vector3d> readings;
@@ -97,6 +95,7 @@ std::pair<CLI::App*, std::function<int()>> add_calibrate_mag_command(CLI::App& c
   cmd->add_option("LOG", a->log, "Sample log with mx,my,mz, the sensor turned all round")
       ->required();
   cmd->add_option("--window", a->window, "Use the readings in T0:T1 s (default: all)");
+  cli::add_columns_option(*cmd, a->columns, false);
   cmd->add_option("-o,--output", a->output,
                   "Write the mag section into this calibration file (its other sections kept)");
   return {cmd, [a]() { return calibrate_mag(*a); }};

@@ -18,7 +18,7 @@ namespace imutrack {
 namespace {
 
 struct MultiposArguments {
-  std::string log, output;
+  std::string log, output, columns;
   MultiPositionParams params;
   double gyro_scale = 0;  ///< 0: searched
   bool verbose = false;
@@ -44,9 +44,7 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
 int calibrate_multipos(MultiposArguments& a) {
   refuse_output_over_input("--output", a.output, {a.log});
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
-  std::string cut_row;
-  const std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
-  cli::warn(cut_row);
+  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
   MultiPositionCalibration c;
   try {
     c = calibrate_multi_position(samples, a.params);
@@ -143,6 +141,7 @@ std::function<int()> add_calibrate_multipos_command(CLI::App& calibrate) {
       ->default_val(a->params.static_detection.min_duration_s);
   cmd->add_flag("-v,--verbose", a->verbose, "Print each pose's residuals (CSV)");
   cmd->add_option("-o,--output", a->output, "Write the calibration file (JSON)");
+  cli::add_columns_option(*cmd, a->columns, false);
   return [a]() { return calibrate_multipos(*a); };
 }
 

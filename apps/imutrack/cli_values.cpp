@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/logs/column_layout.hpp"
 #include "imutrack/logs/csv_numbers.hpp"
 
 namespace imutrack::cli {
@@ -94,6 +95,35 @@ CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std
             return "unknown protocol \"" + name + "\": expected " + protocol_list();
           },
           choices));
+}
+
+CLI::Option* add_columns_option(CLI::App& cmd, std::string& columns, bool ascii_too) {
+  std::string help =
+      "The log's columns in order, with units, when they are not t_s,gx,gy,gz,... by name: "
+      "e.g. t:ms,gx:dps,gy:dps,gz:dps,ax:g,ay:g,az:g; _ skips a column; units " +
+      column_unit_words() +
+      ". Without it, headers such as timestamp_ms,gyro_x_dps,acc_x_g are recognised";
+  if (ascii_too) help += ". With --protocol ascii: the line layout (default: motioncal)";
+  return cmd.add_option("--columns", columns, help);
+}
+
+std::optional<ColumnLayout> parse_columns_option(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  try {
+    return parse_column_layout(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--columns: ") + e.what());
+  }
+}
+
+SampleLog read_log_with_columns(const std::string& log, const std::string& columns) {
+  const std::optional<ColumnLayout> layout = parse_columns_option(columns);
+  SampleLog read = load_sample_log(log, layout ? &*layout : nullptr);
+  if (!read.columns_note.empty()) {
+    std::fprintf(stderr, "%s: columns read as: %s\n", log.c_str(), read.columns_note.c_str());
+  }
+  warn(read.cut_last_row);
+  return read;
 }
 
 }  // namespace imutrack::cli

@@ -4,10 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "imutrack/logs/column_layout.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
 
 namespace imutrack::cli {
@@ -33,6 +36,17 @@ std::string protocol_list();
 /// that help, errors and the config file all spell the one list: `unknown protocol "sbus":
 /// expected xsens, mip, vectornav, witmotion or ascii`.
 CLI::Option* add_protocol_option(CLI::App& cmd, std::string& protocol, const std::string& help);
+
+/// Adds --columns to cmd: the sample log's columns in order with their units (column_layout.hpp),
+/// and with ascii_too, the ascii protocol's line layout as well.
+CLI::Option* add_columns_option(CLI::App& cmd, std::string& columns, bool ascii_too);
+
+/// The --columns text as a layout (nullopt when empty); UsageError naming --columns if bad.
+std::optional<ColumnLayout> parse_columns_option(const std::string& text);
+/// Every sample of log, its columns read by the --columns text (empty: by name), for the commands
+/// that need the whole log. Says on standard error how the columns were read (when not by their
+/// standard names) and warns of a cut last row.
+SampleLog read_log_with_columns(const std::string& log, const std::string& columns);
 
 /// "warning: note" on standard error, if note is not empty (e.g. a log's cut last row).
 void warn(std::string_view note);

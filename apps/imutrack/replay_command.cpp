@@ -8,6 +8,7 @@
 #include "cli_values.hpp"
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "imutrack/replay/replay.hpp"
 #include "number_validators.hpp"
 #include "tracking_options.hpp"
@@ -25,10 +26,12 @@ struct ReplayArguments {
   std::string align = "auto";
   cli::TrackingOptions tracking;
   std::string calibration;
+  std::string columns;  ///< --columns: the log's, or with --protocol ascii the lines'
 };
 
 void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
   const auto& c = r.counters;
+  if (!r.columns_note.empty()) std::fprintf(out, "columns read as: %s\n", r.columns_note.c_str());
   std::fprintf(out, "replayed %llu samples of %s, t = %.6f .. %.6f s: %llu integrated",
                static_cast<unsigned long long>(c.samples), options.log_path.c_str(), r.first_t_s,
                r.last_t_s, static_cast<unsigned long long>(c.integrated));
@@ -102,6 +105,14 @@ int run_replay_command(ReplayArguments& args) {
     }
     apply_calibration(c, opt.tracker);
   }
+  if (!args.columns.empty()) {
+    if (!opt.protocol.empty() && opt.protocol != "ascii") {
+      throw cli::UsageError("--columns: a " + opt.protocol +
+                            " capture has no columns (--columns is for sample logs and "
+                            "--protocol ascii)");
+    }
+    (opt.protocol.empty() ? opt.columns : opt.protocol_options.ascii_columns) = args.columns;
+  }
   if (!args.init.empty())
     opt.tracker.initial_orientation = cli::parse_quaternion("--init", args.init);
   opt.tracker.integrator =
@@ -117,6 +128,10 @@ int run_replay_command(ReplayArguments& args) {
   cli::warn(report.cut_last_row);
   // The report goes where the orientation CSV does not.
   print_report(opt.output_path == "-" ? stderr : stdout, opt, report);
+  // A run that integrated nothing has no answer: an error, after the report that shows why.
+  if (const std::string why = why_nothing_integrated(opt, report); !why.empty()) {
+    throw IoError::in_file(opt.log_path, "nothing integrated: " + why);
+  }
   return 0;
 }
 
@@ -131,8 +146,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->required();
   cli::add_protocol_option(*cmd, o.protocol,
                            "LOG is a raw capture or binary dump of this protocol");
-  cmd->add_option("--columns", o.protocol_options.ascii_columns,
-                  "ascii line layout, e.g. t:ms,gx:dps,gy:dps,gz:dps (default: motioncal)");
+  cli::add_columns_option(*cmd, args->columns, true);
   cmd->add_option("-o,--output", o.output_path,
                   "Write the orientation CSV here (- for stdout): "
                   "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status");

@@ -61,11 +61,13 @@ RestRates read_rest_rates(SampleLogReader& reader, const std::string& path,
 }  // namespace
 
 RestLogAllan allan_of_rest_log(const std::string& path, const std::optional<TimeWindow>& window,
-                               const std::function<void(std::string_view)>& on_progress) {
-  SampleLogReader reader(path);
+                               const std::function<void(std::string_view)>& on_progress,
+                               const ColumnLayout* columns) {
+  SampleLogReader reader(path, columns);
   const RestRates rates = read_rest_rates(reader, path, window, on_progress);
   RestLogAllan allan;
   allan.cut_last_row = reader.cut_last_row();
+  allan.columns_note = reader.columns_note();
   allan.samples = rates.axes[0].size();
   if (allan.samples < 100) {
     const std::string where = window ? " in " + format_shortest(window->begin_s) + ":" +

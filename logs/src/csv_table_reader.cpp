@@ -28,10 +28,12 @@ bool parse_field(std::string_view field, double& value) {
 CsvTableReader::CsvTableReader(std::string file_path, std::string_view what)
     : lines_(std::move(file_path)), what_(what) {
   std::string_view line;
-  for (;;) {
+  for (bool first = true;; first = false) {
     if (!lines_.next(line)) {
       throw IoError::in_file(lines_.path(), "no header line: expected " + what_);
     }
+    // Spreadsheet programs start their CSV with a UTF-8 byte order mark.
+    if (first && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
     if (is_blank(line)) continue;
     if (line.front() != '#') break;
     // "# key: value"; a "#" line without a colon is a plain comment.
@@ -95,7 +97,8 @@ bool CsvTableReader::next_row(std::span<double> values) {
   for (;;) {
     const std::size_t comma = line.find(',', start);
     const std::string_view field = line.substr(start, comma - start);
-    if (column < values.size() && !parse_field(field, values[column])) {
+    if (column < values.size() && (parsed_.empty() || parsed_[column]) &&
+        !parse_field(field, values[column])) {
       throw field_error(column, field.empty() ? "expected a number, got an empty field"
                                               : "expected a number, got " + quote_field(field));
     }
@@ -110,6 +113,11 @@ bool CsvTableReader::next_row(std::span<double> values) {
                                std::to_string(column));
   }
   return true;
+}
+
+void CsvTableReader::parse_only(const std::vector<std::size_t>& columns) {
+  parsed_.assign(columns_.size(), 0);
+  for (const std::size_t c : columns) parsed_.at(c) = 1;
 }
 
 std::string CsvTableReader::cut_last_row() const {

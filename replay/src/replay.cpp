@@ -4,6 +4,7 @@
 
 #include "imutrack/drivers/serial/raw_capture.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
+#include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
 #include "imutrack/logs/orientation_csv_writer.hpp"
@@ -127,7 +128,16 @@ void check_mode_has_readings(const ReplayOptions& options, const ImuSample& firs
 }  // namespace
 
 std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
-  if (options.protocol.empty()) return std::make_unique<SampleLogReader>(options.log_path);
+  if (options.protocol.empty()) {
+    if (options.columns.empty()) return std::make_unique<SampleLogReader>(options.log_path);
+    ColumnLayout columns;
+    try {
+      columns = parse_column_layout(options.columns);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--columns: ") + e.what());
+    }
+    return std::make_unique<SampleLogReader>(options.log_path, &columns);
+  }
   std::unique_ptr<Decoder> decoder;
   try {
     decoder = make_decoder(options.protocol, options.protocol_options);
@@ -241,9 +251,31 @@ ReplayReport run_replay(const ReplayOptions& options) {
   }
   if (writer) writer->close();
   report.cut_last_row = reader->cut_last_row();
+  report.columns_note = reader->columns_note();
 
   if (scorer) report.score = scorer->take();
   return report;
+}
+
+std::string why_nothing_integrated(const ReplayOptions& options, const ReplayReport& report) {
+  const TrackerCounters& c = report.counters;
+  if (c.integrated > 0) return {};
+  if (c.samples == 0) {
+    return options.protocol.empty() ? "the log has no sample rows"
+                                    : "no " + options.protocol + " frame was decoded from it";
+  }
+  const std::uint64_t refused = c.rejected_non_finite + c.rejected_implausible;
+  if (refused >= c.samples) {
+    return "every sample was refused (" + std::to_string(c.rejected_non_finite) + " non-finite, " +
+           std::to_string(c.rejected_implausible) +
+           " beyond any IMU's range): are the units those of the columns?";
+  }
+  if (c.samples - refused == 1) return "it has one usable sample: integrating needs two";
+  if (c.gaps > 0) {
+    return "every interval between samples was a gap longer than --max-gap (" +
+           format_shortest(options.tracker.max_gap_s) + " s): is the time column in seconds?";
+  }
+  return "no interval between its samples could be integrated";
 }
 
 }  // namespace imutrack

@@ -20,23 +20,6 @@ bool is_line_end(std::uint8_t c) {
   return c == '\n' || c == '\r';
 }
 
-struct UnitChoice {
-  std::string_view name;
-  double to_si;
-};
-
-double unit_factor(std::string_view column, std::string_view unit,
-                   std::initializer_list<UnitChoice> choices) {
-  if (unit.empty()) return choices.begin()->to_si;
-  std::string allowed;
-  for (const auto& c : choices) {
-    if (unit == c.name) return c.to_si;
-    allowed += (allowed.empty() ? "" : "|") + std::string(c.name);
-  }
-  throw std::invalid_argument("column " + std::string(column) + ": unit \"" + std::string(unit) +
-                              "\" is not one of " + allowed);
-}
-
 }  // namespace
 
 Layout parse_layout(std::string_view spec) {
@@ -54,56 +37,7 @@ Layout parse_layout(std::string_view spec) {
     layout.has_gyro = layout.has_accel = layout.has_mag = true;
     return layout;
   }
-  unsigned axes[3] = {0, 0, 0};  // bits x, y, z seen, for gyro, accel and mag
-  for (std::size_t start = 0; start <= spec.size();) {
-    const std::size_t comma = std::min(spec.find(',', start), spec.size());
-    const std::string_view item = spec.substr(start, comma - start);
-    start = comma + 1;
-    if (layout.count == Layout::kMaxColumns) {
-      throw std::invalid_argument("more than 16 columns");
-    }
-    const std::size_t colon = item.find(':');
-    const std::string_view name = item.substr(0, colon);
-    const std::string_view unit = colon == std::string_view::npos ? "" : item.substr(colon + 1);
-    Column c;
-    if (name == "_") {
-      c.target = Column::skip;
-    } else if (name == "t") {
-      c.target = Column::time;
-      c.to_si = unit_factor(name, unit, {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}});
-      layout.has_time = true;
-    } else if (name.size() == 2 && std::strchr("gam", name[0]) && std::strchr("xyz", name[1])) {
-      c.axis = static_cast<std::uint8_t>(name[1] - 'x');
-      const int group = name[0] == 'g' ? 0 : name[0] == 'a' ? 1 : 2;
-      if (axes[group] & (1u << c.axis)) {
-        throw std::invalid_argument("column " + std::string(name) + " appears twice");
-      }
-      axes[group] |= 1u << c.axis;
-      if (name[0] == 'g') {
-        c.target = Column::gyro;
-        c.to_si = unit_factor(name, unit, {{"rad/s", 1.0}, {"dps", kDegToRad}});
-        layout.has_gyro = true;
-      } else if (name[0] == 'a') {
-        c.target = Column::accel;
-        c.to_si = unit_factor(
-            name, unit, {{"m/s2", 1.0}, {"g", kStandardGravity}, {"mg", kStandardGravity * 1e-3}});
-        layout.has_accel = true;
-      } else {
-        c.target = Column::mag;
-        c.to_si = unit_factor(name, unit, {{"uT", 1.0}, {"G", 100.0}, {"mG", 0.1}, {"nT", 1e-3}});
-        layout.has_mag = true;
-      }
-    } else {
-      throw std::invalid_argument("column \"" + std::string(item) +
-                                  "\": expected t, gx..gz, ax..az, mx..mz or _, with an optional "
-                                  ":unit");
-    }
-    layout.columns[layout.count++] = c;
-  }
-  if (axes[0] != 7) throw std::invalid_argument("the columns need gx, gy and gz");
-  if (axes[1] != 0 && axes[1] != 7) throw std::invalid_argument("accel needs ax, ay and az");
-  if (axes[2] != 0 && axes[2] != 7) throw std::invalid_argument("mag needs mx, my and mz");
-  return layout;
+  return parse_column_layout(spec);
 }
 
 const std::uint8_t* Protocol::find_sync(const std::uint8_t* p, const std::uint8_t* end) {

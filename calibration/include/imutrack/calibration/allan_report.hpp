@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "imutrack/calibration/allan_deviation.hpp"
+#include "imutrack/logs/column_layout.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
 
 namespace imutrack {
@@ -28,6 +29,7 @@ struct RestLogAllan {
   double longest_interval_s = 0;
   std::vector<AllanAxis> axes;  ///< gyro x, y, z, then accel x, y, z when the log has it
   std::string cut_last_row;     ///< the log's cut last row, not read (see SampleSource)
+  std::string columns_note;     ///< how the log's columns were read (see SampleSource)
 };
 
 /// Reads the sample log at `path` (plain or .gz), which must be at rest throughout, and computes
@@ -38,9 +40,11 @@ struct RestLogAllan {
 /// samples", "computing gy (2 of 6)") as it goes, for logs of hours.
 /// window, if set, keeps only the samples with window->begin_s ≤ t ≤ window->end_s (the rest of
 /// a longer log); none there is std::invalid_argument too.
+/// columns, if given, reads the log's columns by it (see SampleLogReader).
 RestLogAllan allan_of_rest_log(const std::string& path,
                                const std::optional<TimeWindow>& window = std::nullopt,
-                               const std::function<void(std::string_view)>& on_progress = {});
+                               const std::function<void(std::string_view)>& on_progress = {},
+                               const ColumnLayout* columns = nullptr);
 
 /// The curves as CSV: tau_s,gx,gy,gz[,ax,ay,az], one row per cluster time.
 std::string allan_curves_csv(const RestLogAllan& allan);

@@ -1,6 +1,7 @@
 // A numeric CSV table, the shape of every imutrack log: optional "# key: value" metadata lines, one
 // header line naming the columns, then one row of numbers per line. Blank lines and further "#"
-// lines are skipped. Numbers are C-locale decimals; "nan", "inf" and "-inf" are numbers too (a
+// lines are skipped. A UTF-8 byte order mark before the first line and CRLF line ends are read
+// as nothing. Numbers are C-locale decimals; "nan", "inf" and "-inf" are numbers too (a
 // truth file marks missing samples with nan). Plain or gzip input (see LineSource).
 //
 // Every error names the file, the line and, for a bad field, the column by number and name.
@@ -39,10 +40,16 @@ class CsvTableReader {
   /// before it, and cut_last_row() says so.
   bool next_row(std::span<double> values);
 
+  /// Only these columns are parsed by next_row() (others may hold anything, text included, and
+  /// leave their values as they were); every column when never called.
+  void parse_only(const std::vector<std::size_t>& columns);
+
   /// After the end: a one-line diagnostic naming the file and line if the table ended before a
   /// cut last row that was not read; empty otherwise.
   std::string cut_last_row() const;
 
+  /// Line number of the header line.
+  std::size_t header_line() const { return header_line_; }
   /// Line number of the row last read (for diagnostics raised by the caller).
   std::size_t line_number() const { return lines_.line_number(); }
 
@@ -56,6 +63,7 @@ class CsvTableReader {
   std::vector<std::pair<std::string, std::string>> metadata_;
   std::size_t header_line_ = 0;
   std::size_t cut_row_line_ = 0;  ///< line of the unterminated last row, 0: none
+  std::vector<char> parsed_;      ///< per column, whether next_row() parses it; empty: all
 };
 
 /// The rule that every log's time column follows: finite, and increasing (strictly, or at least

@@ -15,6 +15,9 @@ class SampleSource {
   /// After the end: a one-line diagnostic if the input ended in a cut row that was not read
   /// (see CsvTableReader::cut_last_row); empty otherwise.
   virtual std::string cut_last_row() const { return {}; }
+  /// How the input's columns were read when not by their standard names (see SampleLogReader);
+  /// empty otherwise.
+  virtual std::string columns_note() const { return {}; }
 };
 
 }  // namespace imutrack

@@ -33,8 +33,11 @@ struct ReplayOptions {
   /// When set, log_path is a raw capture or plain binary dump of this protocol, decoded on the way.
   std::string protocol;
   DecoderOptions protocol_options;  ///< the ascii layout
-  std::string output_path;          ///< orientation CSV ("-" for standard output); empty: none
-  TrackerParams tracker;  ///< integrator, bias, gyro matrix, initial orientation, gap limit
+  /// Without a protocol: the sample log's columns in order with their units (--columns,
+  /// logs/column_layout.hpp); empty: by name (t_s,gx,... or a header recognised).
+  std::string columns;
+  std::string output_path;  ///< orientation CSV ("-" for standard output); empty: none
+  TrackerParams tracker;    ///< integrator, bias, gyro matrix, initial orientation, gap limit
   /// When set, the bias is the mean gyro over this window of the log (an initial rest), read in a
   /// first pass; it replaces tracker.gyro_bias_rad_s.
   std::optional<TimeWindow> bias_window;
@@ -77,7 +80,12 @@ struct ReplayReport {
   Eigen::Quaterniond final_orientation = Eigen::Quaterniond::Identity();
   std::optional<ReplayScore> score;  ///< with a truth log
   std::string cut_last_row;          ///< the log's cut last row, not read (see SampleSource)
+  std::string columns_note;          ///< how the log's columns were read (see SampleSource)
 };
+
+/// Why the replay integrated no sample ("the log has no sample rows", "every sample was refused:
+/// ..."), for an error; empty when it integrated some.
+std::string why_nothing_integrated(const ReplayOptions& options, const ReplayReport& report);
 
 /// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.
 /// Throws IoError, or std::invalid_argument (a usage error) for an unknown protocol or a bad ascii

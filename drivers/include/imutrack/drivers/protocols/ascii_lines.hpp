@@ -2,11 +2,10 @@
 // checksum. Fields are separated by commas, semicolons, tabs or spaces. Lines end in CR, LF or
 // CRLF. Two layouts:
 //
-//   * a column list, e.g. "t:ms,gx:dps,gy:dps,gz:dps,ax:g,ay:g,az:g". Names are t, gx gy gz, ax ay
-//     az, mx my mz, and _ to skip a column. Units: t in s|ms|us (default s); gyro in rad/s|dps
-//     (default rad/s); accel in m/s2|g|mg (default m/s2); mag in uT|G|mG|nT (default uT). A line
-//     may start with a label ("Raw:", "a/g:") that is not a number: it is skipped. With a t column
-//     samples carry the device's time, otherwise the arrival time.
+//   * a column list, e.g. "t:ms,gx:dps,gy:dps,gz:dps,ax:g,ay:g,az:g": names and units as in
+//     logs/column_layout.hpp (t, gx gy gz, ax ay az, mx my mz, _ to skip). A line may start with
+//     a label ("Raw:", "a/g:") that is not a number: it is skipped. With a t column samples carry
+//     the device's time, otherwise the arrival time.
 //   * "motioncal": PJRC MotionCal's "Raw:ax,ay,az,gx,gy,gz,mx,my,mz" integer lines, with
 //     MotionCal's scales (accel 1/8192 g, gyro 1/16 °/s, mag 0.1 µT per count). Timed on arrival.
 //
@@ -21,23 +20,13 @@
 #include <string_view>
 
 #include "imutrack/drivers/protocols/frame_decoder.hpp"
+#include "imutrack/logs/column_layout.hpp"
 
 namespace imutrack::ascii {
 
-/// Where one column's value goes, and the factor to SI.
-struct Column {
-  enum Target : std::uint8_t { skip, time, gyro, accel, mag } target = skip;
-  std::uint8_t axis = 0;  ///< 0, 1, 2 for x, y, z
-  double to_si = 1.0;     ///< multiply the text value by this
-};
-
-struct Layout {
-  static constexpr std::size_t kMaxColumns = 16;
-  std::array<Column, kMaxColumns> columns{};
-  std::size_t count = 0;
-  std::string prefix;  ///< required label at the start of the line ("Raw:"), may be empty
-  bool has_time = false, has_gyro = false, has_accel = false, has_mag = false;
-};
+// The column list is the one every command's --columns takes (logs/column_layout.hpp).
+using Column = LayoutColumn;
+using Layout = ColumnLayout;
 
 /// Parses a column list or "motioncal". Throws std::invalid_argument naming the bad column and
 /// what was expected.
