@@ -1,6 +1,9 @@
 # The offline pipeline: read a sample log (or decode a capture), track, smooth, resample at query
-# times, and score against ground truth the BROAD way.
+# times, and score against ground truth the BROAD way; whole datasets on several threads.
 imutrack_library(replay
   src/orientation_error.cpp
-  src/replay.cpp)
-target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers)
+  src/replay.cpp
+  src/batch.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
+                      PRIVATE Threads::Threads)

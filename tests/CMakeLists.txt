@@ -9,6 +9,7 @@ add_executable(imutrack_tests
   sample_log_test.cpp
   column_layout_test.cpp
   foreign_csv_cli_test.cpp
+  replay_batch_cli_test.cpp
   replay_test.cpp
   replay_cli_test.cpp
   xsens_decoder_test.cpp

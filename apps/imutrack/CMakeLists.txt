@@ -7,6 +7,7 @@ add_executable(imutrack
   tracking_options.cpp
   share_data.cpp
   replay_command.cpp
+  replay_batch_command.cpp
   decode_command.cpp
   emulate_command.cpp
   ports_command.cpp

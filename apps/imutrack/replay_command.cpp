@@ -11,6 +11,7 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/replay/replay.hpp"
 #include "number_validators.hpp"
+#include "replay_batch_command.hpp"
 #include "tracking_options.hpp"
 
 namespace imutrack {
@@ -27,6 +28,7 @@ struct ReplayArguments {
   cli::TrackingOptions tracking;
   std::string calibration;
   std::string columns;  ///< --columns: the log's, or with --protocol ascii the lines'
+  BatchArguments batch;
 };
 
 void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
@@ -121,6 +123,14 @@ int run_replay_command(ReplayArguments& args) {
                   : args.align == "first" ? ScoreAlignment::first_scored_row
                                           : ScoreAlignment::automatic;
   cli::finish_tracking_options(args.tracking);
+  if (!args.batch.paths.empty()) {
+    if (!opt.log_path.empty()) throw cli::UsageError("--batch takes the logs or folders, not LOG");
+    return run_batch_command(opt, args.batch);
+  }
+  if (opt.log_path.empty()) throw cli::UsageError("replay: LOG is required (or --batch DIR...)");
+  if (args.batch.jobs != 0 || !args.batch.table.empty()) {
+    throw cli::UsageError("-j and --table go with --batch");
+  }
   if (!opt.at_path.empty() && opt.output_path.empty()) {
     throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
   }
@@ -142,8 +152,18 @@ std::function<int()> add_replay_command(CLI::App& app) {
   ReplayOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "replay", "Run the tracker over a recorded sample log (plain or .gz) as fast as possible");
-  cmd->add_option("LOG", o.log_path, "Sample log: t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]; - for stdin")
-      ->required();
+  cmd->add_option("LOG", o.log_path,
+                  "Sample log: t_s,gx,gy,gz[,ax,ay,az][,mx,my,mz]; - for stdin (not with --batch)");
+  cmd->add_option("--batch", args->batch.paths,
+                  "Replay every NAME.csv[.gz] in these folders (or these logs) that has "
+                  "NAME_truth.csv[.gz] beside it (and NAME_movement_segments.csv, when there is "
+                  "one), with the same options; print one table of scores, then their mean")
+      ->expected(1, -1);
+  cmd->add_option("-j,--jobs", args->batch.jobs,
+                  "--batch: logs replayed at once (default: one per core)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--table", args->batch.table,
+                  "--batch: also write the table as CSV here (- for stdout)");
   cli::add_protocol_option(*cmd, o.protocol,
                            "LOG is a raw capture or binary dump of this protocol");
   cli::add_columns_option(*cmd, args->columns, true);

@@ -1,0 +1,54 @@
+#include "replay_batch_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "cli_values.hpp"
+#include "imutrack/logs/output_file.hpp"
+#include "imutrack/logs/output_paths.hpp"
+#include "imutrack/replay/batch.hpp"
+
+namespace imutrack {
+
+int run_batch_command(const ReplayOptions& options, const BatchArguments& batch) {
+  if (!options.output_path.empty() || !options.at_path.empty() || !options.truth_path.empty() ||
+      !options.segments_path.empty() || !options.protocol.empty()) {
+    throw cli::UsageError(
+        "--batch: each log's truth and segments are found beside it, and the output is the "
+        "table: no -o, --at, --truth, --segments or --protocol (use --table FILE)");
+  }
+  const std::vector<BatchEntry> entries = find_batch_entries(batch.paths);
+  if (!batch.table.empty() && batch.table != "-") {
+    for (const BatchEntry& e : entries) {
+      refuse_output_over_input("--table", batch.table, {e.log_path, e.truth_path});
+    }
+  }
+  const unsigned jobs = batch.jobs ? batch.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<BatchResult> results = run_batch(entries, options, jobs);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::FILE* terminal = batch.table == "-" ? stderr : stdout;
+  std::fprintf(terminal, "%s", batch_table_markdown(results).c_str());
+  const unsigned threads = std::min<unsigned>(jobs, static_cast<unsigned>(results.size()));
+  std::fprintf(terminal, "%zu logs on %u thread%s in %.2f s\n", results.size(), threads,
+               threads == 1 ? "" : "s", wall_s);
+  if (batch.table == "-") {
+    std::fputs(batch_table_csv(results).c_str(), stdout);
+  } else if (!batch.table.empty()) {
+    write_file_replacing(batch.table, batch_table_csv(results));
+  }
+  int failed = 0;
+  for (const BatchResult& r : results) {
+    if (!r.error.empty()) {
+      std::fprintf(stderr, "imutrack replay: %s\n", r.error.c_str());
+      ++failed;
+    }
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace imutrack

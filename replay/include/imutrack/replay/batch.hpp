@@ -1,0 +1,50 @@
+// `imutrack replay --batch`: a whole dataset in one command. Every log that has ground truth
+// beside it is replayed with the same options, on several threads, and the scores come back as
+// one table: per log, then their mean.
+//
+// A dataset is folders of NAME.csv[.gz] sample logs, each with NAME_truth.csv[.gz] beside it and,
+// when there is one, NAME_movement_segments.csv (BROAD's layout). A log without truth is not part
+// of it: there is nothing to score.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "imutrack/replay/replay.hpp"
+
+namespace imutrack {
+
+struct BatchEntry {
+  std::string name;           ///< NAME: the log's file name without .csv[.gz]
+  std::string log_path;       ///< NAME.csv or NAME.csv.gz
+  std::string truth_path;     ///< NAME_truth.csv[.gz]
+  std::string segments_path;  ///< NAME_movement_segments.csv, or empty
+};
+
+/// The logs of a dataset, sorted by name: each path is a folder (its NAME.csv[.gz] that have
+/// truth beside them) or a log (which must have truth beside it). Throws IoError for a path that
+/// does not exist, a log without truth, or when no log with truth is found at all.
+std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths);
+
+struct BatchResult {
+  BatchEntry entry;
+  ReplayReport report;  ///< when error is empty
+  std::string error;    ///< the one-line error that stopped this log's replay, if any
+};
+
+/// Replays every entry with options (its log, truth and segments set per entry; options'
+/// output_path and at_path must be empty) on `jobs` threads (at least 1). The results are in the
+/// entries' order and do not depend on jobs: each replay is the single replay of that log.
+std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
+                                   const ReplayOptions& options, unsigned jobs);
+
+/// The table as CSV: name,samples,mode,rows_scored,total_deg,heading_deg,inclination_deg,
+/// at_rest_pct,accel_rejected_pct,mag_rejected_pct,error, one row per log, then "mean" (of the
+/// logs that were scored). Angles with 3 decimals, as a single replay prints them.
+std::string batch_table_csv(const std::vector<BatchResult>& results);
+
+/// The same table in Markdown, for the terminal.
+std::string batch_table_markdown(const std::vector<BatchResult>& results);
+
+}  // namespace imutrack

@@ -1,0 +1,229 @@
+#include "imutrack/replay/batch.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// NAME for NAME.csv or NAME.csv.gz; empty for any other file name.
+std::string log_name(const std::string& file_name) {
+  for (const std::string suffix : {".csv.gz", ".csv"}) {
+    if (file_name.size() > suffix.size() && file_name.ends_with(suffix)) {
+      return file_name.substr(0, file_name.size() - suffix.size());
+    }
+  }
+  return {};
+}
+
+bool is_companion(const std::string& name) {
+  return name.ends_with("_truth") || name.ends_with("_movement_segments");
+}
+
+// The entry for the log at path, if NAME_truth.csv[.gz] is beside it.
+bool entry_for(const fs::path& path, BatchEntry& entry) {
+  const std::string name = log_name(path.filename().string());
+  if (name.empty() || is_companion(name)) return false;
+  const fs::path dir = path.parent_path();
+  for (const char* ext : {".csv.gz", ".csv"}) {
+    const fs::path truth = dir / (name + "_truth" + ext);
+    if (fs::is_regular_file(truth)) {
+      entry.name = name;
+      entry.log_path = path.string();
+      entry.truth_path = truth.string();
+      const fs::path segments = dir / (name + "_movement_segments.csv");
+      entry.segments_path = fs::is_regular_file(segments) ? segments.string() : "";
+      return true;
+    }
+  }
+  return false;
+}
+
+struct Row {
+  std::string name, mode, error;
+  std::uint64_t samples = 0, scored = 0;
+  double total = NAN, heading = NAN, inclination = NAN;
+  double at_rest = NAN, accel_rejected = NAN, mag_rejected = NAN;
+  bool is_mean = false;
+};
+
+double percent(std::uint64_t part, std::uint64_t whole) {
+  return whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : NAN;
+}
+
+// The per-log rows, then the mean over the logs that were scored.
+std::vector<Row> table_rows(const std::vector<BatchResult>& results) {
+  std::vector<Row> rows;
+  Row mean;  // sums first, then means
+  mean.name = "mean";
+  mean.is_mean = true;
+  mean.total = mean.heading = mean.inclination = 0.0;
+  mean.at_rest = mean.accel_rejected = mean.mag_rejected = 0.0;
+  int scored_logs = 0, flagged_logs = 0;
+  for (const BatchResult& r : results) {
+    Row row;
+    row.name = r.entry.name;
+    row.error = r.error;
+    if (r.error.empty()) {
+      row.samples = r.report.counters.samples;
+      row.mode = tracking_mode_name(r.report.mode);
+      if (r.report.score && r.report.score->rms.count() > 0) {
+        const ReplayScore& s = *r.report.score;
+        row.scored = s.rms.count();
+        row.total = s.rms.total_deg();
+        row.heading = s.rms.heading_deg();
+        row.inclination = s.rms.inclination_deg();
+        mean.samples += row.samples;
+        mean.scored += row.scored;
+        mean.total += row.total;
+        mean.heading += row.heading;
+        mean.inclination += row.inclination;
+        ++scored_logs;
+        if (r.report.mode != TrackingMode::gyro) {
+          row.at_rest = percent(s.at_rest_rows, row.scored);
+          row.accel_rejected = percent(s.accel_rejected_rows, row.scored);
+          row.mag_rejected = r.report.mode == TrackingMode::nine_d
+                                 ? percent(s.mag_rejected_rows, row.scored)
+                                 : NAN;
+          mean.at_rest += row.at_rest;
+          mean.accel_rejected += row.accel_rejected;
+          mean.mag_rejected += std::isnan(row.mag_rejected) ? 0.0 : row.mag_rejected;
+          ++flagged_logs;
+        }
+      }
+    }
+    rows.push_back(row);
+  }
+  const auto average = [](double sum, int n) { return n ? sum / n : NAN; };
+  mean.total = average(mean.total, scored_logs);
+  mean.heading = average(mean.heading, scored_logs);
+  mean.inclination = average(mean.inclination, scored_logs);
+  mean.at_rest = average(mean.at_rest, flagged_logs);
+  mean.accel_rejected = average(mean.accel_rejected, flagged_logs);
+  const bool any_nine_d = std::any_of(rows.begin(), rows.end(),
+                                      [](const Row& r) { return !std::isnan(r.mag_rejected); });
+  mean.mag_rejected = any_nine_d ? average(mean.mag_rejected, flagged_logs) : NAN;
+  rows.push_back(mean);
+  return rows;
+}
+
+// "%.<decimals>f", or empty for NaN (not scored, or not this mode's flag).
+std::string fixed(double v, int decimals) {
+  if (std::isnan(v)) return {};
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+}  // namespace
+
+std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths) {
+  std::vector<BatchEntry> entries;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(p, ec);
+    if (fs::is_directory(status)) {
+      for (const fs::directory_entry& f : fs::directory_iterator(p)) {
+        BatchEntry e;
+        if (f.is_regular_file() && entry_for(f.path(), e)) entries.push_back(e);
+      }
+    } else if (fs::is_regular_file(status)) {
+      BatchEntry e;
+      if (!entry_for(p, e)) {
+        throw IoError::in_file(p,
+                               "--batch: no NAME_truth.csv[.gz] beside this log to score it "
+                               "against");
+      }
+      entries.push_back(e);
+    } else {
+      throw IoError::in_file(p, "--batch: no such file or folder");
+    }
+  }
+  if (entries.empty()) {
+    throw std::invalid_argument(
+        "--batch: no sample log with its truth (NAME.csv[.gz] and NAME_truth.csv[.gz]) found");
+  }
+  std::sort(entries.begin(), entries.end(), [](const BatchEntry& a, const BatchEntry& b) {
+    return a.name != b.name ? a.name < b.name : a.log_path < b.log_path;
+  });
+  return entries;
+}
+
+std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
+                                   const ReplayOptions& options, unsigned jobs) {
+  if (!options.output_path.empty() || !options.at_path.empty()) {
+    throw std::invalid_argument("--batch writes a table, not orientation outputs: no -o or --at");
+  }
+  std::vector<BatchResult> results(entries.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < entries.size();) {
+      BatchResult& r = results[i];
+      r.entry = entries[i];
+      ReplayOptions o = options;
+      o.log_path = r.entry.log_path;
+      o.truth_path = r.entry.truth_path;
+      o.segments_path = r.entry.segments_path;
+      try {
+        r.report = run_replay(o);
+        if (const std::string why = why_nothing_integrated(o, r.report); !why.empty()) {
+          r.error = o.log_path + ": nothing integrated: " + why;
+        }
+      } catch (const std::exception& e) {
+        r.error = e.what();
+      }
+    }
+  };
+  const unsigned threads =
+      static_cast<unsigned>(std::min<std::size_t>(std::max(1u, jobs), entries.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+std::string batch_table_csv(const std::vector<BatchResult>& results) {
+  std::string out =
+      "name,samples,mode,rows_scored,total_deg,heading_deg,inclination_deg,at_rest_pct,"
+      "accel_rejected_pct,mag_rejected_pct,error\n";
+  for (const Row& r : table_rows(results)) {
+    std::string error = r.error;
+    std::replace(error.begin(), error.end(), ',', ';');  // one field, whatever it says
+    out += r.name + "," + std::to_string(r.samples) + "," + r.mode + "," +
+           std::to_string(r.scored) + "," + fixed(r.total, 3) + "," + fixed(r.heading, 3) + "," +
+           fixed(r.inclination, 3) + "," + fixed(r.at_rest, 1) + "," + fixed(r.accel_rejected, 1) +
+           "," + fixed(r.mag_rejected, 1) + "," + error + "\n";
+  }
+  return out;
+}
+
+std::string batch_table_markdown(const std::vector<BatchResult>& results) {
+  std::string out =
+      "| log | mode | rows scored | total ° | heading ° | inclination ° | at rest % | accel "
+      "rejected % | mag rejected % |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Row& r : table_rows(results)) {
+    if (!r.error.empty()) {
+      out += "| " + r.name + " | error: " + r.error + " |||||||\n";
+      continue;
+    }
+    out += "| " + (r.is_mean ? "**mean**" : r.name) + " | " + r.mode + " | " +
+           std::to_string(r.scored) + " | " + fixed(r.total, 3) + " | " + fixed(r.heading, 3) +
+           " | " + fixed(r.inclination, 3) + " | " + fixed(r.at_rest, 1) + " | " +
+           fixed(r.accel_rejected, 1) + " | " + fixed(r.mag_rejected, 1) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace imutrack
