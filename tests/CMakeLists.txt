@@ -10,6 +10,7 @@ add_executable(imutrack_tests
   column_layout_test.cpp
   foreign_csv_cli_test.cpp
   replay_batch_cli_test.cpp
+  replay_formats_cli_test.cpp
   replay_test.cpp
   replay_cli_test.cpp
   xsens_decoder_test.cpp

@@ -29,6 +29,7 @@ struct ReplayArguments {
   std::string calibration;
   std::string columns;  ///< --columns: the log's, or with --protocol ascii the lines'
   BatchArguments batch;
+  std::string format = "csv";
 };
 
 void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
@@ -131,6 +132,16 @@ int run_replay_command(ReplayArguments& args) {
   if (args.batch.jobs != 0 || !args.batch.table.empty()) {
     throw cli::UsageError("-j and --table go with --batch");
   }
+  opt.format = args.format == "jsonl" ? OrientationFormat::jsonl
+               : args.format == "tum" ? OrientationFormat::tum
+                                      : OrientationFormat::csv;
+  if (opt.euler && opt.format == OrientationFormat::tum) {
+    throw cli::UsageError("--euler: the tum format has no room for Euler angles (csv or jsonl)");
+  }
+  if ((opt.rate_hz > 0 || opt.euler || opt.format != OrientationFormat::csv) &&
+      opt.output_path.empty()) {
+    throw cli::UsageError("--rate, --format and --euler shape the output: give -o FILE (or -o -)");
+  }
   if (!opt.at_path.empty() && opt.output_path.empty()) {
     throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
   }
@@ -212,6 +223,18 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_option("--at", o.at_path,
                   "Write the orientation at these times (a CSV with a t_s column), by slerp "
                   "between estimates, instead of at every sample");
+  cmd->add_option("--rate", o.rate_hz,
+                  "Write the orientation on a regular grid at this rate, Hz (the multiples of "
+                  "1/rate within the log), by slerp between estimates, instead of at every sample")
+      ->check(cli::positive_number);
+  cmd->add_option("--format", args->format,
+                  "Output format: csv (the columns above), jsonl (one JSON object per line), tum "
+                  "(t tx ty tz qx qy qz qw, space-separated, for evo)")
+      ->check(CLI::IsMember({"csv", "jsonl", "tum"}))
+      ->default_str("csv");
+  cmd->add_flag("--euler", o.euler,
+                "Add roll_deg,pitch_deg,yaw_deg (Z-Y-X: q = Rz(yaw) Ry(pitch) Rx(roll)) to csv "
+                "and jsonl output");
 
   return [args] { return run_replay_command(*args); };
 }

@@ -1,5 +1,7 @@
 #include "imutrack/replay/replay.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "imutrack/drivers/serial/raw_capture.hpp"
@@ -7,7 +9,7 @@
 #include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
-#include "imutrack/logs/orientation_csv_writer.hpp"
+#include "imutrack/logs/orientation_writer.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
@@ -174,6 +176,12 @@ ReplayReport run_replay(const ReplayOptions& options) {
   if (!options.segments_path.empty() && options.truth_path.empty()) {
     throw std::invalid_argument("--segments needs --truth");
   }
+  if (!(options.rate_hz >= 0) || !std::isfinite(options.rate_hz)) {
+    throw std::invalid_argument("--rate: expected a rate above 0 Hz");
+  }
+  if (options.rate_hz > 0 && !options.at_path.empty()) {
+    throw std::invalid_argument("--rate and --at: give one or the other");
+  }
 
   // Inputs first, so that a missing or malformed input never truncates an existing output file.
   const std::unique_ptr<SampleSource> reader = open_samples(options);
@@ -191,14 +199,20 @@ ReplayReport run_replay(const ReplayOptions& options) {
     for (ImuSample s; reader->next(s);) samples.push_back(s);
     if (!samples.empty()) check_mode_has_readings(options, samples.front());
   }
-  std::unique_ptr<OrientationCsvWriter> writer;
+  std::unique_ptr<OrientationWriter> writer;
   if (!options.output_path.empty()) {
-    writer = std::make_unique<OrientationCsvWriter>(options.output_path);
+    writer =
+        std::make_unique<OrientationWriter>(options.output_path, options.format, options.euler);
   }
 
   EstimateResampler resampler;
   double query_t = 0.0;
   bool query_pending = queries && queries->next(query_t);
+  // --rate: grid time k / rate_hz, from the first multiple at or after the first estimate. Times
+  // are computed from k, not summed, so the grid does not drift.
+  const bool gridded = options.rate_hz > 0;
+  std::int64_t grid_k = 0;
+  const auto grid_time = [&](std::int64_t k) { return static_cast<double>(k) / options.rate_hz; };
   bool first = true;
   const auto consume = [&](const Estimate& e, TrackingMode mode) {
     if (e.status & kStatusRejected) return;
@@ -208,10 +222,22 @@ ReplayReport run_replay(const ReplayOptions& options) {
       report.mode = mode;
       if (scorer) report.alignment = scorer->resolve_alignment(mode);
       first = false;
+      if (gridded) {
+        grid_k = static_cast<std::int64_t>(std::ceil(e.t_s * options.rate_hz));
+        if (grid_time(grid_k) < e.t_s) ++grid_k;  // ceil's rounding
+        query_t = grid_time(grid_k);
+        query_pending = true;
+      }
     }
     resampler.push(e);
     if (scorer) scorer->drain(resampler);
-    if (queries) {
+    if (gridded) {
+      while (query_pending && query_t <= resampler.newest_t()) {
+        if (writer) writer->write(resampler.at(query_t));
+        ++report.rows_written;
+        query_t = grid_time(++grid_k);
+      }
+    } else if (queries) {
       while (query_pending && query_t <= resampler.newest_t()) {
         if (writer) writer->write(resampler.at(query_t));
         ++report.rows_written;
@@ -243,8 +269,8 @@ ReplayReport run_replay(const ReplayOptions& options) {
     report.final_orientation = tracker.estimate().q;
   }
   // Query times after the last estimate cannot be interpolated; they are still answered, so the
-  // output has one row per query.
-  while (query_pending) {
+  // output has one row per query. (The grid of --rate ends at the last estimate.)
+  while (query_pending && !gridded) {
     if (writer) writer->write(EstimateResampler::out_of_range(query_t));
     ++report.rows_written;
     query_pending = queries->next(query_t);

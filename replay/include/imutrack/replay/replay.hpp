@@ -10,6 +10,7 @@
 #include <string>
 
 #include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/logs/orientation_writer.hpp"
 #include "imutrack/logs/sample_source.hpp"
 #include "imutrack/replay/orientation_error.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
@@ -36,8 +37,10 @@ struct ReplayOptions {
   /// Without a protocol: the sample log's columns in order with their units (--columns,
   /// logs/column_layout.hpp); empty: by name (t_s,gx,... or a header recognised).
   std::string columns;
-  std::string output_path;  ///< orientation CSV ("-" for standard output); empty: none
-  TrackerParams tracker;    ///< integrator, bias, gyro matrix, initial orientation, gap limit
+  std::string output_path;  ///< orientation output ("-" for standard output); empty: none
+  OrientationFormat format = OrientationFormat::csv;  ///< of the output (orientation_writer.hpp)
+  bool euler = false;     ///< add roll, pitch, yaw in degrees to csv and jsonl output
+  TrackerParams tracker;  ///< integrator, bias, gyro matrix, initial orientation, gap limit
   /// When set, the bias is the mean gyro over this window of the log (an initial rest), read in a
   /// first pass; it replaces tracker.gyro_bias_rad_s.
   std::optional<TimeWindow> bias_window;
@@ -45,6 +48,9 @@ struct ReplayOptions {
   std::string truth_path;        ///< truth log to score against; empty: no scoring
   std::string segments_path;     ///< score only inside these segments; empty: every valid row
   std::string at_path;  ///< write estimates at these query times instead of at every sample
+  /// When > 0, write estimates on a regular grid at this rate instead of at every sample, Hz: at
+  /// the multiples of 1/rate_hz from the first estimate's time to the last's, by slerp.
+  double rate_hz = 0.0;
   ScoreAlignment alignment = ScoreAlignment::automatic;
   /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), read into
   /// memory first: the most accurate answer, not a causal one. Gyro mode is unaffected.
