@@ -3,7 +3,8 @@
 imutrack_library(replay
   src/orientation_error.cpp
   src/replay.cpp
-  src/batch.cpp)
+  src/batch.cpp
+  src/replay_plot.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       PRIVATE Threads::Threads)

@@ -11,6 +11,7 @@ add_executable(imutrack_tests
   foreign_csv_cli_test.cpp
   replay_batch_cli_test.cpp
   replay_formats_cli_test.cpp
+  replay_plot_test.cpp
   replay_test.cpp
   replay_cli_test.cpp
   xsens_decoder_test.cpp

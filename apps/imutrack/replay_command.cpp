@@ -232,6 +232,9 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "(t tx ty tz qx qy qz qw, space-separated, for evo)")
       ->check(CLI::IsMember({"csv", "jsonl", "tum"}))
       ->default_str("csv");
+  cmd->add_option("--svg", o.svg_path,
+                  "Draw the run as SVG: with --truth the error (total, heading, inclination) "
+                  "against time, else roll, pitch, yaw and the gyro bias; flags shaded");
   cmd->add_flag("--euler", o.euler,
                 "Add roll_deg,pitch_deg,yaw_deg (Z-Y-X: q = Rz(yaw) Ry(pitch) Rx(roll)) to csv "
                 "and jsonl output");

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "imutrack/drivers/serial/raw_capture.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
@@ -10,11 +12,14 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
+#include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/truth_log_reader.hpp"
+#include "imutrack/replay/replay_plot.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
+#include "imutrack/tracker/euler_angles.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 
 namespace imutrack {
@@ -64,6 +69,8 @@ class TruthScorer {
   }
 
   ReplayScore take() { return score_; }
+  /// Each scored row's error also goes to plot (may be null).
+  void plot_into(ReplayPlot* plot) { plot_ = plot; }
 
   /// Resolves an automatic alignment once the tracker's mode is known (before the first score).
   ScoreAlignment resolve_alignment(TrackingMode mode) {
@@ -100,7 +107,15 @@ class TruthScorer {
         score_.world_alignment = (row_.q * e.q.conjugate()).normalized();
       }
     }
-    score_.rms.add(orientation_error(score_.world_alignment * e.q, row_.q));
+    const OrientationError error = orientation_error(score_.world_alignment * e.q, row_.q);
+    score_.rms.add(error);
+    if (plot_) {
+      constexpr double deg = 180.0 / std::numbers::pi;
+      plot_->add(
+          row_.t_s,
+          {error.total_rad * deg, error.heading_rad * deg, error.inclination_rad * deg, 0, 0, 0},
+          e.status);
+    }
     score_.at_rest_rows += (e.status & kStatusAtRest) != 0;
     score_.accel_rejected_rows += (e.status & kStatusAccelRejected) != 0;
     score_.mag_rejected_rows += (e.status & kStatusMagRejected) != 0;
@@ -112,7 +127,24 @@ class TruthScorer {
   TruthSample row_;
   bool pending_ = false;
   ReplayScore score_;
+  ReplayPlot* plot_ = nullptr;
 };
+
+// "walk.csv (9d): RMS error total 1.696°, heading 1.344°, inclination 1.034° over 33617 rows".
+std::string plot_title(const ReplayOptions& options, const ReplayReport& report) {
+  const std::size_t slash = options.log_path.find_last_of('/');
+  std::string title =
+      (slash == std::string::npos ? options.log_path : options.log_path.substr(slash + 1)) + " (" +
+      tracking_mode_name(report.mode) + (options.offline ? ", offline" : "") + ")\n";
+  if (!report.score) return title + "orientation and gyro bias";
+  const RmsErrorAccumulator& rms = report.score->rms;
+  char figures[160];
+  std::snprintf(figures, sizeof figures,
+                "RMS error total %.3f deg, heading %.3f deg, inclination %.3f deg over %llu rows",
+                rms.total_deg(), rms.heading_deg(), rms.inclination_deg(),
+                static_cast<unsigned long long>(rms.count()));
+  return title + figures;
+}
 
 // A mode asked for explicitly needs the readings it corrects with.
 void check_mode_has_readings(const ReplayOptions& options, const ImuSample& first) {
@@ -157,6 +189,12 @@ ReplayReport run_replay(const ReplayOptions& options) {
   refuse_output_over_input(
       "--output", options.output_path,
       {options.log_path, options.truth_path, options.segments_path, options.at_path});
+  refuse_output_over_input(
+      "--svg", options.svg_path,
+      {options.log_path, options.truth_path, options.segments_path, options.at_path});
+  if (!options.svg_path.empty() && options.svg_path == options.output_path) {
+    throw std::invalid_argument("--svg and -o name the same file: " + options.svg_path);
+  }
   ReplayReport report;
   TrackerParams params = options.tracker;
   if (options.bias_window) {
@@ -205,6 +243,13 @@ ReplayReport run_replay(const ReplayOptions& options) {
         std::make_unique<OrientationWriter>(options.output_path, options.format, options.euler);
   }
 
+  std::unique_ptr<ReplayPlot> plot;
+  if (!options.svg_path.empty()) {
+    plot =
+        std::make_unique<ReplayPlot>(scorer ? ReplayPlot::Kind::error : ReplayPlot::Kind::attitude);
+    if (scorer) scorer->plot_into(plot.get());
+  }
+
   EstimateResampler resampler;
   double query_t = 0.0;
   bool query_pending = queries && queries->next(query_t);
@@ -231,6 +276,14 @@ ReplayReport run_replay(const ReplayOptions& options) {
     }
     resampler.push(e);
     if (scorer) scorer->drain(resampler);
+    if (plot && !scorer) {
+      constexpr double deg = 180.0 / std::numbers::pi;
+      const EulerAngles<double> a = euler_angles_zyx(e.q);
+      plot->add(e.t_s,
+                {a.roll_rad * deg, a.pitch_rad * deg, a.yaw_rad * deg, e.bias_rad_s.x() * 1e3,
+                 e.bias_rad_s.y() * 1e3, e.bias_rad_s.z() * 1e3},
+                e.status);
+    }
     if (gridded) {
       while (query_pending && query_t <= resampler.newest_t()) {
         if (writer) writer->write(resampler.at(query_t));
@@ -280,6 +333,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   report.columns_note = reader->columns_note();
 
   if (scorer) report.score = scorer->take();
+  if (plot) write_file_replacing(options.svg_path, plot->svg(plot_title(options, report)));
   return report;
 }
 

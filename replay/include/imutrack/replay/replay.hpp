@@ -51,6 +51,9 @@ struct ReplayOptions {
   /// When > 0, write estimates on a regular grid at this rate instead of at every sample, Hz: at
   /// the multiples of 1/rate_hz from the first estimate's time to the last's, by slerp.
   double rate_hz = 0.0;
+  /// A picture of the run (replay_plot.hpp): the error against time with a truth log, else the
+  /// orientation and bias; empty: none.
+  std::string svg_path;
   ScoreAlignment alignment = ScoreAlignment::automatic;
   /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), read into
   /// memory first: the most accurate answer, not a causal one. Gyro mode is unaffected.
