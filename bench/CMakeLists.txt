@@ -32,6 +32,9 @@ target_compile_definitions(calibration_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJ
 add_executable(allan_bench allan_bench.cpp)
 target_link_libraries(allan_bench PRIVATE imutrack::calibration benchmark::benchmark imutrack_warnings)
 
+add_executable(long_log long_log.cpp)
+target_link_libraries(long_log PRIVATE imutrack::logs imutrack_warnings)
+
 if(IMUTRACK_BUILD_TESTS)
   # Not a measurement: checks that every benchmark still runs (a few iterations each).
   add_test(NAME bench_smoke_integrator

@@ -232,10 +232,13 @@ ReplayReport run_replay(const ReplayOptions& options) {
   if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
   // --offline needs the whole log anyway: read it before the output is opened, so that a bad
   // row leaves an existing output file as it was.
-  std::vector<ImuSample> samples;
+  // Compactly: ForwardBackwardSmoother::kBytesPerSample a sample.
+  ForwardBackwardSmoother smoother(params);
   if (options.offline) {
-    for (ImuSample s; reader->next(s);) samples.push_back(s);
-    if (!samples.empty()) check_mode_has_readings(options, samples.front());
+    for (ImuSample s; reader->next(s);) {
+      if (smoother.size() == 0) check_mode_has_readings(options, s);
+      smoother.add(s);
+    }
   }
   std::unique_ptr<OrientationWriter> writer;
   if (!options.output_path.empty()) {
@@ -302,13 +305,17 @@ ReplayReport run_replay(const ReplayOptions& options) {
     }
   };
   if (options.offline) {
-    const SmoothedRun run = smooth_forward_backward(samples, params);
-    for (const Estimate& e : run.estimates) consume(e, run.mode);
-    report.counters = run.counters;
-    report.gyro_bias_rad_s = run.final_bias;
-    report.last_t_s = run.estimates.empty() ? 0.0 : run.estimates.back().t_s;
-    report.final_orientation =
-        run.estimates.empty() ? report.final_orientation : run.estimates.back().q;
+    Estimate last;
+    bool any = false;
+    smoother.run([&](const Estimate& e) {
+      consume(e, smoother.mode());
+      last = e;
+      any = true;
+    });
+    report.counters = smoother.counters();
+    report.gyro_bias_rad_s = smoother.final_bias();
+    report.last_t_s = any ? last.t_s : 0.0;
+    if (any) report.final_orientation = last.q;
   } else {
     Tracker tracker(params);
     for (ImuSample sample; reader->next(sample);) {

@@ -1,6 +1,7 @@
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fixed_size_products.hpp"
@@ -16,174 +17,47 @@ namespace {
 
 constexpr std::uint32_t kCorrectionFlags =
     kStatusAtRest | kStatusAccelRejected | kStatusMagRejected | kStatusMagReferenceReset;
+// A flag of the smoother's own, cleared before an estimate is handed out: both passes rejected
+// the field here (step 4 holds the heading).
+constexpr std::uint32_t kMagRejectedByBoth = 1u << 31;
+static_assert((kMagRejectedByBoth & (kStatusRejected | kCorrectionFlags)) == 0);
+
+// What has_ holds per sample.
+constexpr std::uint8_t kHasAccel = 1, kHasMag = 2, kForce = 4, kField = 8;
+
+bool refused(std::uint32_t status) {
+  return (status & kStatusRejected) != 0;
+}
 
 // Samples whose rate was integrated over the interval before them (the others start the stream,
 // follow a gap or a resume, or were refused).
-bool integrated(const Estimate& e) {
-  return !(e.status & (kStatusRejected | kStatusFirstSample | kStatusGap | kStatusResumed));
+bool integrated(std::uint32_t status) {
+  return !(status & (kStatusRejected | kStatusFirstSample | kStatusGap | kStatusResumed));
 }
 
-bool refused(const Estimate& e) {
-  return (e.status & kStatusRejected) != 0;
-}
-
-// What the backward pass leaves for the fusion: its bias (in the forward pass's raw units), its
-// uncertainty and its flags; then whether both passes rejected the field here.
-struct BackwardRecord {
-  Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();
-  double bias_sigma_rad_s = 0;
-  std::uint32_t status = 0;
-  bool mag_rejected_by_both = false;
-};
-
-// Step 1, the backward pass. Time t → −t, so it still increases, and body rates negated; the bias
-// of the negated rates is the negated bias (ω = T (−raw − (−b)) = −T (raw − b)). Sample k's rate
-// is held over (t_{k−1}, t_k], so the backward step from t_{k+1} to t_k takes sample k+1's rate.
-std::vector<BackwardRecord> run_backward(const std::vector<ImuSample>& samples,
-                                         const TrackerParams& params, const Tracker& forward) {
-  TrackerParams reverse = params;
-  reverse.mode = forward.mode();
-  reverse.initial_orientation = forward.estimate().q;
-  reverse.gyro_bias_rad_s = -forward.params().gyro_bias_rad_s;
-  Tracker backward(reverse);
-  std::vector<BackwardRecord> records(samples.size());
-  for (std::size_t i = samples.size(); i-- > 0;) {
-    ImuSample s = samples[i];
-    s.t_s = -s.t_s;
-    s.gyro_rad_s = -samples[i + 1 < samples.size() ? i + 1 : i].gyro_rad_s;
-    const Estimate& b = backward.update(s);
-    records[i] = {-b.bias_rad_s, b.bias_sigma_rad_s, b.status};
+// A reading as floats: beyond a float's range, the sign at its limit (still beyond any IMU's,
+// so refused as the live tracker refuses it); NaN and infinities as they are.
+std::array<float, 3> to_float(const Eigen::Vector3d& v) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  std::array<float, 3> f;
+  for (int i = 0; i < 3; ++i) {
+    const double x = v[i];
+    f[i] = static_cast<float>(std::isfinite(x) && std::abs(x) > kMax ? std::copysign(kMax, x) : x);
   }
-  return records;
+  return f;
 }
 
-// The two passes' flags, before steps 3 and 4 set the smoother's own: a rest is one where either
-// pass found it; where both rejected the field, step 4 holds the heading.
-void combine_flags(std::vector<Estimate>& estimates, std::vector<BackwardRecord>& backward) {
-  for (std::size_t i = 0; i < estimates.size(); ++i) {
-    Estimate& f = estimates[i];
-    BackwardRecord& b = backward[i];
-    b.mag_rejected_by_both = (f.status & b.status & kStatusMagRejected) != 0;
-    const std::uint32_t rest = (f.status | b.status) & kStatusAtRest;
-    if (!refused(f)) f.status = (f.status & ~kCorrectionFlags) | rest;
-  }
-}
-
-// Step 1, the fusion by inverse variance. Without bias learning both passes keep the seed.
-void fuse_biases(std::vector<Estimate>& estimates, const std::vector<BackwardRecord>& backward) {
-  for (std::size_t i = 0; i < estimates.size(); ++i) {
-    Estimate& f = estimates[i];
-    const BackwardRecord& b = backward[i];
-    if (!(f.bias_sigma_rad_s > 0) || !(b.bias_sigma_rad_s > 0)) continue;
-    const double wf = 1 / (f.bias_sigma_rad_s * f.bias_sigma_rad_s);
-    const double wb = 1 / (b.bias_sigma_rad_s * b.bias_sigma_rad_s);
-    f.bias_rad_s = (wf * f.bias_rad_s + wb * b.bias_rad_s) / (wf + wb);
-    f.bias_sigma_rad_s = 1 / std::sqrt(wf + wb);
-  }
-}
-
-// Step 2: the gyro alone, with the fused bias. Writes q and omega_rad_s of every estimate that was
-// not refused.
-void integrate_gyro(const std::vector<ImuSample>& samples, const TrackerParams& params,
-                    std::vector<Estimate>& estimates) {
-  std::size_t first = 0;
-  while (first < estimates.size() && refused(estimates[first])) ++first;
-  if (first == estimates.size()) return;
-  GyroIntegrator integrator(params.integrator, estimates[first].q);
-  const bool scaled = params.gyro_matrix != Eigen::Matrix3d::Identity();
-  double previous_t = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    Estimate& e = estimates[i];
-    if (refused(e)) continue;
-    const Eigen::Vector3d raw = samples[i].gyro_rad_s - e.bias_rad_s;
-    e.omega_rad_s = scaled ? detail::times(params.gyro_matrix, raw) : raw;
-    if (integrated(e)) {
-      integrator.step(e.omega_rad_s, samples[i].t_s - previous_t);
-    } else {
-      integrator.forget_previous_interval();
-    }
-    previous_t = samples[i].t_s;
-    e.q = integrator.orientation();
-  }
-}
-
-// One pass of the Butterworth filter over `values` (in place), forwards or backwards, at each
-// sample's own interval (the coefficients are made anew when it changes by more than the live
-// filter's tolerance, 1%).
-void lowpass_in_place(std::vector<Eigen::Vector3d>& values, const std::vector<double>& dt_s,
-                      double tau_s, bool backward) {
-  VectorLowpass filter;
-  double coefficients_dt = 0;
-  const std::size_t n = values.size();
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t i = backward ? n - 1 - j : j;
-    // Backwards, the step into sample i spans sample i+1's interval.
-    const double dt = backward ? dt_s[i + 1 < n ? i + 1 : i] : dt_s[i];
-    if (dt > 0 && std::abs(dt - coefficients_dt) >
-                      DriftCorrectionCoefficients::kIntervalTolerance * coefficients_dt) {
-      filter.set_interval(dt, tau_s);
-      coefficients_dt = dt;
-    }
-    if (coefficients_dt > 0) values[i] = filter.filter(values[i]);
-  }
+Eigen::Vector3d to_double(const std::array<float, 3>& f) {
+  return {f[0], f[1], f[2]};
 }
 
 // The rotation that takes the unit vector e onto +z about a horizontal axis: axis
 // (e_y, −e_x, 0)/ρ, angle θ with cos θ = e_z, so (cos θ/2, axis · sin θ/2) and, with
 // ρ = sin θ = 2 sin θ/2 cos θ/2, the vector part is (e_y, −e_x, 0) / (2 cos θ/2).
-Eigen::Quaterniond level(const Eigen::Vector3d& e) {
+Eigen::Quaterniond level_onto_z(const Eigen::Vector3d& e) {
   const double c = std::sqrt(std::max(0.5 * (1 + e.z()), 0.0));
   if (c < 1e-6) return Eigen::Quaterniond(0, 1, 0, 0);  // upside down: any horizontal axis
   return Eigen::Quaterniond(c, 0.5 * e.y() / c, -0.5 * e.x() / c, 0);
-}
-
-// Step 3. The specific force in the gyro's frame, filtered both ways, is turned up by a running
-// levelling rotation L: each sample, L ← level(L f) ⊗ L, and the estimate becomes L ⊗ q.
-void correct_inclination(const std::vector<ImuSample>& samples, const TrackerParams& params,
-                         std::vector<Estimate>& estimates) {
-  std::vector<std::size_t> index;  // samples with a usable reading
-  std::vector<Eigen::Vector3d> force;
-  std::vector<double> dt;
-  double previous_t = samples.front().t_s;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto& a = samples[i].accel_m_s2;
-    if (refused(estimates[i]) || !a) continue;
-    const Eigen::Vector3d body = detail::times(params.accel_matrix, *a - params.accel_bias);
-    if (!within_range(body, params.max_specific_force_m_s2)) continue;  // as the live filter
-    index.push_back(i);
-    force.push_back(detail::times(estimates[i].q.toRotationMatrix(), body));
-    dt.push_back(samples[i].t_s - previous_t);
-    previous_t = samples[i].t_s;
-  }
-  if (index.empty()) return;
-  lowpass_in_place(force, dt, params.drift.tau_accel_s, false);
-  lowpass_in_place(force, dt, params.drift.tau_accel_s, true);
-
-  const DriftCorrectionParams& p = params.drift;
-  const DriftCorrectionCoefficients limits(p);  // the live filter's test of the force's norm
-  Eigen::Quaterniond leveling = Eigen::Quaterniond::Identity();
-  double rejected_s = 0;
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    Estimate& e = estimates[i];
-    if (refused(e)) continue;
-    if (next < index.size() && index[next] == i) {
-      const Eigen::Vector3d& f = force[next];
-      const bool accelerating = limits.accelerating(f);
-      if (accelerating && rejected_s < p.accel_reject_max_s) {
-        rejected_s += dt[next];
-        e.status |= kStatusAccelRejected;
-      } else {
-        if (!accelerating) rejected_s = 0;
-        if (f.squaredNorm() > 0) {
-          leveling = s3::compose(level(s3::rotate(leveling, f).normalized()), leveling);
-          leveling.normalize();
-        }
-      }
-      ++next;
-    }
-    e.q = s3::compose(leveling, e.q);
-  }
 }
 
 double wrap_angle(double a) {
@@ -191,78 +65,315 @@ double wrap_angle(double a) {
   return a > pi ? a - 2 * pi : a < -pi ? a + 2 * pi : a;
 }
 
-// Step 4 (9D). ψ of each field reading, filtered forwards then backwards over τ_mag; held (gain 0)
-// where both passes rejected the field, for at most mag_reject_max_s at a time.
-void correct_heading(const std::vector<ImuSample>& samples, const TrackerParams& params,
-                     const std::vector<BackwardRecord>& backward,
-                     std::vector<Estimate>& estimates) {
-  std::vector<std::size_t> index;
-  std::vector<double> psi, dt;
-  std::vector<bool> disturbed;
-  double previous_t = samples.front().t_s;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto& raw = samples[i].mag_uT;
-    if (refused(estimates[i]) || !raw) continue;
-    const Eigen::Vector3d m = detail::times(params.mag_matrix, *raw - params.mag_bias);
-    if (!within_range(m, params.max_field_uT)) continue;  // as the live filter
-    const Eigen::Vector3d world = s3::rotate(estimates[i].q, m);
-    if (!(world.x() * world.x() + world.y() * world.y() > 0)) continue;
-    index.push_back(i);
-    psi.push_back(std::atan2(world.x(), world.y()));
-    dt.push_back(samples[i].t_s - previous_t);
-    disturbed.push_back(backward[i].mag_rejected_by_both);
-    previous_t = samples[i].t_s;
+// The intervals between the samples that have `bit`, in order: dt of the first is from the
+// log's first sample. forward(i, dt) and backward(i, dt) visit them; backwards, the step into a
+// sample spans the interval of the one after it (and the last one's own).
+template <typename Times, typename Has, typename Visit>
+void forward_over(const Times& t, const Has& has, std::uint8_t bit, Visit&& visit) {
+  double previous = t.empty() ? 0 : t.front();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(has[i] & bit)) continue;
+    visit(i, t[i] - previous);
+    previous = t[i];
   }
-  if (index.empty()) return;
-  const DriftCorrectionParams& p = params.drift;
-  for (const bool reverse : {false, true}) {
-    const std::size_t n = psi.size();
-    double d = psi[reverse ? n - 1 : 0], rejected_s = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t k = reverse ? n - 1 - j : j;
-      const double step = reverse ? dt[k + 1 < n ? k + 1 : k] : dt[k];
-      double gain = detail::lowpass_gain(step, p.tau_mag_s);
-      if (disturbed[k] && rejected_s < p.mag_reject_max_s) {
-        rejected_s += step;
-        gain = 0;
-        estimates[index[k]].status |= kStatusMagRejected;
-      } else if (!disturbed[k]) {
-        rejected_s = 0;
-      }
-      d = wrap_angle(d + gain * wrap_angle(psi[k] - d));
-      psi[k] = d;
-    }
-  }
-  // Between readings the last heading correction holds.
-  double d = psi.front();
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (refused(estimates[i])) continue;
-    if (next < index.size() && index[next] == i) d = psi[next++];
-    estimates[i].q =
-        s3::compose(s3::exp_half<double>(Eigen::Vector3d(0, 0, 0.5 * d)), estimates[i].q);
+}
+
+template <typename Times, typename Has, typename Visit>
+void backward_over(const Times& t, const Has& has, std::uint8_t bit, Visit&& visit) {
+  std::size_t i = t.size();
+  while (i > 0 && !(has[i - 1] & bit)) --i;
+  if (i == 0) return;
+  std::size_t current = i - 1;
+  // The last one steps over its own interval.
+  std::size_t before = current;
+  while (before > 0 && !(has[before - 1] & bit)) --before;
+  double dt = t[current] - (before > 0 ? t[before - 1] : t.front());
+  for (;;) {
+    visit(current, dt);
+    std::size_t previous = current;
+    while (previous > 0 && !(has[previous - 1] & bit)) --previous;
+    if (previous == 0) return;
+    dt = t[current] - t[previous - 1];
+    current = previous - 1;
   }
 }
 
 }  // namespace
 
+void ForwardBackwardSmoother::add(const ImuSample& s) {
+  t_s_.push_back(s.t_s);
+  gyro_.push_back(to_float(s.gyro_rad_s));
+  accel_.push_back(s.accel_m_s2 ? to_float(*s.accel_m_s2) : Float3{});
+  mag_.push_back(s.mag_uT ? to_float(*s.mag_uT) : Float3{});
+  has_.push_back(
+      static_cast<std::uint8_t>((s.accel_m_s2 ? kHasAccel : 0) | (s.mag_uT ? kHasMag : 0)));
+}
+
+ImuSample ForwardBackwardSmoother::sample(std::size_t i) const {
+  ImuSample s;
+  s.t_s = t_s_[i];
+  s.gyro_rad_s = to_double(gyro_[i]);
+  if (has_[i] & kHasAccel) s.accel_m_s2 = to_double(accel_[i]);
+  if (has_[i] & kHasMag) s.mag_uT = to_double(mag_[i]);
+  return s;
+}
+
+// The live tracker forward, its bias, σ and flags kept per sample (or, in gyro mode, its
+// estimates handed out).
+void ForwardBackwardSmoother::forward_pass(const std::function<void(const Estimate&)>* emit) {
+  Tracker forward(params_);
+  bool first = true;
+  for (std::size_t i = 0; i < size(); ++i) {
+    const Estimate& e = forward.update(sample(i));
+    if (emit) {
+      (*emit)(e);
+      continue;
+    }
+    bias_[i] = to_float(e.bias_rad_s);
+    sigma_[i] = static_cast<float>(e.bias_sigma_rad_s);
+    status_[i] = e.status;
+    if (first && !refused(e.status)) {
+      first_q_ = e.q;
+      first = false;
+    }
+  }
+  counters_ = forward.counters();
+  mode_ = forward.mode();
+  final_bias_ = forward.params().gyro_bias_rad_s;
+  backward_seed_bias_ = forward.params().gyro_bias_rad_s;
+  backward_start_ = forward.estimate().q;
+}
+
+// Step 1. Time t → −t, so it still increases, and body rates negated; the bias of the negated
+// rates is the negated bias (ω = T (−raw − (−b)) = −T (raw − b)). Sample k's rate is held over
+// (t_{k−1}, t_k], so the backward step from t_{k+1} to t_k takes sample k+1's rate. Each sample's
+// flags and bias are fused with the forward pass's as the backward pass reaches it: a rest is
+// one where either pass found it; the biases by inverse variance,
+// b = (b_f/σ_f² + b_b/σ_b²) / (1/σ_f² + 1/σ_b²).
+void ForwardBackwardSmoother::backward_pass() {
+  TrackerParams reverse = params_;
+  reverse.mode = mode_;
+  reverse.initial_orientation = backward_start_;
+  reverse.gyro_bias_rad_s = -backward_seed_bias_;
+  Tracker backward(reverse);
+  for (std::size_t i = size(); i-- > 0;) {
+    ImuSample s = sample(i);
+    s.t_s = -s.t_s;
+    s.gyro_rad_s = -to_double(gyro_[i + 1 < size() ? i + 1 : i]);
+    const Estimate& b = backward.update(s);
+    std::uint32_t& status = status_[i];
+    const bool both_rejected = (status & b.status & kStatusMagRejected) != 0;
+    if (!refused(status)) {
+      status = (status & ~kCorrectionFlags) | ((status | b.status) & kStatusAtRest);
+    }
+    if (both_rejected) status |= kMagRejectedByBoth;
+    const double sigma_f = sigma_[i], sigma_b = b.bias_sigma_rad_s;
+    if (sigma_f > 0 && sigma_b > 0) {  // without bias learning both passes keep the seed
+      const double wf = 1 / (sigma_f * sigma_f), wb = 1 / (sigma_b * sigma_b);
+      bias_[i] = to_float((wf * to_double(bias_[i]) - wb * b.bias_rad_s) / (wf + wb));
+      sigma_[i] = static_cast<float>(1 / std::sqrt(wf + wb));
+    }
+  }
+}
+
+// Step 2: the gyro alone, with the fused bias, from the forward pass's first orientation.
+// visit(i, q, omega) for every sample not refused.
+template <typename Visit>
+void ForwardBackwardSmoother::integrate_gyro(Visit&& visit) const {
+  GyroIntegrator integrator(params_.integrator, first_q_);
+  const bool scaled = params_.gyro_matrix != Eigen::Matrix3d::Identity();
+  double previous_t = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (refused(status_[i])) continue;
+    const Eigen::Vector3d raw = to_double(gyro_[i]) - to_double(bias_[i]);
+    const Eigen::Vector3d omega = scaled ? detail::times(params_.gyro_matrix, raw) : raw;
+    if (integrated(status_[i])) {
+      integrator.step(omega, t_s_[i] - previous_t);
+    } else {
+      integrator.forget_previous_interval();
+    }
+    previous_t = t_s_[i];
+    visit(i, integrator.orientation(), omega);
+  }
+}
+
+// Step 3, first half: the specific force in the gyro's frame, low-passed forward and then
+// backward (the live filter's Butterworth over τ_accel, made anew when the interval changes by
+// more than its tolerance).
+void ForwardBackwardSmoother::filter_force() {
+  integrate_gyro([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d&) {
+    if (!(has_[i] & kHasAccel)) return;
+    const Eigen::Vector3d body =
+        detail::times(params_.accel_matrix, to_double(accel_[i]) - params_.accel_bias);
+    if (!within_range(body, params_.max_specific_force_m_s2)) return;  // as the live filter
+    force_[i] = to_float(detail::times(q.toRotationMatrix(), body));
+    has_[i] |= kForce;
+  });
+  for (const bool reverse : {false, true}) {
+    VectorLowpass filter;
+    double coefficients_dt = 0;
+    const auto step = [&](std::size_t i, double dt) {
+      if (dt > 0 && std::abs(dt - coefficients_dt) >
+                        DriftCorrectionCoefficients::kIntervalTolerance * coefficients_dt) {
+        filter.set_interval(dt, params_.drift.tau_accel_s);
+        coefficients_dt = dt;
+      }
+      if (coefficients_dt > 0) force_[i] = to_float(filter.filter(to_double(force_[i])));
+    };
+    if (reverse) {
+      backward_over(t_s_, has_, kForce, step);
+    } else {
+      forward_over(t_s_, has_, kForce, step);
+    }
+  }
+}
+
+// Step 3, second half: a running levelling rotation L turns the filtered force up, each usable
+// sample L ← level(L f) ⊗ L (held while the force's norm says the sensor accelerates, for at most
+// accel_reject_max_s); visit(i, L ⊗ q) for every sample not refused. Deterministic: each call
+// gives the same orientations.
+void ForwardBackwardSmoother::level(
+    const std::function<void(std::size_t, const Eigen::Quaterniond&)>& visit) {
+  const DriftCorrectionParams& p = params_.drift;
+  const DriftCorrectionCoefficients limits(p);  // the live filter's test of the force's norm
+  Eigen::Quaterniond leveling = Eigen::Quaterniond::Identity();
+  double rejected_s = 0, previous_force_t = t_s_.empty() ? 0 : t_s_.front();
+  integrate_gyro([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d&) {
+    if (has_[i] & kForce) {
+      const double dt = t_s_[i] - previous_force_t;
+      previous_force_t = t_s_[i];
+      const Eigen::Vector3d f = to_double(force_[i]);
+      const bool accelerating = limits.accelerating(f);
+      if (accelerating && rejected_s < p.accel_reject_max_s) {
+        rejected_s += dt;
+        status_[i] |= kStatusAccelRejected;
+      } else {
+        if (!accelerating) rejected_s = 0;
+        if (f.squaredNorm() > 0) {
+          leveling = s3::compose(level_onto_z(s3::rotate(leveling, f).normalized()), leveling);
+          leveling.normalize();
+        }
+      }
+    }
+    visit(i, s3::compose(leveling, q));
+  });
+}
+
+// Step 4 (9D), after a levelling pass has written psi_: ψ filtered forwards then backwards over
+// τ_mag; held (gain 0) where both passes rejected the field, for at most mag_reject_max_s.
+void ForwardBackwardSmoother::filter_heading() {
+  const DriftCorrectionParams& p = params_.drift;
+  for (const bool reverse : {false, true}) {
+    bool started = false;
+    double d = 0, rejected_s = 0;
+    const auto step = [&](std::size_t i, double dt) {
+      if (!started) {
+        d = psi_[i];
+        started = true;
+      }
+      double gain = detail::lowpass_gain(dt, p.tau_mag_s);
+      const bool disturbed = (status_[i] & kMagRejectedByBoth) != 0;
+      if (disturbed && rejected_s < p.mag_reject_max_s) {
+        rejected_s += dt;
+        gain = 0;
+        status_[i] |= kStatusMagRejected;
+      } else if (!disturbed) {
+        rejected_s = 0;
+      }
+      d = wrap_angle(d + gain * wrap_angle(psi_[i] - d));
+      psi_[i] = static_cast<float>(d);
+    };
+    if (reverse) {
+      backward_over(t_s_, has_, kField, step);
+    } else {
+      forward_over(t_s_, has_, kField, step);
+    }
+  }
+}
+
+void ForwardBackwardSmoother::run(const std::function<void(const Estimate&)>& emit) {
+  if (size() == 0) return;
+  bias_.resize(size());
+  sigma_.resize(size());
+  status_.resize(size());
+  forward_pass(nullptr);
+  if (mode_ != TrackingMode::six_d && mode_ != TrackingMode::nine_d) {
+    // Gyro mode needs no smoothing: the forward pass, run again, is the answer.
+    forward_pass(&emit);
+    return;
+  }
+  backward_pass();
+  force_.resize(size());
+  filter_force();
+  const bool nine_d = mode_ == TrackingMode::nine_d;
+  if (nine_d) {
+    psi_.resize(size());
+    level([&](std::size_t i, const Eigen::Quaterniond& q) {
+      if (!(has_[i] & kHasMag)) return;
+      const Eigen::Vector3d m =
+          detail::times(params_.mag_matrix, to_double(mag_[i]) - params_.mag_bias);
+      if (!within_range(m, params_.max_field_uT)) return;  // as the live filter
+      const Eigen::Vector3d world = s3::rotate(q, m);
+      if (!(world.x() * world.x() + world.y() * world.y() > 0)) return;
+      psi_[i] = static_cast<float>(std::atan2(world.x(), world.y()));
+      has_[i] |= kField;
+    });
+    filter_heading();
+  }
+  // The last pass: levelled again (the same rotations), turned by the heading correction (held
+  // between readings), and handed out. status_ already has the levelling pass's flags, which the
+  // repeat sets again.
+  Estimate e;
+  double heading = 0;
+  bool heading_known = false;
+  std::size_t next = 0;
+  const auto emit_refused_until = [&](std::size_t end) {
+    for (; next < end; ++next) {
+      Estimate r = e;
+      r.t_s = t_s_[next];
+      r.status = status_[next] & ~kMagRejectedByBoth;
+      r.sequence = next;
+      emit(r);
+    }
+  };
+  // ψ of the first reading holds until then (as in the forward filter's start).
+  for (std::size_t i = 0; nine_d && i < size() && !heading_known; ++i) {
+    if (has_[i] & kField) {
+      heading = psi_[i];
+      heading_known = true;
+    }
+  }
+  level([&](std::size_t i, const Eigen::Quaterniond& q) {
+    emit_refused_until(i);
+    if (nine_d && (has_[i] & kField)) heading = psi_[i];
+    e.t_s = t_s_[i];
+    e.q = nine_d ? s3::compose(s3::exp_half<double>(Eigen::Vector3d(0, 0, 0.5 * heading)), q) : q;
+    const Eigen::Vector3d raw = to_double(gyro_[i]) - to_double(bias_[i]);
+    e.omega_rad_s = params_.gyro_matrix != Eigen::Matrix3d::Identity()
+                        ? detail::times(params_.gyro_matrix, raw)
+                        : raw;
+    e.bias_rad_s = to_double(bias_[i]);
+    e.bias_sigma_rad_s = sigma_[i];
+    e.inclination_error_deg = 0;
+    e.heading_error_deg = 0;
+    e.status = status_[i] & ~kMagRejectedByBoth;
+    e.sequence = i;
+    emit(e);
+    next = i + 1;
+  });
+  emit_refused_until(size());
+}
+
 SmoothedRun smooth_forward_backward(const std::vector<ImuSample>& samples,
                                     const TrackerParams& params) {
+  ForwardBackwardSmoother smoother(params);
+  for (const ImuSample& s : samples) smoother.add(s);
   SmoothedRun run;
   run.estimates.reserve(samples.size());
-  Tracker forward(params);
-  for (const auto& s : samples) run.estimates.push_back(forward.update(s));
-  run.counters = forward.counters();
-  run.mode = forward.mode();
-  run.final_bias = forward.params().gyro_bias_rad_s;
-  if (run.mode != TrackingMode::six_d && run.mode != TrackingMode::nine_d) return run;
-
-  std::vector<BackwardRecord> backward = run_backward(samples, params, forward);
-  combine_flags(run.estimates, backward);
-  fuse_biases(run.estimates, backward);
-  integrate_gyro(samples, params, run.estimates);
-  correct_inclination(samples, params, run.estimates);
-  if (run.mode == TrackingMode::nine_d) correct_heading(samples, params, backward, run.estimates);
+  smoother.run([&](const Estimate& e) { run.estimates.push_back(e); });
+  run.counters = smoother.counters();
+  run.mode = smoother.mode();
+  run.final_bias = smoother.final_bias();
   return run;
 }
 

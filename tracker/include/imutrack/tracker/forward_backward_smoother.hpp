@@ -19,8 +19,21 @@
 //
 // Each step is a filter of the live tracker's run both ways, so the defaults and their meaning are
 // the live ones. VQF's offline estimator is built on the same idea (Laidig & Seel 2023).
+//
+// Memory: the smoother keeps kBytesPerSample per sample, whatever the log's length: the time as
+// a double, the readings as floats (24-bit mantissas: more than any IMU's 16-bit samples), and
+// per sample the fused bias, its σ, the flags, the specific force of step 3 and the heading
+// disagreement of step 4, all as floats (the arithmetic is in double). The orientation of steps
+// 2 and 3 is not kept: each later pass integrates the gyro again (the same inputs, the same
+// orientation to the last bit), and the estimates are handed out one by one as the last pass
+// makes them. A day at 1 kHz (86.4 million samples) needs about 7 GB.
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
 #include <vector>
 
 #include "imutrack/tracker/estimate.hpp"
@@ -29,18 +42,72 @@
 
 namespace imutrack {
 
+class ForwardBackwardSmoother {
+ public:
+  /// Bytes kept per sample added (see above).
+  static constexpr std::size_t kBytesPerSample = 8 + 3 * 12 + 1 + 12 + 4 + 4 + 12 + 4;
+
+  explicit ForwardBackwardSmoother(TrackerParams params) : params_(std::move(params)) {}
+
+  /// Keeps a sample (time increasing) for the passes. Readings beyond a float's range keep their
+  /// sign at its limit, so the passes refuse them as the live tracker does.
+  void add(const ImuSample& sample);
+  std::size_t size() const { return t_s_.size(); }
+
+  /// Runs the passes and hands each sample's estimate to emit, in order; once. In gyro mode the
+  /// forward pass is handed out as it is (there is nothing to smooth against). bias_rad_s and
+  /// bias_sigma_rad_s are the fused ones; kStatusAtRest is set where either pass found a rest,
+  /// kStatusAccelRejected and kStatusMagRejected where the smoother held off. A refused sample
+  /// gets its refusal flag and the estimate before it; inclination_error_deg and
+  /// heading_error_deg, which describe the live filter, are 0.
+  void run(const std::function<void(const Estimate&)>& emit);
+
+  const TrackerCounters& counters() const { return counters_; }  ///< of the forward pass
+  TrackingMode mode() const { return mode_; }
+  const Eigen::Vector3d& final_bias() const { return final_bias_; }  ///< forward, raw units
+
+ private:
+  using Float3 = std::array<float, 3>;
+  ImuSample sample(std::size_t i) const;
+  void forward_pass(const std::function<void(const Estimate&)>* emit);
+  void backward_pass();
+  template <typename Visit>
+  void integrate_gyro(Visit&& visit) const;
+  void filter_force();
+  void level(const std::function<void(std::size_t, const Eigen::Quaterniond&)>& visit);
+  void filter_heading();
+
+  TrackerParams params_;
+  // The samples, in deques: they grow without a reallocation's copy (a vector's would need the
+  // old and the new array at once, up to three times the log).
+  std::deque<double> t_s_;
+  std::deque<Float3> gyro_, accel_, mag_;
+  std::deque<std::uint8_t> has_;  ///< kHasAccel, kHasMag; kForce, kField once found usable
+  // Per sample, the passes' results.
+  std::vector<Float3> bias_;
+  std::vector<float> sigma_;
+  std::vector<std::uint32_t> status_;
+  std::vector<Float3> force_;  ///< step 3: the specific force in the gyro's frame, filtered
+  std::vector<float> psi_;     ///< step 4: the heading disagreement, filtered, rad
+
+  TrackerCounters counters_;
+  TrackingMode mode_ = TrackingMode::gyro;
+  Eigen::Vector3d final_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d backward_seed_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond backward_start_ = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond first_q_ = Eigen::Quaterniond::Identity();  ///< forward, first unrefused
+};
+
 struct SmoothedRun {
-  /// One per sample, in order; refused samples keep the forward pass's estimate and flags.
-  /// bias_rad_s and bias_sigma_rad_s are the fused ones; kStatusAtRest is set where either pass
-  /// found a rest, kStatusAccelRejected and kStatusMagRejected where the smoother held off.
+  /// One per sample, in order (see ForwardBackwardSmoother::run).
   std::vector<Estimate> estimates;
   TrackerCounters counters;  ///< of the forward pass
   TrackingMode mode = TrackingMode::gyro;
   Eigen::Vector3d final_bias = Eigen::Vector3d::Zero();  ///< forward pass, raw units
 };
 
-/// Smooths `samples` (time increasing) with `params`. In gyro mode the forward pass is returned
-/// as it is (there is nothing to smooth against).
+/// Smooths `samples` (time increasing) with `params`, all estimates kept: for tests and short
+/// logs (replay streams through ForwardBackwardSmoother instead).
 SmoothedRun smooth_forward_backward(const std::vector<ImuSample>& samples,
                                     const TrackerParams& params);
 
