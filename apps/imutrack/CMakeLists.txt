@@ -18,7 +18,8 @@ add_executable(imutrack
   allan_command.cpp
   calibrate_command.cpp
   calibrate_multipos_command.cpp
-  calibrate_mag_command.cpp)
+  calibrate_mag_command.cpp
+  watch_command.cpp)
 # The demo plays a bundled recording: installed under share/imutrack, else from the source tree.
 target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(imutrack PRIVATE

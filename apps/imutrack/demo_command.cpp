@@ -28,6 +28,7 @@ struct DemoArguments {
   std::string protocol = "mip";
   double seconds = 5.0;
   double start_s = 12.5;  ///< the default recording rests until 12.9 s: start near its motion
+  std::string listen = "127.0.0.1:0";  ///< where the daemon listens (port 0: any free one)
 };
 
 // Runs the command as its arguments say; the options above only fill them in.
@@ -56,7 +57,7 @@ int run_demo(DemoArguments& a) {
   daemon::DaemonConfig config;
   config.device = emulator.link_path;
   config.protocol = a.protocol;
-  config.listen = "127.0.0.1:0";
+  config.listen = a.listen;
   daemon::Daemon d(config);
 
   std::atomic<bool> stop{false};
@@ -136,6 +137,9 @@ std::function<int()> add_demo_command(CLI::App& app) {
   cmd->add_option("--seconds", a->seconds, "How long to show the live line")
       ->check(cli::positive_number)
       ->default_val(5.0);
+  cmd->add_option("--listen", a->listen,
+                  "Where the daemon listens, for other clients such as imutrack watch "
+                  "(default: a free loopback port)");
 
   return [a] { return run_demo(*a); };
 }

@@ -19,6 +19,7 @@
 #include "probe_command.hpp"
 #include "replay_command.hpp"
 #include "run_command.hpp"
+#include "watch_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"imutrack: IMU orientation tracking on S³"};
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   actions["capture"] = imutrack::add_capture_command(app);
   actions["run"] = imutrack::add_run_command(app);
   actions["demo"] = imutrack::add_demo_command(app);
+  actions["watch"] = imutrack::add_watch_command(app);
   actions["allan"] = imutrack::add_allan_command(app);
   actions["calibrate"] = imutrack::add_calibrate_command(app);
 

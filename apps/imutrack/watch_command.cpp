@@ -1,0 +1,179 @@
+#include "watch_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "cli_values.hpp"
+#include "imutrack/daemon/protocol_client.hpp"
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/tracker/status_names.hpp"
+#include "number_validators.hpp"
+
+namespace imutrack {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct WatchArguments {
+  std::string address = "127.0.0.1:2948";
+  double rate_hz = 4;  ///< estimates a second the daemon sends
+  int count = 0;       ///< stop after this many estimates; 0: never
+  double seconds = 0;  ///< stop after this long; 0: never
+  bool json = false;   ///< pass the daemon's lines through
+};
+
+double number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
+}
+
+double element(const nlohmann::json& j, const char* key, std::size_t i) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_array() && i < it->size() && (*it)[i].is_number()
+             ? (*it)[i].get<double>()
+             : NAN;
+}
+
+// One screen: the estimate (ATT) and what the daemon last said of its device (DEVICE).
+std::string render(const std::string& address, const nlohmann::json& att,
+                   const nlohmann::json& device) {
+  char text[2048];
+  std::string s;
+  const auto line = [&](const char* format, auto... values) {
+    std::snprintf(text, sizeof text, format, values...);
+    s += text;
+    s += '\n';
+  };
+  std::string where = "device ?";
+  if (device.is_object()) {
+    where = "device " + device.value("path", std::string("?")) + " (" +
+            device.value("protocol", std::string("?")) + "), " +
+            (device.value("connected", false) ? "connected" : "not connected");
+  }
+  line("imutrack watch %s    %s", address.c_str(), where.c_str());
+  const std::string mode =
+      device.is_object() && device.contains("tracker") ? device["tracker"].value("mode", "?") : "?";
+  line("time    %12.3f s     rate %8.2f Hz    mode %s", number(att, "time"),
+       device.is_object() ? number(device, "rate_hz") : NAN, mode.c_str());
+  line("roll    %9.2f deg    pitch %8.2f deg    yaw %8.2f deg", number(att, "roll"),
+       number(att, "pitch"), number(att, "yaw"));
+  line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", element(att, "q", 0), element(att, "q", 1),
+       element(att, "q", 2), element(att, "q", 3));
+  line("omega   x %9.5f  y %9.5f  z %9.5f rad/s", element(att, "omega", 0),
+       element(att, "omega", 1), element(att, "omega", 2));
+  line("bias    x %9.5f  y %9.5f  z %9.5f rad/s  (1 sigma %.5f)", element(att, "bias", 0),
+       element(att, "bias", 1), element(att, "bias", 2), number(att, "bias_sigma"));
+  line("accel and field disagree by   inclination %6.2f deg   heading %7.2f deg",
+       number(att, "inclination_error"), number(att, "heading_error"));
+  const auto status = static_cast<std::uint32_t>(att.value("status", 0));
+  line("status  %u: %s", status, status_names(status).c_str());
+  if (device.is_object()) {
+    const nlohmann::json& decoder =
+        device.contains("decoder") ? device["decoder"] : nlohmann::json{};
+    line(
+        "samples %llu   reconnects %llu   out of order %llu   frames %llu   checksum errors "
+        "%llu   bytes skipped %llu",
+        device.value("samples", 0ull), device.value("reconnects", 0ull),
+        device.value("out_of_order", 0ull), decoder.value("frames", 0ull),
+        decoder.value("checksum_errors", 0ull), decoder.value("bytes_skipped", 0ull));
+    const bool recording = device.contains("recording") && device["recording"].is_object() &&
+                           device["recording"].value("record", nlohmann::json()).is_string();
+    line("clients %llu   dropped lines %llu   recording %s", device.value("clients", 0ull),
+         device.value("dropped_lines", 0ull),
+         recording ? device["recording"]["record"].get<std::string>().c_str() : "off");
+  }
+  return s;
+}
+
+int run_watch(const WatchArguments& a) {
+  const bool terminal = ::isatty(STDOUT_FILENO) != 0 && !a.json;
+  const auto start = Clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const auto done = [&](int shown) {
+    return (a.count > 0 && shown >= a.count) || (a.seconds > 0 && elapsed() >= a.seconds);
+  };
+  int shown = 0;
+  bool said_waiting = false;
+  char watch[96];
+  std::snprintf(watch, sizeof watch, "?WATCH={\"enable\":true,\"rate\":%g};\n", a.rate_hz);
+  while (!done(shown)) {
+    std::unique_ptr<daemon::ProtocolClient> client;
+    try {
+      client = std::make_unique<daemon::ProtocolClient>(a.address, 0, 1.0);
+      client->send(watch);
+      said_waiting = false;
+    } catch (const IoError& e) {
+      // The daemon is not (or no longer) there: say so once, and keep trying.
+      if (!said_waiting) std::fprintf(stderr, "imutrack watch: %s; retrying\n", e.what());
+      said_waiting = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    nlohmann::json device;
+    double next_device_poll = 0;
+    double last_line = elapsed();
+    try {
+      while (!done(shown)) {
+        if (elapsed() >= next_device_poll) {
+          client->send("?DEVICE;\n");
+          next_device_poll = elapsed() + 1.0;
+        }
+        const std::string text = client->line(0.2);
+        if (text.empty()) {
+          // Silence for long after asking for the device every second: the daemon is gone.
+          if (elapsed() - last_line > 3.0) throw IoError(a.address + ": the daemon went quiet");
+          continue;
+        }
+        last_line = elapsed();
+        if (a.json) {
+          std::printf("%s\n", text.c_str());
+          std::fflush(stdout);
+          if (text.find("\"class\":\"ATT\"") != std::string::npos) ++shown;
+          continue;
+        }
+        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        if (!j.is_object()) continue;
+        if (j.value("class", "") == "DEVICE") device = j;
+        if (j.value("class", "") != "ATT") continue;
+        const std::string screen = render(a.address, j, device);
+        // On a terminal, home the cursor and clear below: the block is redrawn in place.
+        std::printf("%s%s%s", terminal ? "\x1b[H\x1b[J" : "", screen.c_str(), terminal ? "" : "\n");
+        std::fflush(stdout);
+        ++shown;
+      }
+    } catch (const IoError& e) {
+      std::fprintf(stderr, "imutrack watch: %s; reconnecting\n", e.what());
+      said_waiting = true;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_watch_command(CLI::App& app) {
+  auto a = std::make_shared<WatchArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "watch", "Show a running daemon's live orientation, rates, flags and device state");
+  cmd->add_option("ADDR", a->address, "The daemon's address: HOST:PORT, [IPV6]:PORT or unix:PATH")
+      ->default_str("127.0.0.1:2948");
+  cmd->add_option("--rate", a->rate_hz, "Estimates a second to ask the daemon for")
+      ->check(cli::positive_number)
+      ->default_val(a->rate_hz);
+  cmd->add_option("--count", a->count, "Stop after this many estimates (default: never)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seconds", a->seconds, "Stop after this long, seconds (default: never)")
+      ->check(cli::positive_number);
+  cmd->add_flag("--json", a->json, "Pass the daemon's JSON lines through, one per line");
+  return [a] { return run_watch(*a); };
+}
+
+}  // namespace imutrack
