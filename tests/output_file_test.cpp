@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,6 +48,41 @@ TEST(OutputFile, AReplaceOutputReachesItsPathOnlyWhenCommitted) {
   struct stat st {};
   ASSERT_EQ(::stat(path.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0640u);  // the replaced file's mode, not mkstemp's 0600
+}
+
+TEST(OutputFile, AFifoOrDeviceIsWrittenToNotReplaced) {
+  // -o /dev/null once renamed a temporary over /dev/null (a regular file in its place). A FIFO
+  // stands for every path that is not a regular file: written to as it is, and still a FIFO.
+  testing::TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const pid_t reader = ::fork();
+  if (reader == 0) {  // the reader: copies what arrives into a file, then exits
+    FILE* in = std::fopen(fifo.c_str(), "r");
+    FILE* out = std::fopen((fifo + ".read").c_str(), "w");
+    for (int c; in && out && (c = std::fgetc(in)) != EOF;) std::fputc(c, out);
+    std::_Exit(in && out && std::fclose(out) == 0 ? 0 : 1);
+  }
+  {
+    OutputFile out(fifo, OutputMode::replace);
+    EXPECT_TRUE(out.writes_through());
+    out.write_all("rows\n");
+    out.commit();
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(reader, &status, 0), reader);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(testing::read_file(fifo + ".read"), "rows\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(files_in(dir), 2u);  // no temporary left beside it
+  try {
+    OutputFile folder(dir.path().string(), OutputMode::replace);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OutputFile, ARecordingTakesTheNextFreeNameAndNeverTruncates) {

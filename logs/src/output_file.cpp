@@ -58,6 +58,18 @@ OutputFile::OutputFile(std::string path, OutputMode mode) : path_(std::move(path
     }
     throw IoError::in_file(path_, "cannot create: 10000 numbered files exist already");
   }
+  // Not a file to replace: a device (-o /dev/null), a pipe (-o >(gzip >x.gz), a FIFO) or a
+  // terminal is written to as it is. Renaming a temporary over it would replace the device or
+  // pipe with a file (/dev/null among them).
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw IoError::in_file(path_, "is a folder, not a file to write");
+    if (!S_ISREG(st.st_mode)) {
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd_ < 0) throw IoError::in_file(path_, errno_text("cannot open for writing"));
+      return;
+    }
+  }
   const std::size_t slash = path_.rfind('/');
   const std::string folder = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
   const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
