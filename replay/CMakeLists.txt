@@ -4,7 +4,8 @@ imutrack_library(replay
   src/orientation_error.cpp
   src/replay.cpp
   src/batch.cpp
-  src/replay_plot.cpp)
+  src/replay_plot.cpp
+  src/prefetching_sample_source.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       PRIVATE Threads::Threads)

@@ -12,6 +12,7 @@ add_executable(imutrack_tests
   replay_batch_cli_test.cpp
   replay_formats_cli_test.cpp
   replay_plot_test.cpp
+  prefetching_sample_source_test.cpp
   watch_cli_test.cpp
   replay_test.cpp
   replay_cli_test.cpp

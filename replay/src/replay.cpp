@@ -17,6 +17,7 @@
 #include "imutrack/logs/query_times_reader.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/truth_log_reader.hpp"
+#include "imutrack/replay/prefetching_sample_source.hpp"
 #include "imutrack/replay/replay_plot.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
@@ -222,7 +223,8 @@ ReplayReport run_replay(const ReplayOptions& options) {
   }
 
   // Inputs first, so that a missing or malformed input never truncates an existing output file.
-  const std::unique_ptr<SampleSource> reader = open_samples(options);
+  std::unique_ptr<SampleSource> reader = open_samples(options);
+  if (options.read_ahead) reader = std::make_unique<PrefetchingSampleSource>(std::move(reader));
   std::unique_ptr<TruthScorer> scorer;
   if (!options.truth_path.empty()) {
     scorer =

@@ -58,6 +58,10 @@ struct ReplayOptions {
   /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), read into
   /// memory first: the most accurate answer, not a causal one. Gyro mode is unaffected.
   bool offline = false;
+  /// Read and parse the log on a thread of its own (prefetching_sample_source.hpp), the tracker
+  /// and the output on this one: the same results, sooner on two cores. --batch turns it off: its
+  /// logs already fill the cores.
+  bool read_ahead = true;
 };
 
 struct ReplayScore {
