@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -76,11 +77,34 @@ py::dict track(const Array& t, const Array& gyro, const std::optional<Array>& ac
   return d;
 }
 
+// The --columns text as a layout (nullopt when empty); ValueError naming columns if bad.
+std::optional<ColumnLayout> columns_layout(const std::string& columns) {
+  if (columns.empty()) return std::nullopt;
+  try {
+    return parse_column_layout(columns);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("columns: ") + e.what());
+  }
+}
+
 py::dict replay(const std::string& log, const std::string& truth, const std::string& segments,
                 const std::string& mode, bool offline, const std::string& output,
-                const std::string& calibration) {
+                const std::string& calibration, const std::string& columns,
+                const std::string& format, bool euler, double rate_hz, const std::string& svg) {
   ReplayOptions o;
   o.log_path = log;
+  columns_layout(columns);  // a bad layout is a ValueError before anything is read
+  o.columns = columns;
+  if (format == "jsonl") {
+    o.format = OrientationFormat::jsonl;
+  } else if (format == "tum") {
+    o.format = OrientationFormat::tum;
+  } else if (format != "csv") {
+    throw py::value_error("format: expected csv, jsonl or tum, got \"" + format + "\"");
+  }
+  o.euler = euler;
+  o.rate_hz = rate_hz;
+  o.svg_path = svg;
   o.truth_path = truth;
   o.segments_path = segments;
   o.output_path = output;
@@ -92,9 +116,13 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
     py::gil_scoped_release unlocked;
     r = run_replay(o);
   }
+  if (const std::string why = why_nothing_integrated(o, r); !why.empty()) {
+    throw IoError::in_file(log, "nothing integrated: " + why);
+  }
   py::dict d;
   d["samples"] = r.counters.samples;
   d["integrated"] = r.counters.integrated;
+  if (!r.columns_note.empty()) d["columns_read_as"] = r.columns_note;
   d["mode"] = tracking_mode_name(r.mode);
   d["gyro_bias"] = vector3(r.gyro_bias_rad_s);
   d["final_orientation"] = quaternion_wxyz(r.final_orientation);
@@ -189,8 +217,13 @@ void bind_tracker(py::module_& m) {
 void bind_logs_and_calibration(py::module_& m) {
   m.def(
       "read_sample_log",
-      [](const std::string& path) { return arrays_from_samples(read_sample_log(path)); },
-      py::arg("path"), "A sample log (plain or .gz) as arrays: t, gyro[, accel][, mag]");
+      [](const std::string& path, const std::string& columns) {
+        const std::optional<ColumnLayout> layout = columns_layout(columns);
+        return arrays_from_samples(load_sample_log(path, layout ? &*layout : nullptr).samples);
+      },
+      py::arg("path"), py::arg("columns") = "",
+      "A sample log (plain or .gz) as arrays: t, gyro[, accel][, mag]; columns as `--columns` "
+      "for a CSV in another program's layout (t:ms,gx:dps,...), else read by name");
   m.def(
       "write_sample_log",
       [](const std::string& path, const Array& t, const Array& gyro,
@@ -218,8 +251,10 @@ void bind_logs_and_calibration(py::module_& m) {
       "The gyro bias from samples at rest (robust Ceres fit), as `imutrack calibrate bias`");
   m.def(
       "allan",
-      [](const std::string& path) {
-        const RestLogAllan a = allan_of_rest_log(path);
+      [](const std::string& path, const std::string& columns) {
+        const std::optional<ColumnLayout> layout = columns_layout(columns);
+        const RestLogAllan a =
+            allan_of_rest_log(path, std::nullopt, {}, layout ? &*layout : nullptr);
         py::dict d;
         d["tau0_s"] = a.tau0_s;
         for (const AllanAxis& x : a.axes) {
@@ -233,10 +268,12 @@ void bind_logs_and_calibration(py::module_& m) {
         }
         return d;
       },
-      py::arg("path"), "Allan deviation and N, B, K of every axis of a log at rest");
+      py::arg("path"), py::arg("columns") = "",
+      "Allan deviation and N, B, K of every axis of a log at rest");
   m.def("replay", &replay, py::arg("log"), py::arg("truth") = "", py::arg("segments") = "",
         py::arg("mode") = "auto", py::arg("offline") = false, py::arg("output") = "",
-        py::arg("calibration") = "",
+        py::arg("calibration") = "", py::arg("columns") = "", py::arg("format") = "csv",
+        py::arg("euler") = false, py::arg("rate_hz") = 0.0, py::arg("svg") = "",
         "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
         "inclination_deg when a truth log is given)");
 }

@@ -110,3 +110,37 @@ def test_errors_are_exceptions_with_the_command_lines_messages(tmp_path):
     gyro_only.write_text("t_s,gx,gy,gz\n0,0,0,0\n0.01,0,0,0\n")
     with pytest.raises(ValueError, match=r"--mode 9d: .*gyro_only.csv has no accelerometer"):
         imutrack.replay(str(gyro_only), mode="9d")
+
+
+def test_a_csv_in_another_layout_reads_with_columns_or_by_its_names(tmp_path):
+    named = tmp_path / "phone.csv"
+    named.write_text("\ufefftimestamp_ms,gyro_x_dps,gyro_y_dps,gyro_z_dps\r\n"
+                     "1000,90,0,0\r\n1010,90,0,0\r\n1020,90,0,0\r\n")
+    back = imutrack.read_sample_log(str(named))
+    np.testing.assert_allclose(back["t"], [1.0, 1.01, 1.02])
+    np.testing.assert_allclose(back["gyro"][:, 0], math.pi / 2)
+    bare = tmp_path / "bare.csv"
+    bare.write_text("a,b,c,d\n1000,90,0,0\n1010,90,0,0\n1020,90,0,0\n")
+    given = imutrack.read_sample_log(str(bare), columns="t:ms,gx:dps,gy:dps,gz:dps")
+    np.testing.assert_array_equal(given["gyro"], back["gyro"])
+    report = imutrack.replay(str(named))
+    assert report["columns_read_as"].startswith("t=timestamp_ms [ms]")
+    assert report["integrated"] == 2
+    with pytest.raises(ValueError, match="columns: column t: unit"):
+        imutrack.read_sample_log(str(bare), columns="t:min,gx,gy,gz")
+    empty = tmp_path / "empty.csv"
+    empty.write_text("t_s,gx,gy,gz\n")
+    with pytest.raises(OSError, match="nothing integrated: the log has no sample rows"):
+        imutrack.replay(str(empty))
+
+
+def test_replay_writes_the_formats_and_plots_of_the_command_line(tmp_path):
+    trial = BROAD / f"{TRIALS[0]}.csv.gz"
+    out, svg = tmp_path / "out.jsonl", tmp_path / "run.svg"
+    imutrack.replay(str(trial), output=str(out), format="jsonl", euler=True, rate_hz=10,
+                    svg=str(svg))
+    import json
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(rows) > 100 and {"t_s", "q", "yaw_deg"} <= set(rows[0])
+    assert all(abs(b["t_s"] - a["t_s"] - 0.1) < 1e-9 for a, b in zip(rows, rows[1:]))
+    assert svg.read_text().startswith("<?xml")
