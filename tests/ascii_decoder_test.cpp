@@ -62,6 +62,12 @@ TEST(AsciiDecoder, LinesThatDoNotFitAreCountedAndSkipped) {
   EXPECT_EQ(sink.samples[2].imu.gyro_rad_s.z(), -11.0);
 }
 
+TEST(AsciiDecoder, AMagnetometerInArbitraryUnitsSaysSo) {
+  EXPECT_EQ(ascii::Decoder("t,gx,gy,gz,mx:arb,my:arb,mz:arb").mag_unit(), "arbitrary");
+  EXPECT_EQ(ascii::Decoder("t,gx,gy,gz,mx:mG,my:mG,mz:mG").mag_unit(), "uT");  // converted
+  EXPECT_EQ(ascii::Decoder().mag_unit(), "uT");  // motioncal: 0.1 µT counts, converted
+}
+
 TEST(AsciiDecoder, BadColumnListsAreRefusedWithTheirReason) {
   EXPECT_THROW(ascii::parse_layout("gx,gy"), std::invalid_argument);
   try {

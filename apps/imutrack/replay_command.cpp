@@ -128,7 +128,7 @@ int run_replay_command(ReplayArguments& args) {
     if (!opt.log_path.empty()) throw cli::UsageError("--batch takes the logs or folders, not LOG");
     return run_batch_command(opt, args.batch);
   }
-  if (opt.log_path.empty()) throw cli::UsageError("replay: LOG is required (or --batch DIR...)");
+  if (opt.log_path.empty()) throw cli::UsageError("LOG is required (or --batch DIR...)");
   if (args.batch.jobs != 0 || !args.batch.table.empty()) {
     throw cli::UsageError("-j and --table go with --batch");
   }

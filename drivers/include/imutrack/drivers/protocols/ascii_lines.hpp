@@ -42,6 +42,8 @@ struct Protocol {
   static const std::uint8_t* find_sync(const std::uint8_t* p, const std::uint8_t* end);
   FrameLength frame_length(const std::uint8_t* p, std::size_t available) const;
   static bool checksum_ok(const std::uint8_t*, std::size_t) { return true; }
+  /// "uT", or "arbitrary" for a layout whose mag columns are `arb`.
+  std::string_view mag_unit() const { return layout_.mag_unit; }
   FrameResult decode(const std::uint8_t* frame, std::size_t n, double host_time_s,
                      DeviceSample& out);
 

@@ -72,7 +72,9 @@ class FrameDecoder final : public Decoder {
   const DecoderCounters& counters() const override { return counters_; }
   std::string_view protocol() const override { return Protocol::kName; }
   std::string_view mag_unit() const override {
-    if constexpr (requires { Protocol::kMagUnit; }) {
+    if constexpr (requires { protocol_.mag_unit(); }) {
+      return protocol_.mag_unit();  // set by the protocol's configuration (an ascii layout)
+    } else if constexpr (requires { Protocol::kMagUnit; }) {
       return Protocol::kMagUnit;
     } else {
       return "uT";
