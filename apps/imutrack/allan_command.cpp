@@ -41,9 +41,7 @@ int run_allan(AllanArguments& a) {
                                  ? allan_of_rest_log(a.log, window, progress, layout)
                                  : allan_of_rest_log(a.log, window, {}, layout);
   if (progress_shown) std::fprintf(stderr, "\n");
-  if (!allan.columns_note.empty()) {
-    std::fprintf(stderr, "%s: columns read as: %s\n", a.log.c_str(), allan.columns_note.c_str());
-  }
+  cli::say_columns(a.log, allan.columns_note);
   cli::warn(allan.cut_last_row);
   const double tau0 = allan.tau0_s;
   if (allan.longest_interval_s > 1.5 * tau0 || allan.shortest_interval_s < 0.5 * tau0) {

@@ -116,12 +116,14 @@ std::optional<ColumnLayout> parse_columns_option(const std::string& text) {
   }
 }
 
+void say_columns(const std::string& log, const std::string& note) {
+  if (!note.empty()) std::fprintf(stderr, "%s: columns read as: %s\n", log.c_str(), note.c_str());
+}
+
 SampleLog read_log_with_columns(const std::string& log, const std::string& columns) {
   const std::optional<ColumnLayout> layout = parse_columns_option(columns);
   SampleLog read = load_sample_log(log, layout ? &*layout : nullptr);
-  if (!read.columns_note.empty()) {
-    std::fprintf(stderr, "%s: columns read as: %s\n", log.c_str(), read.columns_note.c_str());
-  }
+  say_columns(log, read.columns_note);
   warn(read.cut_last_row);
   return read;
 }

@@ -48,6 +48,10 @@ std::optional<ColumnLayout> parse_columns_option(const std::string& text);
 /// standard names) and warns of a cut last row.
 SampleLog read_log_with_columns(const std::string& log, const std::string& columns);
 
+/// "LOG: columns read as: NOTE" on standard error, if note is not empty (how a log's columns
+/// were read when not by their standard names).
+void say_columns(const std::string& log, const std::string& note);
+
 /// "warning: note" on standard error, if note is not empty (e.g. a log's cut last row).
 void warn(std::string_view note);
 

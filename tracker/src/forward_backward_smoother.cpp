@@ -230,15 +230,15 @@ void ForwardBackwardSmoother::filter_force() {
 
 // Step 3, second half: a running levelling rotation L turns the filtered force up, each usable
 // sample L ← level(L f) ⊗ L (held while the force's norm says the sensor accelerates, for at most
-// accel_reject_max_s); visit(i, L ⊗ q) for every sample not refused. Deterministic: each call
-// gives the same orientations.
-void ForwardBackwardSmoother::level(
-    const std::function<void(std::size_t, const Eigen::Quaterniond&)>& visit) {
+// accel_reject_max_s); visit(i, L ⊗ q, omega) for every sample not refused. Deterministic: each
+// call gives the same orientations.
+template <typename Visit>
+void ForwardBackwardSmoother::level(Visit&& visit) {
   const DriftCorrectionParams& p = params_.drift;
   const DriftCorrectionCoefficients limits(p);  // the live filter's test of the force's norm
   Eigen::Quaterniond leveling = Eigen::Quaterniond::Identity();
   double rejected_s = 0, previous_force_t = t_s_.empty() ? 0 : t_s_.front();
-  integrate_gyro([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d&) {
+  integrate_gyro([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d& omega) {
     if (has_[i] & kForce) {
       const double dt = t_s_[i] - previous_force_t;
       previous_force_t = t_s_[i];
@@ -255,7 +255,7 @@ void ForwardBackwardSmoother::level(
         }
       }
     }
-    visit(i, s3::compose(leveling, q));
+    visit(i, s3::compose(leveling, q), omega);
   });
 }
 
@@ -308,7 +308,7 @@ void ForwardBackwardSmoother::run(const std::function<void(const Estimate&)>& em
   const bool nine_d = mode_ == TrackingMode::nine_d;
   if (nine_d) {
     psi_.resize(size());
-    level([&](std::size_t i, const Eigen::Quaterniond& q) {
+    level([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d&) {
       if (!(has_[i] & kHasMag)) return;
       const Eigen::Vector3d m =
           detail::times(params_.mag_matrix, to_double(mag_[i]) - params_.mag_bias);
@@ -343,15 +343,12 @@ void ForwardBackwardSmoother::run(const std::function<void(const Estimate&)>& em
       heading_known = true;
     }
   }
-  level([&](std::size_t i, const Eigen::Quaterniond& q) {
+  level([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d& omega) {
     emit_refused_until(i);
     if (nine_d && (has_[i] & kField)) heading = psi_[i];
     e.t_s = t_s_[i];
     e.q = nine_d ? s3::compose(s3::exp_half<double>(Eigen::Vector3d(0, 0, 0.5 * heading)), q) : q;
-    const Eigen::Vector3d raw = to_double(gyro_[i]) - to_double(bias_[i]);
-    e.omega_rad_s = params_.gyro_matrix != Eigen::Matrix3d::Identity()
-                        ? detail::times(params_.gyro_matrix, raw)
-                        : raw;
+    e.omega_rad_s = omega;
     e.bias_rad_s = to_double(bias_[i]);
     e.bias_sigma_rad_s = sigma_[i];
     e.inclination_error_deg = 0;

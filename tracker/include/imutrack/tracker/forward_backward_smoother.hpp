@@ -74,7 +74,8 @@ class ForwardBackwardSmoother {
   template <typename Visit>
   void integrate_gyro(Visit&& visit) const;
   void filter_force();
-  void level(const std::function<void(std::size_t, const Eigen::Quaterniond&)>& visit);
+  template <typename Visit>
+  void level(Visit&& visit);
   void filter_heading();
 
   TrackerParams params_;
