@@ -3,7 +3,7 @@ project(imutrack VERSION 0.2.0 LANGUAGES CXX)
 
 # One library per top-level folder, each depending only downwards (docs/README.md has the tour):
 #   tracker (Eigen only)  <-  logs (zlib)  <-  drivers (libserialport)  <-  replay, daemon
-#                                  ^-- calibration (Ceres)
+#                                  ^-- calibration (Ceres)                         ^-- web, mqtt
 #   apps/imutrack: the command line over all of them
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -94,6 +94,7 @@ add_subdirectory(drivers)
 add_subdirectory(calibration)
 add_subdirectory(replay)
 add_subdirectory(daemon)
+add_subdirectory(web)
 add_subdirectory(apps/imutrack)
 include(cmake/install.cmake)
 

@@ -54,6 +54,8 @@ install(TARGETS imutrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT r
 install(FILES ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/sensor_data.csv.gz
               ${PROJECT_SOURCE_DIR}/recordings/xio_fusion/LICENSE_MIT.md
         DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/recordings/xio_fusion COMPONENT runtime)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/page/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrack/web/page COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}
         COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.example.toml

@@ -39,14 +39,18 @@ add_executable(imutrack_tests
   json_protocol_test.cpp
   service_manager_test.cpp
   correction_block_test.cpp
+  web_view_test.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::calibration GTest::gtest_main ZLIB::ZLIB imutrack_warnings)
+target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web
+                      imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib
+                      imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  IMUTRACK_BINARY="$<TARGET_FILE:imutrack>")
+  IMUTRACK_BINARY="$<TARGET_FILE:imutrack>"
+  IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
 gtest_discover_tests(imutrack_tests DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests through pseudo-terminals, with the test-only shim that lets libserialport open
@@ -97,6 +101,14 @@ add_test(NAME DebianPackage.BuildsUnpacksAndRunsTheDemo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/debian_package_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(DebianPackage.BuildsUnpacksAndRunsTheDemo PROPERTIES RUN_SERIAL TRUE)
 endif()
+endif()
+
+# The web view in headless Chromium (python3-selenium): the page against the daemon's stream,
+# and through a restart of the daemon. Writes the screenshot docs/images/web_view.png came from.
+if(NOT IMUTRACK_SANITIZE)
+add_test(NAME WebView.BrowserFollowsTheStreamAndARestart
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_view_test.py
+          $<TARGET_FILE:imutrack> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web_view)
 endif()
 
 # The bash completion, read from the commands' --help: subcommands, options, option values.

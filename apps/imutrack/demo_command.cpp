@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "number_validators.hpp"
 #include "share_data.hpp"
+#include "web_options.hpp"
 
 namespace imutrack {
 
@@ -29,7 +31,14 @@ struct DemoArguments {
   double seconds = 5.0;
   double start_s = 12.5;  ///< the default recording rests until 12.9 s: start near its motion
   std::string listen = "127.0.0.1:0";  ///< where the daemon listens (port 0: any free one)
+  cli::WebOptions web;
+  CLI::Option* seconds_option = nullptr;
 };
+
+std::atomic<bool> g_interrupted{false};
+void on_interrupt(int) {
+  g_interrupted.store(true);
+}
 
 // Runs the command as its arguments say; the options above only fill them in.
 int run_demo(DemoArguments& a) {
@@ -59,14 +68,26 @@ int run_demo(DemoArguments& a) {
   config.protocol = a.protocol;
   config.listen = a.listen;
   daemon::Daemon d(config);
+  const auto view = cli::start_web_view(a.web);
+  if (view) d.add_live_sink(*view);
+  // With the web view open the demo runs until Ctrl-C, unless --seconds says otherwise.
+  const bool until_interrupted = view && a.seconds_option->count() == 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
 
   std::atomic<bool> stop{false};
   std::thread device([&] { imu->run(stop); });
   std::thread server([&] { d.run(); });
   std::printf("emulated %s IMU on %s (%s), playing %s\n", a.protocol.c_str(),
               imu->device_path().c_str(), emulator.link_path.c_str(), a.from.c_str());
-  std::printf("daemon on %s; client: ?WATCH={\"enable\":true,\"rate\":4};\n\n",
+  std::printf("daemon on %s; client: ?WATCH={\"enable\":true,\"rate\":4};\n",
               d.listen_address().c_str());
+  if (view) {
+    std::printf("web view on %s%s\n", view->url().c_str(),
+                until_interrupted ? " (Ctrl-C ends the demo)" : "");
+  }
+  std::printf("\n");
+  std::fflush(stdout);
 
   int status = 0;
   try {
@@ -79,7 +100,7 @@ int run_demo(DemoArguments& a) {
     for (;;) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (elapsed >= a.seconds) break;
+      if (g_interrupted.load() || (!until_interrupted && elapsed >= a.seconds)) break;
       if (elapsed >= next_device_poll) {
         client.send("?DEVICE;\n");
         next_device_poll = elapsed + 1.0;
@@ -134,12 +155,15 @@ std::function<int()> add_demo_command(CLI::App& app) {
       ->default_val("mip");
   cmd->add_option("--start", a->start_s, "Play the recording from this time, seconds")
       ->default_val(12.5);
-  cmd->add_option("--seconds", a->seconds, "How long to show the live line")
-      ->check(cli::positive_number)
-      ->default_val(5.0);
+  a->seconds_option = cmd->add_option("--seconds", a->seconds,
+                                      "How long to show the live line (with --http: until "
+                                      "Ctrl-C unless given)")
+                          ->check(cli::positive_number)
+                          ->default_val(5.0);
   cmd->add_option("--listen", a->listen,
                   "Where the daemon listens, for other clients such as imutrack watch "
                   "(default: a free loopback port)");
+  cli::add_web_options(*cmd, a->web, "127.0.0.1:2949");
 
   return [a] { return run_demo(*a); };
 }

@@ -16,6 +16,7 @@
 #include "imutrack/daemon/service_manager.hpp"
 #include "number_validators.hpp"
 #include "tracking_options.hpp"
+#include "web_options.hpp"
 
 namespace imutrack {
 
@@ -38,7 +39,8 @@ struct RunArguments {
   cli::TrackingOptions tracking;
   std::string integrator = "first";
   std::string socket_mode = "0660";  ///< octal, as given
-  CLI::App* cmd = nullptr;           ///< what was given on the command line, for the config file
+  cli::WebOptions web;
+  CLI::App* cmd = nullptr;  ///< what was given on the command line, for the config file
 };
 
 // Keys of the TOML file: the long flags' names, with '_' for '-' (log_level, tau_accel), each
@@ -91,6 +93,11 @@ int run_daemon(RunArguments& a) {
   // Socket activation: systemd's socket is used instead of --listen.
   a.config.listen_fd = daemon::take_socket_from_service_manager();
   daemon::Daemon d(a.config);
+  const auto view = cli::start_web_view(a.web);
+  if (view) {
+    d.add_live_sink(*view);
+    spdlog::info("web view on {}", view->url());
+  }
   g_daemon = &d;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
@@ -133,6 +140,7 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--socket-mode", *socket_mode,
                   "Permission bits of a unix: socket, octal, whatever the umask (default 0660)")
       ->check(cli::octal_mode);
+  cli::add_web_options(*cmd, a->web, "127.0.0.1:2949");
   cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
   cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s")

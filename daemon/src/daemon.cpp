@@ -107,6 +107,7 @@ void Daemon::open_device() {
     tracker_.resume();
   }
   ever_connected_ = true;
+  report_device_to_sinks();
 }
 
 void Daemon::close_device(const char* why) {
@@ -115,6 +116,7 @@ void Daemon::close_device(const char* why) {
   device_.reset();
   decoder_.reset();
   next_open_attempt_s_ = host_monotonic_s() + backoff_s_;
+  report_device_to_sinks();
 }
 
 void Daemon::read_device() {
@@ -182,6 +184,13 @@ void Daemon::broadcast() {
     c->enqueue(line);
     c->next_due_t_s = c->watch_interval_s > 0 ? latest_.t_s + c->watch_interval_s : -1e300;
   }
+  for (LiveSink* sink : sinks_) sink->on_estimate(latest_, line);
+}
+
+void Daemon::report_device_to_sinks() {
+  if (sinks_.empty()) return;
+  const std::string line = device_report();
+  for (LiveSink* sink : sinks_) sink->on_device(line);
 }
 
 void Daemon::finish_bias() {
@@ -365,6 +374,7 @@ int Daemon::run() {
       flush_recordings();
       last_flush_s_ = now;
       if (decoder_) warn_about_stream(now);
+      report_device_to_sinks();
     }
   }
   service_.stopping();

@@ -19,6 +19,7 @@
 
 #include "imutrack/daemon/daemon_config.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/daemon/live_sink.hpp"
 #include "imutrack/daemon/recorder.hpp"
 #include "imutrack/daemon/service_manager.hpp"
 #include "imutrack/daemon/stream_health.hpp"
@@ -48,6 +49,10 @@ class Daemon final : private SampleSink {
 
   const std::string& listen_address() const { return server_->bound_address(); }
 
+  /// Feeds a sink (the web view, the MQTT publisher) every estimate and the device report, from
+  /// the next run() on. Call before run(); the sink must outlive it.
+  void add_live_sink(LiveSink& sink) { sinks_.push_back(&sink); }
+
   /// Answers one request line of a client: queues the reply on it (or, for ?BIAS, registers it
   /// for the answer to come). Total: any bytes, any length, never throws. The loop calls it for
   /// every line the server receives; public so the fuzzer can drive the whole path.
@@ -65,9 +70,11 @@ class Daemon final : private SampleSink {
   Recorder::Metadata recording_metadata() const;
   void finish_bias();
   void broadcast();
+  void report_device_to_sinks();
 
   DaemonConfig config_;
   std::unique_ptr<StreamServer> server_;
+  std::vector<LiveSink*> sinks_;
   std::unique_ptr<ByteSource> device_;
   std::unique_ptr<Decoder> decoder_;
   ClocklessTiming timing_;  ///< times for a device without a clock, from the bytes' arrivals
