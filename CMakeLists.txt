@@ -95,6 +95,7 @@ add_subdirectory(calibration)
 add_subdirectory(replay)
 add_subdirectory(daemon)
 add_subdirectory(web)
+add_subdirectory(mqtt)
 add_subdirectory(apps/imutrack)
 include(cmake/install.cmake)
 

@@ -40,12 +40,14 @@ add_executable(imutrack_tests
   service_manager_test.cpp
   correction_block_test.cpp
   web_view_test.cpp
+  mqtt_publisher_test.cpp
+  support/daemon_rig.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web
-                      imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib
+target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web imutrack::mqtt
+                      imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib PkgConfig::libmosquitto
                       imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -19,6 +19,7 @@
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "support/daemon_rig.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic_motion.hpp"
@@ -29,6 +30,7 @@ namespace {
 
 using daemon::ProtocolClient;
 using nlohmann::json;
+using testing::Rig;
 
 std::vector<ImuSample> coning(double rate_hz, double seconds) {
   const testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 2.0};
@@ -36,36 +38,6 @@ std::vector<ImuSample> coning(double rate_hz, double seconds) {
   for (auto& x : s) x.accel_m_s2 = Eigen::Vector3d(0, 0, 9.81);
   return s;
 }
-
-// An emulated IMU and the daemon on it, each in its own thread.
-struct Rig {
-  testing::TempDir dir;
-  std::unique_ptr<EmulatedImu> imu;
-  std::unique_ptr<daemon::Daemon> daemon;
-  std::atomic<bool> stop{false};
-  std::thread device, server;
-
-  Rig(EmulatorOptions emulator, std::vector<ImuSample> samples, daemon::DaemonConfig config = {}) {
-    spdlog::set_level(spdlog::level::warn);
-    emulator.link_path = dir.file("imu");
-    imu = std::make_unique<EmulatedImu>(emulator, std::move(samples));
-    config.device = emulator.link_path;
-    config.protocol = emulator.protocol;
-    if (config.listen == daemon::DaemonConfig{}.listen) config.listen = "127.0.0.1:0";
-    daemon = std::make_unique<daemon::Daemon>(config);
-    server = std::thread([this] { daemon->run(); });
-  }
-  void play() {
-    device = std::thread([this] { imu->run(stop); });
-  }
-  ~Rig() {
-    stop = true;
-    daemon->stop();
-    if (device.joinable()) device.join();
-    if (server.joinable()) server.join();
-  }
-  const std::string& address() const { return daemon->listen_address(); }
-};
 
 // Reads lines until one of class `klass` (skipping others, e.g. ATT), or timeout.
 json wait_for(ProtocolClient& c, const std::string& klass, double timeout_s = 3.0) {

@@ -20,13 +20,14 @@ add_executable(imutrack
   calibrate_multipos_command.cpp
   calibrate_mag_command.cpp
   watch_command.cpp
-  web_options.cpp)
+  web_options.cpp
+  mqtt_options.cpp)
 # The demo plays a bundled recording: installed under share/imutrack, else from the source tree.
 target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
 target_link_libraries(imutrack PRIVATE
   imutrack::tracker imutrack::logs imutrack::drivers imutrack::calibration imutrack::replay
-  imutrack::daemon imutrack::web CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_warnings)
+  imutrack::daemon imutrack::web imutrack::mqtt CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_warnings)
 
 # Man pages from the commands' --help (help2man), built with the executable when help2man is
 # there: build/man/imutrack.1.gz, imutrack-replay.1.gz, ... (cmake/man_pages.cmake).

@@ -14,6 +14,7 @@
 #include "imutrack/daemon/daemon.hpp"
 #include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/daemon/service_manager.hpp"
+#include "mqtt_options.hpp"
 #include "number_validators.hpp"
 #include "tracking_options.hpp"
 #include "web_options.hpp"
@@ -40,6 +41,7 @@ struct RunArguments {
   std::string integrator = "first";
   std::string socket_mode = "0660";  ///< octal, as given
   cli::WebOptions web;
+  cli::MqttOptions mqtt;
   CLI::App* cmd = nullptr;  ///< what was given on the command line, for the config file
 };
 
@@ -98,6 +100,11 @@ int run_daemon(RunArguments& a) {
     d.add_live_sink(*view);
     spdlog::info("web view on {}", view->url());
   }
+  const auto publisher = cli::start_mqtt_publisher(a.mqtt);
+  if (publisher) {
+    d.add_live_sink(*publisher);
+    spdlog::info("publishing to {} under {}/", a.mqtt.config.url, a.mqtt.config.topic_prefix);
+  }
   g_daemon = &d;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
@@ -141,6 +148,7 @@ std::function<int()> add_run_command(CLI::App& app) {
                   "Permission bits of a unix: socket, octal, whatever the umask (default 0660)")
       ->check(cli::octal_mode);
   cli::add_web_options(*cmd, a->web, "127.0.0.1:2949");
+  cli::add_mqtt_options(*cmd, a->mqtt);
   cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
   cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s")

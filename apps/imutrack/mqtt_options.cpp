@@ -1,0 +1,42 @@
+#include "mqtt_options.hpp"
+
+#include <unistd.h>
+
+#include "number_validators.hpp"
+
+namespace imutrack::cli {
+
+namespace {
+
+// imutrack/HOSTNAME: daemons on several machines publish apart without being told.
+std::string default_topic_prefix() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return "imutrack";
+  return std::string("imutrack/") + host;
+}
+
+}  // namespace
+
+void add_mqtt_options(CLI::App& cmd, MqttOptions& o) {
+  o.config.url.clear();
+  cmd.add_option("--mqtt", o.config.url,
+                 "Publish the estimates, device and health to this MQTT broker: "
+                 "mqtt://HOST[:PORT] (port 1883 by default)");
+  cmd.add_option("--topic", o.config.topic_prefix,
+                 "Topic prefix of the MQTT messages: PREFIX/attitude, /device, /health, /status "
+                 "(default imutrack/HOSTNAME)");
+  cmd.add_option("--mqtt-rate", o.config.rate_hz,
+                 "Most attitude messages a second to MQTT; 0: every estimate (default 10)")
+      ->check(non_negative_number);
+  cmd.add_option("--mqtt-qos", o.config.qos, "MQTT QoS of the attitude messages (default 0)")
+      ->check(CLI::IsMember({0, 1, 2}));
+  o.config.topic_prefix.clear();
+}
+
+std::unique_ptr<mqtt::MqttPublisher> start_mqtt_publisher(MqttOptions& o) {
+  if (o.config.url.empty()) return nullptr;
+  if (o.config.topic_prefix.empty()) o.config.topic_prefix = default_topic_prefix();
+  return std::make_unique<mqtt::MqttPublisher>(o.config);
+}
+
+}  // namespace imutrack::cli
