@@ -18,7 +18,10 @@ target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmar
 target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(daemon_latency daemon_latency.cpp)
-target_link_libraries(daemon_latency PRIVATE imutrack::daemon spdlog::spdlog imutrack_warnings)
+target_link_libraries(daemon_latency PRIVATE imutrack::daemon imutrack::web imutrack::mqtt
+                      PkgConfig::cpp_httplib spdlog::spdlog imutrack_warnings)
+target_compile_definitions(daemon_latency PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
 
 add_executable(json_protocol_bench json_protocol_bench.cpp)
 target_link_libraries(json_protocol_bench PRIVATE imutrack::daemon benchmark::benchmark

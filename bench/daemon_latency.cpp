@@ -3,12 +3,18 @@
 // client. Reports:
 //   * latency from the write() of a frame to the receipt of its ATT line: p50, p99, max;
 //   * the daemon thread's CPU time per second of wall time;
-//   * the highest rate at which every sample arrives.
+//   * the highest rate at which every sample arrives;
+//   * the same at 1 kHz with the web view (a page streaming at 30 Hz) and MQTT (100 Hz, to a
+//     mosquitto the benchmark starts on loopback, when /usr/sbin/mosquitto is there) on: the
+//     loop's latency and CPU, and the CPU of the sinks' own threads (HTTP, libmosquitto, the
+//     publisher).
 //   build/bench/daemon_latency [seconds at 1 kHz, default 5]
 #include <fcntl.h>
 #include <pthread.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -25,6 +31,10 @@
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/drivers/protocols/encoder.hpp"
 #include "imutrack/drivers/serial/byte_source.hpp"
+#include "imutrack/mqtt/mqtt_publisher.hpp"
+#include "imutrack/web/live_view.hpp"
+// After Eigen: <resolv.h>'s `_res` macro breaks Eigen's headers included after it.
+#include <httplib.h>
 
 namespace {
 
@@ -32,7 +42,22 @@ struct RunResult {
   std::vector<double> latency_s;  // per received sample
   std::size_t sent = 0, received = 0;
   double daemon_cpu_s = 0, wall_s = 0;
+  double sinks_cpu_s = 0;  // the process less the daemon's loop and the benchmark's own threads
+  std::size_t page_bytes = 0;
+  std::uint64_t mqtt_published = 0;
 };
+
+// What else the daemon feeds besides its TCP client.
+struct Sinks {
+  bool web = false;
+  std::string mqtt_url;  // empty: no MQTT
+};
+
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 double thread_cpu_s(pthread_t t) {
   clockid_t id;
@@ -42,7 +67,7 @@ double thread_cpu_s(pthread_t t) {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
-RunResult run_at(double rate_hz, double seconds) {
+RunResult run_at(double rate_hz, double seconds, const Sinks& sinks = {}) {
   const int master = posix_openpt(O_RDWR | O_NOCTTY);
   grantpt(master);
   unlockpt(master);
@@ -58,6 +83,24 @@ RunResult run_at(double rate_hz, double seconds) {
   config.protocol = "mip";
   config.listen = "127.0.0.1:0";
   imutrack::daemon::Daemon daemon(config);
+  std::unique_ptr<imutrack::web::LiveView> view;
+  std::unique_ptr<imutrack::mqtt::MqttPublisher> publisher;
+  if (sinks.web) {
+    imutrack::web::LiveViewConfig v;
+    v.address = "127.0.0.1:0";
+    v.page_dir = std::string(IMUTRACK_SOURCE_DIR) + "/web/page";
+    v.three_js_path = IMUTRACK_THREE_JS;
+    view = std::make_unique<imutrack::web::LiveView>(v);
+    daemon.add_live_sink(*view);
+  }
+  if (!sinks.mqtt_url.empty()) {
+    imutrack::mqtt::MqttConfig m;
+    m.url = sinks.mqtt_url;
+    m.topic_prefix = "bench";
+    m.rate_hz = 100.0;
+    publisher = std::make_unique<imutrack::mqtt::MqttPublisher>(m);
+    daemon.add_live_sink(*publisher);
+  }
   std::thread server([&] { daemon.run(); });
   imutrack::daemon::ProtocolClient client(daemon.listen_address());
   client.line();
@@ -85,10 +128,26 @@ RunResult run_at(double rate_hz, double seconds) {
       ++r.received;
     }
   });
+  // A browser's page: the event stream read as it comes.
+  std::atomic<bool> page_done{false};
+  std::thread page;
+  if (view) {
+    const int port = std::stoi(view->url().substr(view->url().rfind(':') + 1));
+    page = std::thread([&, port] {
+      httplib::Client browser("127.0.0.1", port);
+      browser.Get("/events", [&](const char*, std::size_t bytes) {
+        r.page_bytes += bytes;
+        return !page_done.load();
+      });
+    });
+  }
   auto encoder = imutrack::make_encoder("mip");
   std::vector<std::uint8_t> bytes;
   const double start = imutrack::host_monotonic_s();
   const double cpu0 = thread_cpu_s(server.native_handle());
+  const double process0 = process_cpu_s(), writer0 = thread_cpu_s(pthread_self());
+  const double reader0 = thread_cpu_s(reader.native_handle());
+  const double page0 = view ? thread_cpu_s(page.native_handle()) : 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const double due = start + static_cast<double>(k) / rate_hz;
     while (imutrack::host_monotonic_s() < due) {
@@ -106,15 +165,57 @@ RunResult run_at(double rate_hz, double seconds) {
   }
   r.wall_s = imutrack::host_monotonic_s() - start;
   r.daemon_cpu_s = thread_cpu_s(server.native_handle()) - cpu0;
+  r.sinks_cpu_s = process_cpu_s() - process0 - r.daemon_cpu_s -
+                  (thread_cpu_s(pthread_self()) - writer0) -
+                  (thread_cpu_s(reader.native_handle()) - reader0) -
+                  (view ? thread_cpu_s(page.native_handle()) - page0 : 0.0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   done = true;
   reader.join();
+  page_done = true;
   daemon.stop();
   server.join();
+  if (publisher) r.mqtt_published = publisher->counters().published;
+  view.reset();  // ends the page's stream
+  if (page.joinable()) page.join();
   ::close(hold);
   ::close(master);
   return r;
 }
+
+// Debian's mosquitto on a free loopback port, for the MQTT run; not running when not installed.
+class Broker {
+ public:
+  Broker() {
+    if (::access("/usr/sbin/mosquitto", X_OK) != 0) return;
+    port_ = 20000 + static_cast<int>(::getpid() % 20000);
+    config_ = "/tmp/imutrack-bench-mosquitto-" + std::to_string(::getpid()) + ".conf";
+    if (FILE* f = std::fopen(config_.c_str(), "w")) {
+      std::fprintf(f, "listener %d 127.0.0.1\nallow_anonymous true\nlog_dest none\n", port_);
+      std::fclose(f);
+    }
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::execl("/usr/sbin/mosquitto", "mosquitto", "-c", config_.c_str(), nullptr);
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  ~Broker() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (!config_.empty()) std::remove(config_.c_str());
+  }
+  bool running() const { return pid_ > 0; }
+  std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+  std::string config_;
+};
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -143,5 +244,23 @@ int main(int argc, char** argv) {
     best = rate;
   }
   std::printf("highest rate sustained without loss: %.0f Hz\n", best);
+
+  // The same 1 kHz run with the web view and MQTT on.
+  Sinks sinks;
+  sinks.web = true;
+  Broker broker;
+  if (broker.running()) sinks.mqtt_url = broker.url();
+  const RunResult w = run_at(1000.0, seconds, sinks);
+  std::printf("\n1 kHz with the web view (a page at 30 Hz)%s, %.1f s: %zu of %zu received\n",
+              sinks.mqtt_url.empty() ? " (no mosquitto: without MQTT)" : " and MQTT at 100 Hz",
+              seconds, w.received, w.sent);
+  std::printf("latency write -> ATT line: p50 %.0f us, p99 %.0f us, max %.0f us\n",
+              percentile(w.latency_s, 0.5) * 1e6, percentile(w.latency_s, 0.99) * 1e6,
+              percentile(w.latency_s, 1.0) * 1e6);
+  std::printf(
+      "daemon CPU: %.2f %% of one core; the sinks' threads: %.2f %%; page got %zu bytes, MQTT %llu "
+      "messages\n",
+      100.0 * w.daemon_cpu_s / w.wall_s, 100.0 * w.sinks_cpu_s / w.wall_s, w.page_bytes,
+      static_cast<unsigned long long>(w.mqtt_published));
   return 0;
 }

@@ -22,6 +22,7 @@
 #include "imutrack/mqtt/line_queue.hpp"
 #include "imutrack/mqtt/mqtt_publisher.hpp"
 #include "support/daemon_rig.hpp"
+#include "support/run_command.hpp"
 #include "support/synthetic_motion.hpp"
 
 namespace imutrack::mqtt {
@@ -315,6 +316,13 @@ TEST(MqttPublisher, BadUrlsAndTopicsAreRefusedWithTheirReason) {
             "--mqtt: mqtt://broker:99999: port \"99999\" is not a number from 1 to 65535");
   EXPECT_EQ(message_of("mqtt://:1883", "a"),
             "--mqtt: mqtt://:1883: no host (expected mqtt://HOST[:PORT])");
+  // From the command line: refused before the daemon listens, exit 1.
+  const auto run = testing::run_imutrack(
+      "run --device /nonexistent --protocol mip --listen 127.0.0.1:0 --mqtt mqtts://broker");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err,
+            "imutrack run: error: --mqtt: mqtts://broker: mqtts:// (TLS) is not supported; use "
+            "mqtt://HOST[:PORT]\n");
   EXPECT_EQ(message_of("mqtt://127.0.0.1:1", "fleet/#"),
             "--topic: \"fleet/#\" is not a topic prefix (expected a/b/c: no wildcards + or #, "
             "no trailing /)");

@@ -67,8 +67,8 @@ int run_demo(DemoArguments& a) {
   config.device = emulator.link_path;
   config.protocol = a.protocol;
   config.listen = a.listen;
+  const auto view = cli::start_web_view(a.web);  // outlives the daemon, which feeds it
   daemon::Daemon d(config);
-  const auto view = cli::start_web_view(a.web);
   if (view) d.add_live_sink(*view);
   // With the web view open the demo runs until Ctrl-C, unless --seconds says otherwise.
   const bool until_interrupted = view && a.seconds_option->count() == 0;

@@ -94,13 +94,15 @@ int run_daemon(RunArguments& a) {
 
   // Socket activation: systemd's socket is used instead of --listen.
   a.config.listen_fd = daemon::take_socket_from_service_manager();
-  daemon::Daemon d(a.config);
+  // The sinks first: a bad --http or --mqtt stops the daemon before it listens or records. They
+  // outlive the daemon, which feeds them until it is destroyed.
   const auto view = cli::start_web_view(a.web);
+  const auto publisher = cli::start_mqtt_publisher(a.mqtt);
+  daemon::Daemon d(a.config);
   if (view) {
     d.add_live_sink(*view);
     spdlog::info("web view on {}", view->url());
   }
-  const auto publisher = cli::start_mqtt_publisher(a.mqtt);
   if (publisher) {
     d.add_live_sink(*publisher);
     spdlog::info("publishing to {} under {}/", a.mqtt.config.url, a.mqtt.config.topic_prefix);
