@@ -11,7 +11,6 @@ namespace imutrack::cli {
 
 struct MqttOptions {
   mqtt::MqttConfig config;
-  bool topic_given = false;
 };
 
 void add_mqtt_options(CLI::App& cmd, MqttOptions& options);

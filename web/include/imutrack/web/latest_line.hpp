@@ -5,6 +5,7 @@
 // one copy of one line), that line is skipped and counted.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -44,16 +45,13 @@ class LatestLine {
   }
 
   /// Lines put while a reader held the lock, or too long to store.
-  std::uint64_t skipped() const {
-    std::lock_guard lock(mutex_);
-    return skipped_;
-  }
+  std::uint64_t skipped() const { return skipped_.load(); }
 
  private:
   mutable std::mutex mutex_;
   std::string line_;
   std::uint64_t version_ = 0;
-  std::uint64_t skipped_ = 0;
+  std::atomic<std::uint64_t> skipped_{0};  ///< counted without the lock, when it was taken
 };
 
 }  // namespace imutrack::web

@@ -69,8 +69,8 @@ class LiveView final : public daemon::LiveSink {
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   std::string url_;
-  LatestLine estimate_;
-  LatestLine device_;
+  LatestLine estimate_{1024};  ///< json_protocol.hpp's kMaxLineBytes
+  LatestLine device_{4096};    ///< a DEVICE report with long paths and an error still fits
   std::atomic<std::size_t> streams_{0};
   std::atomic<bool> stopping_{false};
   std::mutex wake_mutex_;
