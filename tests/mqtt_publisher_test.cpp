@@ -276,6 +276,33 @@ TEST(MqttPublisher, ThreeDaemonsPublishEveryEstimateAndOutliveABrokerRestart) {
   rigs.clear();
 }
 
+TEST(MqttPublisher, ADaemonThatVanishesIsDeclaredOfflineByItsLastWill) {
+  Broker broker;
+  Subscriber subscriber(broker.port(), "will/#");
+  // The real executable, on a device that is not there (it keeps retrying), killed outright.
+  const pid_t daemon = ::fork();
+  if (daemon == 0) {
+    const std::string url = broker.url();
+    ::execl(IMUTRACK_BINARY, "imutrack", "run", "--device", "/nonexistent/imu", "--protocol", "mip",
+            "--listen", "127.0.0.1:0", "--mqtt", url.c_str(), "--topic", "will/test",
+            "--mqtt-keepalive", "5", "--log-level", "off", nullptr);
+    ::_exit(127);
+  }
+  const auto start = Clock::now();
+  const bool online =
+      subscriber.wait_for("will/test/status", start, 10,
+                          [](const Subscriber::Message& m) { return m.text == "online"; });
+  ::kill(daemon, SIGKILL);
+  ::waitpid(daemon, nullptr, 0);
+  ASSERT_TRUE(online);
+  const auto killed = Clock::now();
+  // Its connection dropped without a DISCONNECT: the broker publishes its will at once (one whose
+  // network went silent would wait 1.5 keep-alives, 7.5 s here).
+  EXPECT_TRUE(subscriber.wait_for("will/test/status", killed, 12, [](const Subscriber::Message& m) {
+    return m.text == "offline";
+  }));
+}
+
 TEST(MqttPublisher, WithNoBrokerTheQueueKeepsTheNewestAndStoppingDoesNotWait) {
   MqttConfig config;
   config.url = "mqtt://127.0.0.1:" + std::to_string(free_loopback_port());  // nobody there

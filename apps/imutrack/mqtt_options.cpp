@@ -30,6 +30,10 @@ void add_mqtt_options(CLI::App& cmd, MqttOptions& o) {
       ->check(non_negative_number);
   cmd.add_option("--mqtt-qos", o.config.qos, "MQTT QoS of the attitude messages (default 0)")
       ->check(CLI::IsMember({0, 1, 2}));
+  cmd.add_option("--mqtt-keepalive", o.config.keepalive_s,
+                 "MQTT keep-alive, s: a daemon that vanished is declared offline by the broker "
+                 "after 1.5 times this (default 10)")
+      ->check(CLI::Range(5, 65535));  // libmosquitto refuses less than 5 s
   o.config.topic_prefix.clear();
 }
 

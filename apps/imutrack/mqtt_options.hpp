@@ -1,5 +1,5 @@
-// `--mqtt URL`, `--topic`, `--mqtt-rate` and `--mqtt-qos` of `run`: the MQTT publisher
-// (mqtt/mqtt_publisher.hpp).
+// `--mqtt URL`, `--topic`, `--mqtt-rate`, `--mqtt-qos` and `--mqtt-keepalive` of `run`: the MQTT
+// publisher (mqtt/mqtt_publisher.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

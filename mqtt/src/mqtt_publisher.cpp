@@ -46,6 +46,10 @@ MqttPublisher::MqttPublisher(MqttConfig config)
   if (config_.qos < 0 || config_.qos > 2) {
     throw IoError("--mqtt-qos: " + std::to_string(config_.qos) + " (expected 0, 1 or 2)");
   }
+  if (config_.keepalive_s < 5 || config_.keepalive_s > 65535) {
+    throw IoError("--mqtt-keepalive: " + std::to_string(config_.keepalive_s) +
+                  " (expected 5 to 65535 seconds: libmosquitto refuses less)");
+  }
   topic_attitude_ = prefix + "/attitude";
   topic_device_ = prefix + "/device";
   topic_health_ = prefix + "/health";

@@ -39,7 +39,9 @@ struct MqttConfig {
   /// Estimates held for the broker (queued, or handed to libmosquitto and not yet sent); past
   /// that the oldest are dropped. 256 is 25 s at 10 Hz, 2.5 s at 100 Hz.
   std::size_t queue_lines = 256;
-  int keepalive_s = 10;  ///< MQTT keep-alive: how soon the broker declares the daemon gone, s
+  /// MQTT keep-alive, s (5 to 65535): the broker declares a daemon that vanished gone (its last
+  /// will) after 1.5 times this without a packet.
+  int keepalive_s = 10;
 };
 
 class MqttPublisher final : public daemon::LiveSink {
