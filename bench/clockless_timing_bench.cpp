@@ -1,7 +1,9 @@
 // SampleClock over 10 minutes of a clockless sensor behind a simulated FTDI adapter (62-byte
 // packets, 16 ms latency timer, host jitter, a crystal 80 ± 20 ppm fast): the time it takes per
 // chunk, and the figures it reaches: samples lost, RMS and worst time error after the first
-// second (less the stream's least transport delay, which no receiver can see), that delay.
+// second (less the stream's least transport delay there, which no receiver can see), that
+// delay, and the worst lateness any causal estimate must have (bound_ms: the least delay seen so
+// far above the stream's, before the stream has shown its least).
 //   build/bench/clockless_timing_bench
 #include <benchmark/benchmark.h>
 
@@ -49,18 +51,35 @@ void BM_SampleClock(benchmark::State& state) {
     benchmark::DoNotOptimize(times.data());
     state.counters["lost"] = static_cast<double>(d.true_times_s.size() - next);
   }
+  // The least transport delay of the scored stream (after its first second): the constant no
+  // receiver can see. The very first chunk, sent through an empty adapter, comes sooner than any
+  // later one can, so it is not the stream's.
+  const auto scored = [&](std::size_t k) {
+    return d.true_times_s[k] - d.true_times_s.front() >= 1.0;
+  };
   double least_delay = 1e300;
   for (std::size_t i = 0, k = 0; i < d.chunks.size(); ++i) {
     k += d.chunks[i].samples;
-    least_delay = std::min(least_delay, d.chunks[i].arrival_s - d.true_times_s[k - 1]);
+    if (scored(k - 1))
+      least_delay = std::min(least_delay, d.chunks[i].arrival_s - d.true_times_s[k - 1]);
+  }
+  // How late a causal estimate must be at worst: until the least delay has been seen, the least
+  // delay seen so far (the first chunk's aside) is above it, and nothing in the arrivals says
+  // by how much.
+  double causal_bound = 0.0, seen = 1e300;
+  for (std::size_t i = 0, k = 0; i < d.chunks.size(); ++i) {
+    k += d.chunks[i].samples;
+    if (i > 0) seen = std::min(seen, d.chunks[i].arrival_s - d.true_times_s[k - 1]);
+    if (scored(k - 1)) causal_bound = std::max(causal_bound, seen - least_delay);
   }
   double sum2 = 0, worst = 0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < times.size(); ++k) {
-    if (d.true_times_s[k] - d.true_times_s.front() < 1.0) continue;
+    if (!scored(k)) continue;
     const double e = times[k] - d.true_times_s[k] - least_delay;
     sum2 += e * e, worst = std::max(worst, std::abs(e)), ++n;
   }
+  state.counters["bound_ms"] = causal_bound * 1e3;
   state.counters["Hz"] = s.rate_hz;
   state.counters["bytes"] = static_cast<double>(s.bytes_per_sample);
   state.counters["rms_ms"] = std::sqrt(sum2 / static_cast<double>(n)) * 1e3;

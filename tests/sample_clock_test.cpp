@@ -88,8 +88,8 @@ TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
     EXPECT_TRUE(e.causal) << stream.name;
     EXPECT_LT(e.rms_s, 0.5e-3) << stream.name;
     // The worst is where the adapter's packets beat with the samples and the least delay has not
-    // been seen yet: the estimate cannot be earlier than every arrival so far (1.8 ms for text
-    // lines at 100 Hz, 0.3 ms at 285 Hz and up).
+    // been seen yet: the estimate cannot be earlier than every arrival so far (1.35 ms for text
+    // lines at 100 Hz over 10 minutes, 0.34–0.71 ms at 285 Hz and up).
     EXPECT_LT(e.worst_s, 2e-3) << stream.name;
     EXPECT_EQ(clock.counters().missing_periods, 0u) << stream.name;
     EXPECT_NEAR(clock.period_s() * stream.rate_hz, 1.0, 1e-4) << stream.name;  // 80 ppm fast

@@ -70,8 +70,14 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
   if (latest(0) - earliest_first > params_.max_delay_s) {
     // A pause (or a long loss): the chunk's samples are placed at their latest, and the periods
     // between are counted as missing.
-    const double missing = std::max(0.0, std::round((latest(0) - last_t_s_) / period) - 1.0);
+    // The first chunk after it arrives later than its sample by the transport delay, which
+    // can be most of a period above the least (an adapter's latency timer at 100 Hz): a count
+    // rounded down from up to 0.9 of a period over, not to the nearest.
+    const double missing = std::max(0.0, std::floor((latest(0) - last_t_s_) / period + 0.1) - 1.0);
     ++counters_.pauses;
+    // The stream starts again with a phase of its own: the least-delay line is learnt anew.
+    envelope_count_ = 0;
+    envelope_block_empty_ = true;
     counters_.missing_periods += static_cast<std::uint64_t>(missing);
     index_ += missing;
     for (std::size_t j = 0; j < n; ++j) out[j] = latest(j);
@@ -82,10 +88,16 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
         std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
     for (std::size_t j = 0; j < n; ++j) out[j] = last_t_s_ + static_cast<double>(j + 1) * spacing;
   } else {
+    // Never above the remembered least-delay line; coming down to it at most half a period a
+    // sample, so the intervals the tracker sees stay positive and near the period.
+    const double line_s = least_delay_offset_s();
+    const double first_index = index_ + skip_ + 1.0;
     double t = last_t_s_ + skip_ * period + raise_s_;
     for (std::size_t j = 0; j < n; ++j) {
-      t = std::min(t + step, latest(j));
-      out[j] = t;
+      const double line = line_s + (first_index + static_cast<double>(j)) * period;
+      t = std::max(std::min({t + step, latest(j), line}), t + 0.5 * period);
+      out[j] = std::min(t, latest(j));
+      t = out[j];
     }
   }
   index_ += skip_ + static_cast<double>(n);
@@ -95,7 +107,39 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
   counters_.samples += n;
   watch_for_loss(arrival_s, arrival_s - last_t_s_);
   fit(arrival_s, index_);
+  remember_least_delay(arrival_s, index_);
   return n;
+}
+
+void SampleClock::remember_least_delay(double arrival_s, double index) {
+  const double block_s = params_.envelope_s / static_cast<double>(kEnvelopeBlocks);
+  if (!envelope_block_empty_ && arrival_s - envelope_block_start_s_ >= block_s) {
+    envelope_[envelope_next_] = envelope_block_;
+    envelope_next_ = (envelope_next_ + 1) % kEnvelopeBlocks;
+    envelope_count_ = std::min(envelope_count_ + 1, kEnvelopeBlocks);
+    envelope_block_empty_ = true;
+  }
+  // Within a block the period is as good as constant: the least of arrival − T·index is its
+  // least-delayed chunk.
+  const double delay = arrival_s - period_s_ * index;
+  if (envelope_block_empty_ ||
+      delay < envelope_block_.arrival_s - period_s_ * envelope_block_.index) {
+    if (envelope_block_empty_) envelope_block_start_s_ = arrival_s;
+    envelope_block_ = {index, arrival_s};
+    envelope_block_empty_ = false;
+  }
+}
+
+double SampleClock::least_delay_offset_s() const {
+  if (envelope_block_empty_ || fit_last_s_ - fit_start_s_ < params_.envelope_after_s) {
+    return 1e300;
+  }
+  // Each block's point seen with the period fitted now, which follows the crystal's drift.
+  double least = envelope_block_.arrival_s - period_s_ * envelope_block_.index;
+  for (std::size_t b = 0; b < envelope_count_; ++b) {
+    least = std::min(least, envelope_[b].arrival_s - period_s_ * envelope_[b].index);
+  }
+  return least;
 }
 
 void SampleClock::watch_for_loss(double arrival_s, double lateness_s) {

@@ -12,7 +12,11 @@
 //   period apart, so sample j of n in a chunk that arrived at a is at most a − (n−1−j)·T;
 // - between those bounds the estimate advances by T a sample, a little faster (creep), so that it
 //   settles onto the lower envelope of the arrivals: the samples that came with the least delay.
-//   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010). While the fit
+//   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010). The envelope
+//   is also remembered: the least of arrival − T·index over the last envelope_s, in blocks, is a
+//   line the estimate is never above. An adapter's least delay comes back only when the USB
+//   frames' phase to the samples does (every 1 ms / crystal error: 12.5 s at 80 ppm), so a creep
+//   alone would drift up to a frame late in between. While the fit
 //   is young (settle_s), the estimate can also run early of the envelope; it is then raised by
 //   the least lateness of the last gap_window_s, so it meets the envelope from both sides.
 // - a frame lost on the way (the decoder skipped bytes: without that, no frame is lost) shows as
@@ -26,6 +30,7 @@
 // several samples, waits for the second, which tells the period). No allocation, no throw.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -48,6 +53,11 @@ struct SampleClockParams {
   /// ends a pause at once, s: longer than any transport delay (FTDI's latency timer: 16 ms).
   double max_delay_s = 0.1;
   double settle_s = 2.0;  ///< no loss is declared before the period fit has this much data, s
+  /// Memory of the least-delay line, s: longer than the beat of the adapter's 1 ms USB frames
+  /// with a crystal 80 ppm off (12.5 s), short next to the minutes over which its drift moves
+  /// the period. Used once the fit has envelope_after_s of data.
+  double envelope_s = 20.0;
+  double envelope_after_s = 1.0;
 };
 
 struct SampleClockCounters {
@@ -80,6 +90,8 @@ class SampleClock {
   void fit(double arrival_s, double index);
   void watch_for_loss(double arrival_s, double lateness_s);
   std::size_t time_with_period(double arrival_s, std::size_t n, double* out);
+  void remember_least_delay(double arrival_s, double index);
+  double least_delay_offset_s() const;  ///< the line's time at index 0; +inf when unknown
 
   SampleClockParams params_;
   SampleClockCounters counters_;
@@ -105,6 +117,17 @@ class SampleClock {
   double block_start_s_ = 0.0;
   double block_min_s_ = 1e300, previous_block_min_s_ = 1e300;
   double raise_s_ = 0.0;  ///< added to the next sample's time: the young estimate ran early
+
+  // The least-delayed chunk of each envelope block: (index of its last sample, arrival).
+  struct EnvelopePoint {
+    double index = 0.0, arrival_s = 0.0;
+  };
+  static constexpr std::size_t kEnvelopeBlocks = 40;
+  std::array<EnvelopePoint, kEnvelopeBlocks> envelope_{};
+  std::size_t envelope_count_ = 0, envelope_next_ = 0;  ///< ring of the finished blocks
+  EnvelopePoint envelope_block_{};                      ///< the block being filled
+  bool envelope_block_empty_ = true;
+  double envelope_block_start_s_ = 0.0;
 };
 
 }  // namespace imutrack
