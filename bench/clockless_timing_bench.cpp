@@ -25,10 +25,11 @@ struct Stream {
   double baud_bytes_per_s;
 };
 
-// WitMotion (33 bytes a sample) and a text line (60: the ascii stream, VectorNav ASCII).
+// WitMotion (33 bytes a sample), a text line of the ascii stream (60) and VectorNav's ASCII
+// $VNIMU record (110: 921600 baud carries it at up to 800 Hz, not 1 kHz).
 constexpr Stream kStreams[] = {
-    {100, 33, 11520}, {285, 33, 11520}, {1000, 33, 92160},
-    {100, 60, 11520}, {285, 60, 92160}, {1000, 60, 92160},
+    {100, 33, 11520},  {285, 33, 11520},  {1000, 33, 92160}, {100, 60, 11520},  {285, 60, 92160},
+    {1000, 60, 92160}, {100, 110, 11520}, {285, 110, 92160}, {800, 110, 92160},
 };
 
 void BM_SampleClock(benchmark::State& state) {
@@ -88,7 +89,7 @@ void BM_SampleClock(benchmark::State& state) {
   // items_per_second: chunks timed a second
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * d.chunks.size()));
 }
-BENCHMARK(BM_SampleClock)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SampleClock)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

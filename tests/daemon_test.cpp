@@ -553,15 +553,18 @@ TEST(Daemon, ClocklessDevicesBehindABurstyAdapterLoseNoSampleAndKeepTheirTimes) 
   struct Case {
     const char* protocol;
     double rate_hz;
+    bool vectornav_ascii = false;  ///< $VNIMU lines, ~110 bytes: 921600 baud from 200 Hz
   };
-  for (const Case c : {Case{"witmotion", 285.0}, Case{"ascii", 100.0}, Case{"witmotion", 1000.0}}) {
+  for (const Case c : {Case{"witmotion", 285.0}, Case{"ascii", 100.0}, Case{"witmotion", 1000.0},
+                       Case{"vectornav", 285.0, true}}) {
     testing::TempDir dir;
     EmulatorOptions e;
     e.protocol = c.protocol;
+    e.protocol_options.vectornav_ascii = c.vectornav_ascii;
     e.adapter_latency_s = 0.016;
     e.jitter_s = 0.0003;
     e.crystal_ppm = 80.0;
-    e.baud = c.rate_hz > 500 ? 921600 : 115200;
+    e.baud = c.rate_hz > 500 || c.vectornav_ascii ? 921600 : 115200;
     e.keep_true_times = true;
     daemon::DaemonConfig config;
     config.record_path = dir.file("samples.csv");
@@ -579,7 +582,8 @@ TEST(Daemon, ClocklessDevicesBehindABurstyAdapterLoseNoSampleAndKeepTheirTimes) 
     const json device = wait_for(client, "DEVICE");
     rig.daemon->stop();
     rig.server.join();
-    const std::string name = std::string(c.protocol) + " at " + std::to_string(c.rate_hz) + " Hz";
+    const std::string name = std::string(c.protocol) + (c.vectornav_ascii ? " ascii" : "") +
+                             " at " + std::to_string(c.rate_hz) + " Hz";
     EXPECT_EQ(device["out_of_order"], 0) << name << ": " << device.dump();
     EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
     std::vector<ImuSample> recorded;

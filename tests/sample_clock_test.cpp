@@ -71,6 +71,8 @@ constexpr Stream kStreams[] = {
     {"text 100 Hz, 115200 baud", 100.0, 60, 11520.0},
     {"text 1 kHz, 921600 baud", 1000.0, 60, 92160.0},
     {"WitMotion 285 Hz, pty", 285.0, 33, 0.0},
+    {"VectorNav $VNIMU 100 Hz, 115200 baud", 100.0, 110, 11520.0},
+    {"VectorNav $VNIMU 285 Hz, 921600 baud", 285.0, 110, 92160.0},
 };
 
 TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "imutrack/drivers/protocols/encoder.hpp"
 #include "imutrack/drivers/protocols/vectornav.hpp"
 #include "support/decoder_harness.hpp"
 
@@ -43,6 +44,29 @@ TEST(VectorNavDecoder, AsciiYmrImuAndQmrBecomeSamples) {
   EXPECT_EQ(a.time_source, TimeSource::host);
   EXPECT_EQ(sink.samples[1].imu.gyro_rad_s.x(), -1.012502);
   EXPECT_EQ(decoder.counters().checksum_errors, 0u);
+}
+
+TEST(VectorNavDecoder, TheEmulatorsVnimuRecordsDecodeToTheirSample) {
+  ImuSample s;
+  s.gyro_rad_s = {0.123456, -2.5, 0.000042};
+  s.accel_m_s2 = Eigen::Vector3d(-0.12, 9.81, -19.6);
+  s.mag_uT = Eigen::Vector3d(21.5, -4.25, 40.0);
+  std::vector<std::uint8_t> bytes;
+  const auto encoder = make_encoder("vectornav", DecoderOptions{.vectornav_ascii = true});
+  encoder->encode(s, bytes);
+  encoder->encode(s, bytes);
+  EXPECT_EQ(bytes.front(), '$');
+  EXPECT_LT(bytes.size(), 2u * 120u);  // about 110 bytes a record
+  vectornav::Decoder decoder;
+  CollectingSink sink;
+  decoder.feed(bytes, 3.0, sink);
+  ASSERT_EQ(sink.samples.size(), 2u);
+  EXPECT_EQ(decoder.counters().checksum_errors, 0u);
+  const ImuSample& got = sink.samples[1].imu;
+  EXPECT_TRUE(got.gyro_rad_s.isApprox(s.gyro_rad_s, 1e-6));
+  EXPECT_LT((*got.accel_m_s2 - *s.accel_m_s2).norm(), 1e-3);
+  EXPECT_LT((*got.mag_uT - *s.mag_uT).norm(), 0.01);  // 1e-4 G
+  EXPECT_EQ(got.time_source, TimeSource::host);       // no device time in ASCII
 }
 
 TEST(VectorNavDecoder, RegisterRepliesAreValidButUnknown) {

@@ -69,6 +69,8 @@ std::function<int()> add_emulate_command(CLI::App& app) {
   cmd->add_option("--from", *log, "Sample log to play (plain or .gz)")->required();
   cmd->add_option("--columns", o->protocol_options.ascii_columns,
                   "ascii line layout (default: motioncal)");
+  cmd->add_flag("--vectornav-ascii", o->protocol_options.vectornav_ascii,
+                "vectornav: send ASCII $VNIMU records (no device time) instead of binary output");
   cmd->add_option("--link", o->link_path,
                   "Keep a symbolic link here to the current pty (it changes on each replug)");
   cmd->add_option("--speed", o->speed, "Playback speed, times real time")

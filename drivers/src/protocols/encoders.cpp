@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "imutrack/drivers/protocols/ascii_lines.hpp"
@@ -107,6 +108,25 @@ void encode_binary(const ImuSample& s, std::vector<std::uint8_t>& out) {
   out.push_back(static_cast<std::uint8_t>(crc >> 8));
   out.push_back(static_cast<std::uint8_t>(crc));
 }
+void encode_ascii_imu(const ImuSample& s, std::vector<std::uint8_t>& out) {
+  const Eigen::Vector3d accel = s.accel_m_s2.value_or(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d mag = s.mag_uT.value_or(Eigen::Vector3d::Zero()) / kMicroteslaPerGauss;
+  const Eigen::Vector3d& g = s.gyro_rad_s;
+  // The fixed-point widths of the VN-100's own records, with more digits for the rates.
+  char body[192];
+  const int n = std::snprintf(body, sizeof body,
+                              "VNIMU,%+08.4f,%+08.4f,%+08.4f,%+08.3f,%+08.3f,%+08.3f,%+09.6f,"
+                              "%+09.6f,%+09.6f,%+05.1f,%+07.3f",
+                              mag.x(), mag.y(), mag.z(), accel.x(), accel.y(), accel.z(), g.x(),
+                              g.y(), g.z(), 25.0, 101.325);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(body);
+  char tail[8];
+  const int m =
+      std::snprintf(tail, sizeof tail, "*%02X\r\n", xor8(bytes, static_cast<std::size_t>(n)));
+  out.push_back(kAsciiStart);
+  out.insert(out.end(), bytes, bytes + n);
+  out.insert(out.end(), tail, tail + m);
+}
 }  // namespace vectornav
 
 namespace witmotion {
@@ -197,6 +217,9 @@ std::unique_ptr<Encoder> make_encoder(std::string_view protocol, const DecoderOp
     return std::make_unique<FunctionEncoder<mip::encode_sensor_data>>();
   }
   if (protocol == vectornav::Protocol::kName) {
+    if (options.vectornav_ascii) {
+      return std::make_unique<FunctionEncoder<vectornav::encode_ascii_imu>>();
+    }
     return std::make_unique<FunctionEncoder<vectornav::encode_binary>>();
   }
   if (protocol == witmotion::Protocol::kName) {

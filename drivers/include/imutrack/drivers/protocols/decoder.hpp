@@ -61,6 +61,9 @@ struct DecoderOptions {
   /// The ascii protocol's line layout: a column list such as "t:ms,gx:dps,gy:dps,gz:dps", or
   /// "motioncal" (see ascii_lines.hpp).
   std::string ascii_columns = "motioncal";
+  /// For an encoder (the emulator): VectorNav writes ASCII $VNIMU records, not its binary output.
+  /// The decoder reads both on one port, so it needs no option.
+  bool vectornav_ascii = false;
 };
 
 /// A decoder for a protocol name from decoder_protocols(); nullptr for an unknown name. Throws

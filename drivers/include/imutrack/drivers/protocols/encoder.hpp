@@ -22,7 +22,8 @@ class Encoder {
 };
 
 /// An encoder for a protocol from decoder_protocols(); nullptr for an unknown name. For ascii the
-/// options' column list gives the line layout. Throws std::invalid_argument for a bad one.
+/// options' column list gives the line layout (std::invalid_argument for a bad one); for
+/// vectornav, vectornav_ascii chooses the ASCII records over the binary output.
 std::unique_ptr<Encoder> make_encoder(std::string_view protocol,
                                       const DecoderOptions& options = {});
 
@@ -39,6 +40,9 @@ void encode_sensor_data(const ImuSample& s, std::vector<std::uint8_t>& out);
 namespace vectornav {
 /// Binary group 1 with TimeStartup, AngularRate, Accel and MagPres (float32).
 void encode_binary(const ImuSample& s, std::vector<std::uint8_t>& out);
+/// The ASCII $VNIMU record (mag G, accel m/s², gyro rad/s, temperature, pressure) with its XOR
+/// checksum: about 110 bytes, and no time (a clockless stream).
+void encode_ascii_imu(const ImuSample& s, std::vector<std::uint8_t>& out);
 }  // namespace vectornav
 namespace witmotion {
 /// 11-byte 0x51 (accel) and 0x52 (gyro) frames: int16 at 16 g and 2000 °/s full scale, clipped.
