@@ -3,6 +3,11 @@
 // tests/web/browser_view_test.py drives the page itself in Chromium.
 #include <gtest/gtest.h>
 
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <string>
@@ -115,6 +120,50 @@ TEST(LiveView, StreamsTheNewestEstimateAtMostAtItsRateAndTheDeviceReport) {
   EXPECT_LE(att, 22);
   EXPECT_GE(att, 5);
   EXPECT_GT(last_seq.load(), 10 * att) << "estimates were queued, not skipped";
+}
+
+TEST(LiveView, APageThatStopsReadingIsDroppedAndTheLoopNeverWaitsForIt) {
+  LiveViewConfig config = local_view();
+  config.rate_hz = 1000.0;
+  config.write_timeout_s = 0.2;
+  LiveView view(config);
+  // A browser tab that stopped reading: a small receive window, never drained.
+  const int tab = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int small = 2048;
+  ::setsockopt(tab, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port_of(view)));
+  ASSERT_EQ(::connect(tab, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const std::string request = "GET /events HTTP/1.1\r\nHost: x\r\n\r\n";
+  ASSERT_EQ(::send(tab, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+  while (view.pages_streaming() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+
+  // The loop goes on at 1 kHz with long lines; the page's thread blocks on the full socket,
+  // gives up after the write timeout, and the page is gone.
+  const std::string line = "{\"class\":\"ATT\",\"pad\":\"" + std::string(900, 'x') + "\"}\n";
+  const Estimate e;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::uint64_t puts = 0;
+  double longest_put_s = 0.0;
+  while (view.pages_streaming() > 0 && std::chrono::steady_clock::now() < until) {
+    const auto before = std::chrono::steady_clock::now();
+    view.on_estimate(e, line);
+    longest_put_s =
+        std::max(longest_put_s,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count());
+    ++puts;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(view.pages_streaming(), 0u) << "the stalled page was never dropped";
+  EXPECT_GT(puts, 100u);
+  // Had a put waited for the blocked page, it would have taken the write timeout (0.2 s).
+  EXPECT_LT(longest_put_s, 0.1);
+  ::close(tab);
+  // And the view serves the next page as before.
+  const auto events = read_events(port_of(view), 0.3);
+  EXPECT_FALSE(events.empty());
 }
 
 TEST(LiveView, RefusesOnePageMoreThanItsLimit) {
