@@ -16,6 +16,7 @@ imutrack_library(drivers
   src/serial/emulated_imu.cpp
   src/timing/sample_clock.cpp
   src/timing/clockless_timing.cpp
+  src/timing/two_sided_times.cpp
   src/timing/decoded_sample_source.cpp)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE PkgConfig::libserialport)

@@ -297,10 +297,18 @@ TEST(MqttPublisher, ADaemonThatVanishesIsDeclaredOfflineByItsLastWill) {
   ASSERT_TRUE(online);
   const auto killed = Clock::now();
   // Its connection dropped without a DISCONNECT: the broker publishes its will at once (one whose
-  // network went silent would wait 1.5 keep-alives, 7.5 s here).
-  EXPECT_TRUE(subscriber.wait_for("will/test/status", killed, 12, [](const Subscriber::Message& m) {
-    return m.text == "offline";
-  }));
+  // network went silent would wait 1.5 keep-alives, 7.5 s here), retained, so a subscriber that
+  // comes later is told too: asked afresh each second, not only the live message.
+  bool offline = false;
+  while (!offline && Clock::now() - killed < std::chrono::seconds(12)) {
+    offline = subscriber.wait_for("will/test/status", killed, 0.5,
+                                  [](const Subscriber::Message& m) { return m.text == "offline"; });
+    Subscriber late(broker.port(), "will/test/status");
+    offline =
+        offline || late.wait_for("will/test/status", killed, 0.5,
+                                 [](const Subscriber::Message& m) { return m.text == "offline"; });
+  }
+  EXPECT_TRUE(offline);
 }
 
 TEST(MqttPublisher, WithNoBrokerTheQueueKeepsTheNewestAndStoppingDoesNotWait) {

@@ -1,6 +1,7 @@
 // SampleClock against a simulated USB-serial adapter with known true times: no sample lost, none
 // sharing a time, none after its bytes arrived, and the times close to the true ones.
 #include "imutrack/drivers/timing/sample_clock.hpp"
+#include "imutrack/drivers/timing/two_sided_times.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,8 +25,10 @@ struct TimingError {
 // The error of each time against the true one plus the stream's least delay: a sample cannot be
 // seen before its last byte has crossed the wire and the adapter, and no host-side estimate can
 // tell that constant from the sensor's own (it shifts every orientation by the same time).
+// With two_sided, the causal times are refined offline as decode and replay do.
 TimingError time_stream(const testing::SerialDelivery& d, SampleClock& clock,
-                        const std::vector<bool>& lost_bytes = {}) {
+                        const std::vector<bool>& lost_bytes = {},
+                        TwoSidedTimes* two_sided = nullptr) {
   std::vector<double> times, out(4096);
   std::vector<double> arrivals;  // per sample: its chunk's arrival
   TimingError e;
@@ -34,11 +37,29 @@ TimingError time_stream(const testing::SerialDelivery& d, SampleClock& clock,
   for (std::size_t i = 0; i < d.chunks.size(); ++i) {
     const auto& c = d.chunks[i];
     delivered += c.samples;
-    e.offset_s = std::min(e.offset_s, c.arrival_s - d.true_times_s[delivered - 1]);
+    // The stream's least delay after its first second: the very first chunk, through an empty
+    // adapter, comes sooner than any later one can.
+    if (d.true_times_s[delivered - 1] >= d.true_times_s.front() + 1.0) {
+      e.offset_s = std::min(e.offset_s, c.arrival_s - d.true_times_s[delivered - 1]);
+    }
     const bool lost = i < lost_bytes.size() && lost_bytes[i];
     const std::size_t n = clock.time_chunk(c.arrival_s, c.samples, out, lost);
-    times.insert(times.end(), out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
     arrivals.insert(arrivals.end(), c.samples, c.arrival_s);
+    if (!two_sided) {
+      times.insert(times.end(), out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
+      continue;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      ImuSample s;
+      s.t_s = out[j];
+      s.time_source = TimeSource::host;
+      two_sided->push(s, j + 1 == n ? c.arrival_s : std::nan(""), clock.period_s());
+    }
+    for (ImuSample s; two_sided->pop(s);) times.push_back(s.t_s);
+  }
+  if (two_sided) {
+    two_sided->finish();
+    for (ImuSample s; two_sided->pop(s);) times.push_back(s.t_s);
   }
   e.timed = times.size();
   double sum2 = 0;
@@ -95,6 +116,57 @@ TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
     EXPECT_LT(e.worst_s, 2e-3) << stream.name;
     EXPECT_EQ(clock.counters().missing_periods, 0u) << stream.name;
     EXPECT_NEAR(clock.period_s() * stream.rate_hz, 1.0, 1e-4) << stream.name;  // 80 ppm fast
+  }
+}
+
+// Offline, the arrivals after each sample bound it too: the late start of the causal clock at
+// 100 Hz goes, and every stream is within 1 ms worst after its first second.
+TEST(TwoSidedTimes, OfflineEveryStreamIsWithinAMillisecondWorst) {
+  for (const Stream& stream : kStreams) {
+    testing::SerialDeliveryModel model;
+    model.rate_hz = stream.rate_hz;
+    model.seconds = 120.0;
+    model.bytes_per_sample = stream.bytes_per_sample;
+    model.baud_bytes_per_s = stream.baud_bytes_per_s;
+    const auto d = testing::simulate_serial_delivery(model);
+    SampleClock causal_clock, clock;
+    const TimingError causal = time_stream(d, causal_clock);
+    TwoSidedTimes two_sided;
+    const TimingError e = time_stream(d, clock, {}, &two_sided);
+    EXPECT_EQ(e.timed, d.true_times_s.size()) << stream.name;
+    EXPECT_TRUE(e.increasing) << stream.name;
+    EXPECT_TRUE(e.causal) << stream.name;  // still never after the bytes that carried it
+    EXPECT_LT(e.rms_s, 0.3e-3) << stream.name;
+    EXPECT_LT(e.worst_s, 1e-3) << stream.name;
+    EXPECT_LE(e.worst_s, causal.worst_s + 1e-6) << stream.name;
+  }
+}
+
+TEST(TwoSidedTimes, DeviceTimesPassAtOnceAndALostFrameIsNotPulledAPeriodEarly) {
+  TwoSidedTimes two_sided(1.0);
+  ImuSample device;
+  device.t_s = 5.0;
+  device.time_source = TimeSource::device;
+  two_sided.push(device, std::nan(""), 0.01);
+  ImuSample out;
+  ASSERT_TRUE(two_sided.pop(out));
+  EXPECT_EQ(out.t_s, 5.0);
+  // Host-timed samples 10 ms apart, each its own chunk arriving 2 ms after it; one frame lost at
+  // k = 50, so from there on the arrivals are a period later than the count says.
+  for (int k = 0; k < 400; ++k) {
+    ImuSample s;
+    s.time_source = TimeSource::host;
+    const int taken = k < 50 ? k : k + 1;
+    s.t_s = 0.002 + 0.01 * taken;  // the causal clock, which counted the missing period
+    two_sided.push(s, 0.002 + 0.01 * taken, 0.01);
+  }
+  two_sided.finish();
+  std::vector<double> times;
+  while (two_sided.pop(out)) times.push_back(out.t_s);
+  ASSERT_EQ(times.size(), 400u);
+  for (int k = 0; k < 400; ++k) {
+    const int taken = k < 50 ? k : k + 1;
+    EXPECT_NEAR(times[static_cast<std::size_t>(k)], 0.002 + 0.01 * taken, 1e-12) << k;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
 
+#include <cmath>
+
 #include "imutrack/logs/io_error.hpp"
 
 namespace imutrack {
@@ -26,7 +28,7 @@ void DecodedSampleSource::on_sample(const DeviceSample& s) {
   }
   has_previous_ = true;
   previous_t_s_ = s.imu.t_s;
-  ready_.push_back(s.imu);
+  fed_.push_back(s.imu);
 }
 
 bool DecodedSampleSource::next(ImuSample& sample) {
@@ -38,15 +40,25 @@ bool DecodedSampleSource::next(ImuSample& sample) {
     if (r.status == ReadResult::error) throw IoError(bytes_->describe() + ": " + r.message);
     if (r.status == ReadResult::gone) {
       ended_ = true;
+      two_sided_.finish();
+      for (ImuSample s; two_sided_.pop(s);) ready_.push_back(s);
       continue;
     }
     if (r.status == ReadResult::data) {
       const auto bytes = std::span(chunk_).first(r.bytes);
+      fed_.clear();
       if (has_receive_times_) {
         timing_.feed(*decoder_, bytes, r.host_time_s, *this);
       } else {
         decoder_->feed(bytes, r.host_time_s, *this);  // device times, or none to be had
       }
+      // The last sample of the chunk was complete when the chunk arrived: its bound.
+      for (std::size_t i = 0; i < fed_.size(); ++i) {
+        const bool ends_chunk = i + 1 == fed_.size() && fed_[i].time_source == TimeSource::host;
+        two_sided_.push(fed_[i], ends_chunk ? r.host_time_s : std::nan(""),
+                        timing_.clock().period_s());
+      }
+      for (ImuSample s; two_sided_.pop(s);) ready_.push_back(s);
       if (untimed_) {
         throw IoError(bytes_->describe() + ": " + std::string(decoder_->protocol()) +
                       " samples carry no device time, and a plain dump has no receive times: "

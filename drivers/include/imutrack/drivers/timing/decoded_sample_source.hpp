@@ -1,6 +1,7 @@
 // Samples decoded from a byte source: a raw capture or plain dump offline, for `decode` and
 // `replay --protocol`. Only samples with a rate reach the caller. A device without a clock gets
-// its times from the capture's receive times as the daemon gives them (ClocklessTiming). A sample
+// its times from the capture's receive times as the daemon gives them (ClocklessTiming), then
+// refined with the arrivals after each sample too (TwoSidedTimes: offline, nothing waits). A sample
 // whose device time does not advance (real Xsens streams interleave messages slightly out of
 // order) is dropped and counted.
 #pragma once
@@ -13,6 +14,7 @@
 #include "imutrack/drivers/protocols/decoder.hpp"
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/drivers/timing/clockless_timing.hpp"
+#include "imutrack/drivers/timing/two_sided_times.hpp"
 #include "imutrack/logs/sample_source.hpp"
 
 namespace imutrack {
@@ -39,6 +41,8 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
   std::unique_ptr<ByteSource> bytes_;
   std::unique_ptr<Decoder> decoder_;
   ClocklessTiming timing_;
+  TwoSidedTimes two_sided_;
+  std::vector<ImuSample> fed_;  ///< what one chunk's feed gave, before two_sided_
   bool has_receive_times_;
   std::vector<std::uint8_t> chunk_;
   std::vector<ImuSample> ready_;
