@@ -52,7 +52,8 @@ if(IMUTRACK_BUILD_TESTS)
            COMMAND tracker_modes_bench --benchmark_min_time=0.001)
 endif()
 
-add_executable(clockless_timing_bench clockless_timing_bench.cpp ../tests/support/serial_delivery.cpp)
+add_executable(clockless_timing_bench clockless_timing_bench.cpp ../tests/support/serial_delivery.cpp
+               ../tests/support/synthetic_motion.cpp)
 target_include_directories(clockless_timing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(clockless_timing_bench PRIVATE imutrack::drivers benchmark::benchmark
                                                      imutrack_warnings)

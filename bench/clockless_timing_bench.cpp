@@ -3,17 +3,25 @@
 // chunk, and the figures it reaches: samples lost, RMS and worst time error after the first
 // second (less the stream's least transport delay there, which no receiver can see), that
 // delay, and the worst lateness any causal estimate must have (bound_ms: the least delay seen so
-// far above the stream's, before the stream has shown its least).
+// far above the stream's, before the stream has shown its least); the worst error of the
+// offline two-sided times (offline_worst_ms); and the RMS orientation error of a coning gyro
+// integrated at the causal and offline times against the true ones (orient_deg,
+// offline_orient_deg).
 //   build/bench/clockless_timing_bench
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "imutrack/drivers/timing/sample_clock.hpp"
+#include "imutrack/drivers/timing/two_sided_times.hpp"
+#include "imutrack/tracker/s3.hpp"
+#include "imutrack/tracker/tracker.hpp"
 #include "support/serial_delivery.hpp"
+#include "support/synthetic_motion.hpp"
 
 namespace {
 
@@ -81,6 +89,57 @@ void BM_SampleClock(benchmark::State& state) {
     sum2 += e * e, worst = std::max(worst, std::abs(e)), ++n;
   }
   state.counters["bound_ms"] = causal_bound * 1e3;
+
+  // Offline: the same times refined with the arrivals after each sample (decode, replay).
+  std::vector<double> refined;
+  {
+    imutrack::SampleClock clock;
+    imutrack::TwoSidedTimes two_sided;
+    for (const auto& c : d.chunks) {
+      const std::size_t timed = clock.time_chunk(c.arrival_s, c.samples, out);
+      for (std::size_t j = 0; j < timed; ++j) {
+        imutrack::ImuSample sample;
+        sample.t_s = out[j];
+        sample.time_source = imutrack::TimeSource::host;
+        two_sided.push(sample, j + 1 == timed ? c.arrival_s : std::nan(""), clock.period_s());
+      }
+      for (imutrack::ImuSample sample; two_sided.pop(sample);) refined.push_back(sample.t_s);
+    }
+    two_sided.finish();
+    for (imutrack::ImuSample sample; two_sided.pop(sample);) refined.push_back(sample.t_s);
+  }
+  double refined_worst = 0.0;
+  for (std::size_t k = 0; k < refined.size(); ++k) {
+    if (scored(k)) {
+      refined_worst =
+          std::max(refined_worst, std::abs(refined[k] - d.true_times_s[k] - least_delay));
+    }
+  }
+  state.counters["offline_worst_ms"] = refined_worst * 1e3;
+
+  // What the times do to an orientation: a coning motion's gyro (0.6 rad/s) integrated at the
+  // estimated times against the same samples at the true ones, after the first second, RMS.
+  const auto orientation_rms_deg = [&](const std::vector<double>& t) {
+    const imutrack::testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 2.0};
+    const auto samples = imutrack::testing::coning_samples(motion, s.rate_hz, model.seconds);
+    imutrack::TrackerParams gyro_only;
+    gyro_only.mode = imutrack::TrackingMode::gyro;
+    imutrack::Tracker estimated(gyro_only), ideal(gyro_only);
+    double angle2 = 0.0;
+    std::size_t counted = 0;
+    for (std::size_t k = 0; k < t.size() && k < samples.size(); ++k) {
+      if (!scored(k)) continue;
+      imutrack::ImuSample at_estimate = samples[k], at_true = samples[k];
+      at_estimate.t_s = t[k];
+      at_true.t_s = d.true_times_s[k];
+      const double a =
+          imutrack::s3::rotation_angle(estimated.update(at_estimate).q, ideal.update(at_true).q);
+      angle2 += a * a, ++counted;
+    }
+    return std::sqrt(angle2 / static_cast<double>(counted)) * 180.0 / std::numbers::pi;
+  };
+  state.counters["orient_deg"] = orientation_rms_deg(times);
+  state.counters["offline_orient_deg"] = orientation_rms_deg(refined);
   state.counters["Hz"] = s.rate_hz;
   state.counters["bytes"] = static_cast<double>(s.bytes_per_sample);
   state.counters["rms_ms"] = std::sqrt(sum2 / static_cast<double>(n)) * 1e3;

@@ -21,7 +21,9 @@ void TwoSidedTimes::push(const ImuSample& sample, double chunk_arrival_s, double
   refine(count);
 }
 
-void TwoSidedTimes::finish() { refine(held_.size()); }
+void TwoSidedTimes::finish() {
+  refine(held_.size());
+}
 
 bool TwoSidedTimes::pop(ImuSample& out) {
   if (final_ == 0) return false;

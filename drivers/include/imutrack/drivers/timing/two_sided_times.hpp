@@ -33,7 +33,7 @@ class TwoSidedTimes {
  private:
   struct Held {
     ImuSample sample;
-    double arrival_s;  ///< NaN: not a chunk's last sample
+    double arrival_s;          ///< NaN: not a chunk's last sample
     double lowered_t_s = 0.0;  ///< the time the bounds allow (the backward pass)
   };
   void refine(std::size_t count);  ///< the backward pass over held_, finalising the first count
