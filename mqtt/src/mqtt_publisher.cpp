@@ -22,14 +22,15 @@ void initialise_libmosquitto() {
   std::call_once(once, [] { mosquitto_lib_init(); });
 }
 
-constexpr std::size_t kLineBytes = 1024;  // json_protocol.hpp's kMaxLineBytes
+constexpr std::size_t kLineBytes = 1024;        // json_protocol.hpp's kMaxLineBytes
+constexpr std::size_t kDeviceLineBytes = 4096;  // a DEVICE report with long paths and an error
 
 }  // namespace
 
 MqttPublisher::MqttPublisher(MqttConfig config)
     : config_(std::move(config)),
       estimates_(config_.queue_lines, kLineBytes),
-      devices_(1, 4096),
+      devices_(1, kDeviceLineBytes),
       start_s_(steady_s()) {
   BrokerUrl url;
   try {
@@ -150,8 +151,10 @@ void MqttPublisher::try_first_connection() {
 // Sends what the loop queued while the broker is connected and has taken what it was given;
 // otherwise the lines wait in their bounded queues.
 void MqttPublisher::run() {
-  std::string line;
-  line.reserve(4096);
+  // One buffer per queue: pop() swaps it with a slot, which keeps that queue's slot size.
+  std::string attitude, device;
+  attitude.reserve(kLineBytes);
+  device.reserve(kDeviceLineBytes);
   const auto can_send = [this] {
     return connected_.load() && in_flight_.load() < static_cast<std::int64_t>(config_.queue_lines);
   };
@@ -164,10 +167,11 @@ void MqttPublisher::run() {
     }
     if (stopping_.load()) break;
     if (!network_started_ && steady_s() >= next_first_try_s_) try_first_connection();
-    while (can_send() && estimates_.pop(line))
-      publish_text(topic_attitude_, line, config_.qos, false);
-    if (can_send() && devices_.pop(line)) {
-      publish_text(topic_device_, line, 0, true);
+    while (can_send() && estimates_.pop(attitude)) {
+      publish_text(topic_attitude_, attitude, config_.qos, false);
+    }
+    if (can_send() && devices_.pop(device)) {
+      publish_text(topic_device_, device, 0, true);
       publish_text(topic_health_, health_line(), 0, false);
     }
   }
