@@ -17,7 +17,9 @@ add_executable(decode_bench decode_bench.cpp)
 target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmark imutrack_warnings)
 target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(daemon_latency daemon_latency.cpp)
+add_executable(daemon_latency daemon_latency.cpp ../tests/support/mosquitto_broker.cpp
+               ../tests/support/temp_dir.cpp)
+target_include_directories(daemon_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(daemon_latency PRIVATE imutrack::daemon imutrack::web imutrack::mqtt
                       PkgConfig::cpp_httplib spdlog::spdlog imutrack_warnings)
 target_compile_definitions(daemon_latency PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -11,10 +11,8 @@
 //   build/bench/daemon_latency [seconds at 1 kHz, default 5]
 #include <fcntl.h>
 #include <pthread.h>
-#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <stdlib.h>
-#include <sys/wait.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -33,6 +31,7 @@
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/mqtt/mqtt_publisher.hpp"
 #include "imutrack/web/live_view.hpp"
+#include "support/mosquitto_broker.hpp"
 // After Eigen: <resolv.h>'s `_res` macro breaks Eigen's headers included after it.
 #include <httplib.h>
 
@@ -183,40 +182,6 @@ RunResult run_at(double rate_hz, double seconds, const Sinks& sinks = {}) {
   return r;
 }
 
-// Debian's mosquitto on a free loopback port, for the MQTT run; not running when not installed.
-class Broker {
- public:
-  Broker() {
-    if (::access("/usr/sbin/mosquitto", X_OK) != 0) return;
-    port_ = 20000 + static_cast<int>(::getpid() % 20000);
-    config_ = "/tmp/imutrack-bench-mosquitto-" + std::to_string(::getpid()) + ".conf";
-    if (FILE* f = std::fopen(config_.c_str(), "w")) {
-      std::fprintf(f, "listener %d 127.0.0.1\nallow_anonymous true\nlog_dest none\n", port_);
-      std::fclose(f);
-    }
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::execl("/usr/sbin/mosquitto", "mosquitto", "-c", config_.c_str(), nullptr);
-      ::_exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  }
-  ~Broker() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    if (!config_.empty()) std::remove(config_.c_str());
-  }
-  bool running() const { return pid_ > 0; }
-  std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
-
- private:
-  pid_t pid_ = -1;
-  int port_ = 0;
-  std::string config_;
-};
-
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0
@@ -248,8 +213,11 @@ int main(int argc, char** argv) {
   // The same 1 kHz run with the web view and MQTT on.
   Sinks sinks;
   sinks.web = true;
-  Broker broker;
-  if (broker.running()) sinks.mqtt_url = broker.url();
+  std::unique_ptr<imutrack::testing::MosquittoBroker> broker;
+  if (imutrack::testing::MosquittoBroker::installed()) {
+    broker = std::make_unique<imutrack::testing::MosquittoBroker>();
+    sinks.mqtt_url = broker->url();
+  }
   const RunResult w = run_at(1000.0, seconds, sinks);
   std::printf("\n1 kHz with the web view (a page at 30 Hz)%s, %.1f s: %zu of %zu received\n",
               sinks.mqtt_url.empty() ? " (no mosquitto: without MQTT)" : " and MQTT at 100 Hz",

@@ -42,6 +42,7 @@ add_executable(imutrack_tests
   web_view_test.cpp
   mqtt_publisher_test.cpp
   support/daemon_rig.cpp
+  support/mosquitto_broker.cpp
   support/decoder_harness.cpp
   support/run_command.cpp
   support/temp_dir.cpp)

@@ -3,9 +3,7 @@
 // the broker is stopped and started again in the middle.
 #include <gtest/gtest.h>
 #include <mosquitto.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
@@ -13,7 +11,6 @@
 #include <chrono>
 #include <map>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
 #include "imutrack/daemon/protocol_client.hpp"
@@ -22,6 +19,7 @@
 #include "imutrack/mqtt/line_queue.hpp"
 #include "imutrack/mqtt/mqtt_publisher.hpp"
 #include "support/daemon_rig.hpp"
+#include "support/mosquitto_broker.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic_motion.hpp"
 
@@ -30,67 +28,8 @@ namespace {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
-
-int free_loopback_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
-bool port_accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(fd);
-  return ok;
-}
-
-// Debian's broker on a loopback port of its own, no persistence: started, stopped, restarted.
-class Broker {
- public:
-  Broker() : port_(free_loopback_port()) {
-    config_ = dir_.write("mosquitto.conf", "listener " + std::to_string(port_) +
-                                               " 127.0.0.1\nallow_anonymous true\n"
-                                               "persistence false\nlog_dest none\n");
-    start();
-  }
-  ~Broker() { stop(); }
-  void start() {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::execl("/usr/sbin/mosquitto", "mosquitto", "-c", config_.c_str(), nullptr);
-      ::_exit(127);
-    }
-    const auto until = Clock::now() + std::chrono::seconds(10);
-    while (!port_accepts(port_)) {
-      if (Clock::now() > until) throw std::runtime_error("mosquitto did not start");
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  void stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-  std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
-  int port() const { return port_; }
-
- private:
-  testing::TempDir dir_;
-  int port_;
-  std::string config_;
-  pid_t pid_ = -1;
-};
+using Broker = testing::MosquittoBroker;
+using testing::free_loopback_port;
 
 // A subscriber to PREFIX/#, keeping every message with its arrival; it reconnects and
 // subscribes again after a broker restart.

@@ -96,14 +96,18 @@ constexpr Stream kStreams[] = {
     {"VectorNav $VNIMU 285 Hz, 921600 baud", 285.0, 110, 92160.0},
 };
 
+testing::SerialDelivery two_minutes_of(const Stream& stream) {
+  testing::SerialDeliveryModel model;
+  model.rate_hz = stream.rate_hz;
+  model.seconds = 120.0;
+  model.bytes_per_sample = stream.bytes_per_sample;
+  model.baud_bytes_per_s = stream.baud_bytes_per_s;
+  return testing::simulate_serial_delivery(model);
+}
+
 TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
   for (const Stream& stream : kStreams) {
-    testing::SerialDeliveryModel model;
-    model.rate_hz = stream.rate_hz;
-    model.seconds = 120.0;
-    model.bytes_per_sample = stream.bytes_per_sample;
-    model.baud_bytes_per_s = stream.baud_bytes_per_s;
-    const auto d = testing::simulate_serial_delivery(model);
+    const auto d = two_minutes_of(stream);
     SampleClock clock;
     const TimingError e = time_stream(d, clock);
     EXPECT_EQ(e.timed, d.true_times_s.size()) << stream.name;
@@ -123,12 +127,7 @@ TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
 // 100 Hz goes, and every stream is within 1 ms worst after its first second.
 TEST(TwoSidedTimes, OfflineEveryStreamIsWithinAMillisecondWorst) {
   for (const Stream& stream : kStreams) {
-    testing::SerialDeliveryModel model;
-    model.rate_hz = stream.rate_hz;
-    model.seconds = 120.0;
-    model.bytes_per_sample = stream.bytes_per_sample;
-    model.baud_bytes_per_s = stream.baud_bytes_per_s;
-    const auto d = testing::simulate_serial_delivery(model);
+    const auto d = two_minutes_of(stream);
     SampleClock causal_clock, clock;
     const TimingError causal = time_stream(d, causal_clock);
     TwoSidedTimes two_sided;
