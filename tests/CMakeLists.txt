@@ -29,6 +29,7 @@ add_executable(imutrack_tests
   calibration_test.cpp
   multi_position_calibration_test.cpp
   drift_correction_test.cpp
+  heading_filter_test.cpp
   broad_trials_test.cpp
   output_safety_test.cpp
   output_file_test.cpp

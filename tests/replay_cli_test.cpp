@@ -215,7 +215,7 @@ TEST(ReplayCli, ModesAndOfflineOnABundledRecording) {
     const auto at = out.find("RMS error");
     return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
   };
-  EXPECT_NE(rms_line(every_sample.out).find("RMS error: total 1.27"), std::string::npos)
+  EXPECT_NE(rms_line(every_sample.out).find("RMS error: total 1.28"), std::string::npos)
       << every_sample.out << every_sample.err;
   EXPECT_NE(rms_line(every_sample.out), rms_line(nine.out));
 }

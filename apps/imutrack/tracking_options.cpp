@@ -37,7 +37,7 @@ struct DriftField {
   double DriftCorrectionParams::*field;
 };
 
-constexpr std::array<DriftField, 20> kDriftFields{{
+constexpr std::array<DriftField, 24> kDriftFields{{
     {"tau_accel_s", &DriftCorrectionParams::tau_accel_s},
     {"tau_mag_s", &DriftCorrectionParams::tau_mag_s},
     {"correction_period_s", &DriftCorrectionParams::correction_period_s},
@@ -47,6 +47,10 @@ constexpr std::array<DriftField, 20> kDriftFields{{
     {"tau_mag_reference_s", &DriftCorrectionParams::tau_mag_reference_s},
     {"mag_norm_reject", &DriftCorrectionParams::mag_norm_reject},
     {"mag_dip_reject_deg", &DriftCorrectionParams::mag_dip_reject_deg},
+    {"mag_heading_noise_deg", &DriftCorrectionParams::mag_heading_noise_deg},
+    {"gyro_scale_uncertainty", &DriftCorrectionParams::gyro_scale_uncertainty},
+    {"tau_mag_test_s", &DriftCorrectionParams::tau_mag_test_s},
+    {"mag_undisturbed_min_s", &DriftCorrectionParams::mag_undisturbed_min_s},
     {"mag_reject_max_s", &DriftCorrectionParams::mag_reject_max_s},
     {"rest_gyro_rad_s", &DriftCorrectionParams::rest_gyro_rad_s},
     {"rest_gyro_deviation_rad_s", &DriftCorrectionParams::rest_gyro_deviation_rad_s},

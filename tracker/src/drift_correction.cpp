@@ -44,13 +44,18 @@ DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionPa
     : accel_norm2_min(std::pow(std::max(p.gravity_m_s2 - p.accel_reject_m_s2, 0.0), 2)),
       accel_norm2_max(std::pow(p.gravity_m_s2 + p.accel_reject_m_s2, 2)),
       sin_dip_reject(std::sin(p.mag_dip_reject_deg * kDegToRad)),
-      motion_bias_rate_hz(p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0) {}
+      motion_bias_rate_hz(p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0),
+      heading_noise_density(std::pow(p.mag_heading_noise_deg * kDegToRad, 2) * 1.0),
+      heading_walk_per_s(p.tau_mag_s > 0 ? heading_noise_density / (p.tau_mag_s * p.tau_mag_s)
+                                         : 0.0),
+      heading_walk_per_rad(2 * std::numbers::pi * p.gyro_scale_uncertainty *
+                           p.gyro_scale_uncertainty) {}
 
 void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
   dt_s = interval_s;
   rest_filter_gain = detail::lowpass_gain(interval_s, p.tau_rest_filter_s);
   mag_reference_gain = detail::lowpass_gain(interval_s, p.tau_mag_reference_s);
-  mag_gain = detail::lowpass_gain(interval_s, p.tau_mag_s);
+  mag_test_gain = detail::lowpass_gain(interval_s, p.tau_mag_test_s);
 }
 
 DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
@@ -149,44 +154,88 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
 
 Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_world,
                                                 const Eigen::Vector3d& mag, double dt,
-                                                std::uint32_t& events) {
+                                                double turned_rad, std::uint32_t& events) {
   const Eigen::Vector3d m = detail::times(body_to_world, mag);
   const double norm = mag.norm();
   if (!(m.x() * m.x() + m.y() * m.y() > 0))
     return Eigen::Vector3d::Zero();  // a vertical field has no heading in it
-  // The dip is compared through its sine, −m_z/|m|: to first order a dip change Δ moves it by
-  // cos(dip) Δ.
   const double sin_dip = -m.z() / norm;
   const double psi = small_angle_atan2(m.x(), m.y());
   auto& s = state_;
   s.heading_error_rad = psi;
+  const auto& c = coefficients_;
   if (!s.mag_reference_valid) {
     s.mag_norm_reference = norm;
     s.mag_sin_dip_reference = sin_dip;
     s.mag_reference_valid = true;
+    // The first heading (align_heading) comes from a single reading: the filter starts as if
+    // from one second's worth of field (variance r), so that the heading is the mean of the
+    // readings so far until it settles at r / τ_m.
+    s.heading_variance_rad2 = c.heading_noise_density;
   }
-  const double cos_dip_reference =
-      std::sqrt(std::max(1 - s.mag_sin_dip_reference * s.mag_sin_dip_reference, 0.0));
-  const bool disturbed =
-      std::abs(norm - s.mag_norm_reference) > params_.mag_norm_reject * s.mag_norm_reference ||
-      std::abs(sin_dip - s.mag_sin_dip_reference) >
-          coefficients_.sin_dip_reject * cos_dip_reference;
-  if (disturbed) {
-    s.mag_rejected_s += dt;
-    if (s.mag_rejected_s < params_.mag_reject_max_s) {
+  s.heading_variance_rad2 += c.heading_walk(dt, turned_rad);
+  // The tests see the norm and dip low-passed over tau_mag_test_s: the noise of single
+  // readings (and the scatter a lagging magnetometer shows while turning fast) averages out, a
+  // disturbance lasts.
+  if (s.mag_test_started) {
+    s.mag_norm_lowpass += c.mag_test_gain * (norm - s.mag_norm_lowpass);
+    s.mag_sin_dip_lowpass += c.mag_test_gain * (sin_dip - s.mag_sin_dip_lowpass);
+  } else {
+    s.mag_norm_lowpass = norm;
+    s.mag_sin_dip_lowpass = sin_dip;
+    s.mag_test_started = true;
+  }
+  if (!agrees_with(s.mag_norm_reference, s.mag_sin_dip_reference, s.mag_norm_lowpass,
+                   s.mag_sin_dip_lowpass)) {
+    s.mag_undisturbed_s = 0;
+    // A field that differs from the reference but agrees with itself while the sensor turns (so
+    // that a magnet carried along, whose field's norm changes as the sensor turns, cannot pass)
+    // is the field here now: the sensor has moved. Checked against a candidate learned like the
+    // reference.
+    if (agrees_with(s.mag_candidate_norm, s.mag_candidate_sin_dip, s.mag_norm_lowpass,
+                    s.mag_sin_dip_lowpass)) {
+      if (turned_rad > params_.rest_gyro_rad_s * dt) s.mag_candidate_s += dt;
+      s.mag_candidate_norm += c.mag_reference_gain * (norm - s.mag_candidate_norm);
+      s.mag_candidate_sin_dip += c.mag_reference_gain * (sin_dip - s.mag_candidate_sin_dip);
+    } else {
+      s.mag_candidate_norm = norm;
+      s.mag_candidate_sin_dip = sin_dip;
+      s.mag_candidate_s = 0;
+    }
+    if (s.mag_candidate_s < params_.mag_reject_max_s) {
+      s.mag_rejected_s += dt;
       s.flags |= kStatusMagRejected;
       return Eigen::Vector3d::Zero();
     }
-    // Disturbed for too long: this is the field here now.
-    s.mag_norm_reference = norm;
-    s.mag_sin_dip_reference = sin_dip;
+    s.mag_norm_reference = s.mag_candidate_norm;
+    s.mag_sin_dip_reference = s.mag_candidate_sin_dip;
+    s.mag_undisturbed_s = params_.mag_undisturbed_min_s;
     events |= kStatusMagReferenceReset;
+  } else if (s.mag_rejected_s > 0 && s.mag_undisturbed_s < params_.mag_undisturbed_min_s) {
+    // Within a disturbance, readings that pass by chance come in short runs: the field must
+    // agree for mag_undisturbed_min_s before it is used again.
+    s.mag_undisturbed_s += dt;
+    s.mag_rejected_s += dt;
+    s.flags |= kStatusMagRejected;
+    return Eigen::Vector3d::Zero();
   }
   s.mag_rejected_s = 0;
-  const double k_ref = coefficients_.mag_reference_gain;
+  s.mag_candidate_s = 0;
+  const double k_ref = c.mag_reference_gain;
   s.mag_norm_reference += k_ref * (norm - s.mag_norm_reference);
   s.mag_sin_dip_reference += k_ref * (sin_dip - s.mag_sin_dip_reference);
-  return Eigen::Vector3d(0, 0, coefficients_.mag_gain * psi);
+  const double k = c.heading_gain(s.heading_variance_rad2, dt);
+  s.heading_variance_rad2 *= 1 - k;
+  return Eigen::Vector3d(0, 0, k * psi);
+}
+
+bool DriftCorrection::agrees_with(double norm_reference, double sin_dip_reference, double norm,
+                                  double sin_dip) const {
+  // The dip is compared through its sine: to first order a dip change Δ moves it by cos(dip) Δ.
+  const double cos_dip_reference =
+      std::sqrt(std::max(1 - sin_dip_reference * sin_dip_reference, 0.0));
+  return std::abs(norm - norm_reference) <= params_.mag_norm_reject * norm_reference &&
+         std::abs(sin_dip - sin_dip_reference) <= coefficients_.sin_dip_reject * cos_dip_reference;
 }
 
 bool DriftCorrection::bias_has_stepped() const {
@@ -265,7 +314,7 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   const Eigen::Matrix3d body_to_world = q.toRotationMatrix();
   Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // world-frame rotation vector, rad
   if (has_accel) delta += accel_correction(body_to_world, accel_mean, dt);
-  if (has_mag) delta += mag_correction(body_to_world, mag_mean, dt, events);
+  if (has_mag) delta += mag_correction(body_to_world, mag_mean, dt, gyro_mean.norm() * dt, events);
   q = s3::compose(small_rotation(0.5 * delta), q);  // exp(δ/2) ⊗ q (eq. 2.7)
   // The filtered specific force turns with the world frame's correction (δ is tens of µrad:
   // to first order, v ← v + δ × v).

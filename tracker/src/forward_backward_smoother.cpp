@@ -120,8 +120,20 @@ ImuSample ForwardBackwardSmoother::sample(std::size_t i) const {
 
 // The live tracker forward, its bias, σ and flags kept per sample (or, in gyro mode, its
 // estimates handed out).
+// The passes' parameters: the live ones, but each field reading tested on its own (no low-pass
+// before the test, no wait after a disturbance). A causal filter needs that hysteresis because it
+// cannot see what comes next; here a reading is held only where both passes, one from each
+// side, reject it. (With the live hysteresis, the readings a lagging magnetometer scatters while
+// the sensor turns fast were used, and 9D offline lost 0.1–0.8° on four of the nine BROAD trials.)
+TrackerParams ForwardBackwardSmoother::pass_params() const {
+  TrackerParams p = params_;
+  p.drift.tau_mag_test_s = 0;
+  p.drift.mag_undisturbed_min_s = 0;
+  return p;
+}
+
 void ForwardBackwardSmoother::forward_pass(const std::function<void(const Estimate&)>* emit) {
-  Tracker forward(params_);
+  Tracker forward(emit ? params_ : pass_params());
   bool first = true;
   for (std::size_t i = 0; i < size(); ++i) {
     const Estimate& e = forward.update(sample(i));
@@ -151,7 +163,7 @@ void ForwardBackwardSmoother::forward_pass(const std::function<void(const Estima
 // one where either pass found it; the biases by inverse variance,
 // b = (b_f/σ_f² + b_b/σ_b²) / (1/σ_f² + 1/σ_b²).
 void ForwardBackwardSmoother::backward_pass() {
-  TrackerParams reverse = params_;
+  TrackerParams reverse = pass_params();
   reverse.mode = mode_;
   reverse.initial_orientation = backward_start_;
   reverse.gyro_bias_rad_s = -backward_seed_bias_;
@@ -260,27 +272,22 @@ void ForwardBackwardSmoother::level(Visit&& visit) {
 }
 
 // Step 4 (9D), after a levelling pass has written psi_: ψ filtered forwards then backwards over
-// τ_mag; held (gain 0) where both passes rejected the field, for at most mag_reject_max_s.
+// τ_mag; held (gain 0) where both passes rejected the field.
 void ForwardBackwardSmoother::filter_heading() {
   const DriftCorrectionParams& p = params_.drift;
   for (const bool reverse : {false, true}) {
     bool started = false;
-    double d = 0, rejected_s = 0;
+    double d = 0;
     const auto step = [&](std::size_t i, double dt) {
       if (!started) {
         d = psi_[i];
         started = true;
       }
-      double gain = detail::lowpass_gain(dt, p.tau_mag_s);
-      const bool disturbed = (status_[i] & kMagRejectedByBoth) != 0;
-      if (disturbed && rejected_s < p.mag_reject_max_s) {
-        rejected_s += dt;
-        gain = 0;
+      if (status_[i] & kMagRejectedByBoth) {
         status_[i] |= kStatusMagRejected;
-      } else if (!disturbed) {
-        rejected_s = 0;
+      } else {
+        d = wrap_angle(d + detail::lowpass_gain(dt, p.tau_mag_s) * wrap_angle(psi_[i] - d));
       }
-      d = wrap_angle(d + gain * wrap_angle(psi_[i] - d));
       psi_[i] = static_cast<float>(d);
     };
     if (reverse) {

@@ -11,9 +11,13 @@
 //                the rotation taking the filtered direction onto +z; the filter's state turns
 //                with each correction, so it works as if in the gyro's own (inertial) frame.
 //                û is horizontal: heading is left alone.
-//   heading      δ_m = (T/τ_m) ψ ẑ,  T the block's duration, ψ the angle of the field's
-//                horizontal part from +y (the world frame is x east, y magnetic north, z up).
-//                About the vertical only, so the magnetometer cannot tilt the estimate.
+//   heading      δ_m = k ψ ẑ,  ψ the angle of the field's horizontal part from +y (the world
+//                frame is x east, y magnetic north, z up). About the vertical only, so the
+//                magnetometer cannot tilt the estimate. k is a scalar Kalman filter's gain: the
+//                heading's variance grows by r/τ_m² per second and by 2π s² per radian turned
+//                (s the gyro's scale uncertainty), a block of T seconds measures it with variance
+//                r/T. Still, k settles at T/τ_m, the complementary filter's; turning fast, or
+//                after rejected readings, the field is trusted as much as the gyro has earned.
 //   gyro bias    at rest (gyro and accelerometer steady for rest_min_s) a scalar Kalman filter
 //                takes the block's mean rate as a measurement of the remaining bias; while
 //                moving, the correction seen in the body frame, −R⁻¹ δ, is what the remaining
@@ -57,6 +61,18 @@ struct DriftCorrectionState {
   double mag_norm_reference = 0;     ///< learned field norm, the magnetometer's unit (µT)
   double mag_sin_dip_reference = 0;  ///< sine of the learned dip angle (positive: field down)
   double mag_rejected_s = 0;         ///< how long magnetometer readings have been rejected, s
+  bool mag_test_started = false;
+  double mag_norm_lowpass = 0;     ///< the field's norm low-passed over tau_mag_test_s
+  double mag_sin_dip_lowpass = 0;  ///< ... and the sine of its dip
+  double mag_undisturbed_s = 0;    ///< how long the field has agreed with the reference again, s
+  /// A field unlike the reference that agrees with itself: its norm, the sine of its dip, and
+  /// for how long it has agreed while the sensor turned, s.
+  double mag_candidate_norm = 0;
+  double mag_candidate_sin_dip = 0;
+  double mag_candidate_s = 0;
+  /// The heading's variance, rad² (the heading correction's Kalman filter): it grows while the
+  /// sensor turns and while the field is rejected, and shrinks with every reading used.
+  double heading_variance_rad2 = 0;
   /// The last inclination correction δ_a = θ û, rad (world frame, horizontal): the angle from the
   /// filtered measured up to the estimated one, which the correction closes.
   Eigen::Vector3d inclination_correction_rad = Eigen::Vector3d::Zero();
@@ -86,11 +102,20 @@ struct DriftCorrectionCoefficients {
   double accel_norm2_min = 0, accel_norm2_max = 0;
   double sin_dip_reject = 0;       ///< sin(mag_dip_reject_deg)
   double motion_bias_rate_hz = 0;  ///< 1 / tau_motion_bias_s (0: not learned while moving), 1/s
+  /// r, the field heading's noise density, rad²·s: a block of T seconds measures the heading with
+  /// variance r / T (mag_heading_noise_deg² over one second).
+  double heading_noise_density = 0;
+  /// The heading's random walk while still, rad²/s: r / τ_mag², so that the Kalman gain settles
+  /// at T / τ_mag, the complementary filter's (tau_mag_s ≤ 0: every reading taken whole).
+  double heading_walk_per_s = 0;
+  /// ... and per radian turned, rad²/rad: 2π s², s = gyro_scale_uncertainty (a random walk that
+  /// reaches s · 2π over one full turn).
+  double heading_walk_per_rad = 0;
 
   double dt_s = 0;                ///< the interval the gains below are for, s (0: none yet)
   double rest_filter_gain = 0;    ///< first-order gain over tau_rest_filter_s
   double mag_reference_gain = 0;  ///< ... over tau_mag_reference_s
-  double mag_gain = 0;            ///< ... over tau_mag_s
+  double mag_test_gain = 0;       ///< ... over tau_mag_test_s
 
   explicit DriftCorrectionCoefficients(const DriftCorrectionParams& params);
   void set_interval(const DriftCorrectionParams& params, double interval_s);
@@ -98,6 +123,17 @@ struct DriftCorrectionCoefficients {
   bool accelerating(const Eigen::Vector3d& f) const {
     const double n2 = f.squaredNorm();
     return n2 > accel_norm2_max || n2 < accel_norm2_min;
+  }
+  /// What the heading's variance grows by, rad², over `seconds` in which the sensor turned by
+  /// turned_rad.
+  double heading_walk(double seconds, double turned_rad) const {
+    return heading_walk_per_s * seconds + heading_walk_per_rad * turned_rad;
+  }
+  /// The Kalman gain for a heading of variance `variance` (rad²) measured by `seconds` of field
+  /// readings (variance heading_noise_density / seconds). 1 when tau_mag_s is 0.
+  double heading_gain(double variance, double seconds) const {
+    if (!(heading_walk_per_s > 0)) return 1.0;
+    return variance * seconds / (variance * seconds + heading_noise_density);
   }
   bool fits(double interval_s) const {
     return std::abs(interval_s - dt_s) <= kIntervalTolerance * dt_s;
@@ -153,7 +189,10 @@ class DriftCorrection {
   Eigen::Vector3d accel_correction(const Eigen::Matrix3d& body_to_world,
                                    const Eigen::Vector3d& accel, double dt);
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
-                                 double dt, std::uint32_t& events);
+                                 double dt, double turned_rad, std::uint32_t& events);
+  /// A field of this norm and dip's sine is within the rejection limits of the reference given.
+  bool agrees_with(double norm_reference, double sin_dip_reference, double norm,
+                   double sin_dip) const;
   bool bias_has_stepped() const;
   void learn_bias(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& delta,
                   const CorrectionBlock& block, const Eigen::Vector3d& gyro_mean);

@@ -66,8 +66,27 @@ struct DriftCorrectionParams {
   /// ... or whose dip angle departs from the learned one by more than this, degrees. The dip
   /// also moves with the inclination error, which the heading must not inherit. Default 5°.
   double mag_dip_reject_deg = 5.0;
-  /// After this long rejected, s, the current field becomes the reference (the sensor has moved to
-  /// where the field is different). Default 60 s.
+  /// The heading the field gives scatters by this much, degrees (1σ), over one second of
+  /// readings: noise, and the distortion a sensor moving indoors passes through. With
+  /// tau_mag_s it sets how much the heading may drift when the gyro is still: the heading
+  /// correction is a Kalman filter whose gain is tau_mag_s's while the sensor does not turn, and
+  /// rises with the uncertainty that turning (gyro_scale_uncertainty) and rejected readings add.
+  /// Default 2°.
+  double mag_heading_noise_deg = 4.0;
+  /// The gyro's scale and cross-axis error, as a fraction of the angle turned: a consumer MEMS
+  /// gyro's sensitivity tolerance is 1–3% uncalibrated, a factory-calibrated module's 0.1–0.5%.
+  /// The heading's uncertainty grows by this fraction of every turn (as a random walk matching
+  /// it over one full turn), so a fast-turning sensor leans on the field sooner. Default 0.005.
+  double gyro_scale_uncertainty = 0.0;
+  /// The norm and dip are tested low-passed over this, s. Default 0.3 s.
+  double tau_mag_test_s = 0.3;
+  /// Once rejected, the field must agree with the reference for this long, s, before it is used
+  /// again: within a disturbance, readings that pass by chance come in short runs. Default 1 s.
+  double mag_undisturbed_min_s = 1.0;
+  /// A field unlike the reference that agrees with itself (within the limits above) for this
+  /// long while the sensor turns, s, becomes the reference: the sensor has moved to where the
+  /// field is different. A magnet carried along never does, as its field's norm and dip change
+  /// as the sensor turns. Default 60 s.
   double mag_reject_max_s = 60.0;
 
   /// Learn the gyro bias online (at rest, and from the inclination correction while moving).

@@ -77,6 +77,7 @@ class ForwardBackwardSmoother {
   template <typename Visit>
   void level(Visit&& visit);
   void filter_heading();
+  TrackerParams pass_params() const;
 
   TrackerParams params_;
   // The samples, in deques: they grow without a reallocation's copy (a vector's would need the

@@ -1,0 +1,173 @@
+// 9D's heading: the Kalman gain that rises with the angle turned, and the magnetometer's
+// disturbance handling (a magnet carried along, readings that pass by chance inside a
+// disturbance, the variance a rejection leaves). Synthetic streams on a turntable, with exact
+// truth and ideal readings but for what each test puts in.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <vector>
+
+#include "imutrack/replay/orientation_error.hpp"
+#include "imutrack/tracker/s3.hpp"
+#include "imutrack/tracker/tracker.hpp"
+
+namespace imutrack {
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+constexpr double kDeg = 180 / std::numbers::pi;
+constexpr double kRateHz = 100;
+const Vector3d kGravityWorld(0, 0, 9.81);
+const Vector3d kFieldWorld(0, 20, -40);  // µT: y magnetic north, dip 63°
+
+// A body tilted 20° about x on a table turning about the vertical at `rate_rad_s`: q(t) =
+// Rz(rate t) ⊗ T, so the body rate T⁻¹ (0, 0, rate) is constant and the gyro step is exact.
+struct Turntable {
+  double rate_rad_s = 0.5;
+  Quaterniond tilt = s3::exp_half<double>(Vector3d(20 / kDeg / 2, 0, 0));
+
+  Quaterniond orientation(double t) const {
+    return s3::compose(s3::exp_half<double>(Vector3d(0, 0, rate_rad_s * t / 2)), tilt);
+  }
+  Vector3d body_rate() const { return s3::rotate(tilt.conjugate(), Vector3d(0, 0, rate_rad_s)); }
+};
+
+struct TurntableRun {
+  double worst_heading_deg = 0;  ///< after the first 10 s
+  double final_heading_deg = 0;
+  double rejected_s = 0;  ///< time flagged kStatusMagRejected
+  bool reference_reset = false;
+};
+
+// Runs a 9D tracker over `seconds` on the turntable. field(t, q, body_field) may change the
+// field reading; gyro_scale multiplies the gyro's reading (a scale error).
+TurntableRun run_turntable(
+    const Turntable& table, double seconds, const TrackerParams& params,
+    const std::function<Vector3d(double, const Quaterniond&, const Vector3d&)>& field,
+    double gyro_scale = 1.0) {
+  Tracker tracker(params);
+  TurntableRun run;
+  const auto n = static_cast<std::size_t>(seconds * kRateHz);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / kRateHz;
+    const Quaterniond q = table.orientation(t);
+    ImuSample x;
+    x.t_s = t;
+    x.gyro_rad_s = gyro_scale * table.body_rate();
+    x.accel_m_s2 = s3::rotate(q.conjugate(), kGravityWorld);
+    const Vector3d body_field = s3::rotate(q.conjugate(), kFieldWorld);
+    x.mag_uT = field(t, q, body_field);
+    const Estimate& e = tracker.update(x);
+    if (e.status & kStatusMagRejected) run.rejected_s += 1 / kRateHz;
+    run.reference_reset |= (e.status & kStatusMagReferenceReset) != 0;
+    const double heading = std::abs(orientation_error(e.q, q).heading_rad) * kDeg;
+    if (t > 10) run.worst_heading_deg = std::max(run.worst_heading_deg, heading);
+    run.final_heading_deg = heading;
+  }
+  return run;
+}
+
+TrackerParams nine_d() {
+  TrackerParams params;
+  params.mode = TrackingMode::nine_d;
+  params.initial_orientation = Turntable{}.orientation(0);
+  params.drift.estimate_bias = false;  // the gyro is exact: nothing to learn
+  return params;
+}
+
+TEST(HeadingFilter, AMagnetCarriedAlongNeverBecomesTheReference) {
+  // From 20 s to 110 s a magnet rides on the sensor: a constant field in the body frame, which
+  // turns with it. Its sum with the Earth's changes norm (10–50 µT) as the table turns, so it
+  // never agrees with itself for mag_reject_max_s (60 s), though it lasts 90 s. (Before the
+  // candidate had to agree with itself, the field after 60 s became the reference.)
+  const auto magnet = [](double t, const Quaterniond&, const Vector3d& body_field) {
+    return Vector3d(t >= 20 && t < 110 ? body_field + Vector3d(30, 0, 40) : body_field);
+  };
+  const TurntableRun run = run_turntable(Turntable{}, 140, nine_d(), magnet);
+  EXPECT_FALSE(run.reference_reset);
+  EXPECT_GT(run.rejected_s, 88.0);
+  // The gyro is exact here, so holding the heading while the magnet rides is all it takes
+  // (measured: 2e-6°).
+  EXPECT_LT(run.worst_heading_deg, 0.01);
+}
+
+TEST(HeadingFilter, ReadingsThatPassInsideADisturbanceAreNotUsed) {
+  // From 20 s to 50 s iron nearby turns the field by 30° in heading. For 1.1 s of every 2 s it
+  // also changes the norm (×1.6, rejected); for the other 0.9 s the norm and dip are the
+  // Earth's, and the readings pass the tests once their low-pass (τ 0.3 s) is back within 10%
+  // (after 0.54 s). The field must agree for mag_undisturbed_min_s (1 s) before it is used
+  // again, so those short runs never turn the heading.
+  const Quaterniond turn = s3::exp_half<double>(Vector3d(0, 0, 30 / kDeg / 2));
+  const auto iron = [&](double t, const Quaterniond& q, const Vector3d& body_field) {
+    if (t < 20 || t >= 50) return body_field;
+    const Vector3d turned = s3::rotate(q.conjugate(), s3::rotate(turn, kFieldWorld));
+    return Vector3d(std::fmod(t - 20, 2.0) < 1.1 ? 1.6 * turned : turned);
+  };
+  const TurntableRun run = run_turntable(Turntable{}, 80, nine_d(), iron);
+  EXPECT_GT(run.rejected_s, 30.0);
+  // Measured: 0.10°, all of it at the onset, before the test's low-pass reaches the limit.
+  EXPECT_LT(run.worst_heading_deg, 0.2);
+  // Without the wait, the passing runs pull the heading towards the turned field (measured
+  // 12.5°).
+  TrackerParams no_wait = nine_d();
+  no_wait.drift.mag_undisturbed_min_s = 0;
+  EXPECT_GT(run_turntable(Turntable{}, 80, no_wait, iron).worst_heading_deg, 5.0);
+}
+
+TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
+  TrackerParams params = nine_d();
+  params.drift.gyro_scale_uncertainty = 0.005;
+  Tracker tracker(params);
+  const Turntable table;
+  double settled = 0, after_rejection = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(150 * kRateHz); ++k) {
+    const double t = static_cast<double>(k) / kRateHz;
+    const Quaterniond q = table.orientation(t);
+    ImuSample x;
+    x.t_s = t;
+    x.gyro_rad_s = table.body_rate();
+    x.accel_m_s2 = s3::rotate(q.conjugate(), kGravityWorld);
+    const double scale = t >= 60 && t < 90 ? 2.0 : 1.0;  // a magnet nearby, 30 s
+    x.mag_uT = scale * s3::rotate(q.conjugate(), kFieldWorld);
+    tracker.update(x);
+    const double variance = tracker.drift_correction().state().heading_variance_rad2;
+    if (k + 1 == static_cast<std::size_t>(60 * kRateHz)) settled = variance;
+    if (k + 1 == static_cast<std::size_t>(90 * kRateHz)) after_rejection = variance;
+    if (k + 1 == static_cast<std::size_t>(150 * kRateHz)) {
+      // 30 s at 0.5 rad/s is 15 rad turned, each adding 2π s² (1.6e-4 rad²/rad) ...
+      const DriftCorrectionCoefficients c(params.drift);
+      EXPECT_NEAR(after_rejection - settled, c.heading_walk(30, 15),
+                  0.05 * (after_rejection - settled));
+      // ... and the field, back, brings it down to where it had settled.
+      EXPECT_NEAR(variance, settled, 0.05 * settled);
+    }
+  }
+}
+
+TEST(HeadingFilter, ATurningSensorWithAScaleErrorLeansOnTheField) {
+  // 2 rad/s with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a complementary
+  // filter answers with a lag of drift × τ_mag (0.4 rad at 20 s). With the scale uncertainty
+  // declared, the heading's variance grows with every turn, and the gain with it.
+  Turntable table;
+  table.rate_rad_s = 2.0;
+  TrackerParams fixed = nine_d();
+  fixed.initial_orientation = table.orientation(0);
+  fixed.drift.gyro_scale_uncertainty = 0;
+  TrackerParams declared = fixed;
+  declared.drift.gyro_scale_uncertainty = 0.01;
+  const auto ideal = [](double, const Quaterniond&, const Vector3d& f) { return f; };
+  const TurntableRun lagging = run_turntable(table, 120, fixed, ideal, 1.01);
+  const TurntableRun leaning = run_turntable(table, 120, declared, ideal, 1.01);
+  // Measured: 22° and 2.3° (τ_eff = √(r / (2π s² ω)) ≈ 2 s).
+  EXPECT_GT(lagging.final_heading_deg, 15.0);
+  EXPECT_LT(leaning.final_heading_deg, 3.0);
+  EXPECT_LT(leaning.final_heading_deg, 0.15 * lagging.final_heading_deg);
+}
+
+}  // namespace
+}  // namespace imutrack
