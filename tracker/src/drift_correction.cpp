@@ -64,6 +64,7 @@ DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
       coefficients_(params),
       gyro_matrix_inverse_(gyro_matrix_inverse),
       gyro_matrix_is_identity_(gyro_matrix_inverse == Eigen::Matrix3d::Identity()),
+      rest_gyro2_(params.rest_gyro_rad_s * params.rest_gyro_rad_s),
       rest_gyro_deviation2_(params.rest_gyro_deviation_rad_s * params.rest_gyro_deviation_rad_s),
       rest_accel_deviation2_(params.rest_accel_deviation_m_s2 * params.rest_accel_deviation_m_s2) {
   state_.bias_variance = params.bias_sigma_init_rad_s * params.bias_sigma_init_rad_s;
@@ -153,8 +154,9 @@ Eigen::Vector3d DriftCorrection::accel_correction(const Eigen::Matrix3d& body_to
 }
 
 Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_world,
-                                                const Eigen::Vector3d& mag, double dt,
-                                                double turned_rad, std::uint32_t& events) {
+                                                const Eigen::Vector3d& mag,
+                                                const Eigen::Vector3d& gyro_mean, double dt,
+                                                std::uint32_t& events) {
   const Eigen::Vector3d m = detail::times(body_to_world, mag);
   const double norm = mag.norm();
   if (!(m.x() * m.x() + m.y() * m.y() > 0))
@@ -173,6 +175,8 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     // readings so far until it settles at r / τ_m.
     s.heading_variance_rad2 = c.heading_noise_density;
   }
+  // The angle turned matters only with a scale uncertainty (off by default: spare the sqrt).
+  const double turned_rad = c.heading_walk_per_rad > 0 ? gyro_mean.norm() * dt : 0.0;
   s.heading_variance_rad2 += c.heading_walk(dt, turned_rad);
   // The tests see the norm and dip low-passed over tau_mag_test_s: the noise of single
   // readings (and the scatter a lagging magnetometer shows while turning fast) averages out, a
@@ -194,7 +198,7 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     // reference.
     if (agrees_with(s.mag_candidate_norm, s.mag_candidate_sin_dip, s.mag_norm_lowpass,
                     s.mag_sin_dip_lowpass)) {
-      if (turned_rad > params_.rest_gyro_rad_s * dt) s.mag_candidate_s += dt;
+      if (gyro_mean.squaredNorm() > rest_gyro2_) s.mag_candidate_s += dt;
       s.mag_candidate_norm += c.mag_reference_gain * (norm - s.mag_candidate_norm);
       s.mag_candidate_sin_dip += c.mag_reference_gain * (sin_dip - s.mag_candidate_sin_dip);
     } else {
@@ -314,7 +318,7 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   const Eigen::Matrix3d body_to_world = q.toRotationMatrix();
   Eigen::Vector3d delta = Eigen::Vector3d::Zero();  // world-frame rotation vector, rad
   if (has_accel) delta += accel_correction(body_to_world, accel_mean, dt);
-  if (has_mag) delta += mag_correction(body_to_world, mag_mean, dt, gyro_mean.norm() * dt, events);
+  if (has_mag) delta += mag_correction(body_to_world, mag_mean, gyro_mean, dt, events);
   q = s3::compose(small_rotation(0.5 * delta), q);  // exp(δ/2) ⊗ q (eq. 2.7)
   // The filtered specific force turns with the world frame's correction (δ is tens of µrad:
   // to first order, v ← v + δ × v).

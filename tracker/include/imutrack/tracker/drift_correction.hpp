@@ -189,7 +189,8 @@ class DriftCorrection {
   Eigen::Vector3d accel_correction(const Eigen::Matrix3d& body_to_world,
                                    const Eigen::Vector3d& accel, double dt);
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
-                                 double dt, double turned_rad, std::uint32_t& events);
+                                 const Eigen::Vector3d& gyro_mean, double dt,
+                                 std::uint32_t& events);
   /// A field of this norm and dip's sine is within the rejection limits of the reference given.
   bool agrees_with(double norm_reference, double sin_dip_reference, double norm,
                    double sin_dip) const;
@@ -201,6 +202,7 @@ class DriftCorrection {
   DriftCorrectionCoefficients coefficients_;
   Eigen::Matrix3d gyro_matrix_inverse_ = Eigen::Matrix3d::Identity();
   bool gyro_matrix_is_identity_ = true;
+  double rest_gyro2_ = 0;             ///< rest_gyro_rad_s², (rad/s)²: turning, for the field test
   double rest_gyro_deviation2_ = 0;   ///< rest_gyro_deviation_rad_s², (rad/s)²
   double rest_accel_deviation2_ = 0;  ///< rest_accel_deviation_m_s2², (m/s²)²
   DriftCorrectionState state_;
