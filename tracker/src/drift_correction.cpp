@@ -45,7 +45,8 @@ DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionPa
       accel_norm2_max(std::pow(p.gravity_m_s2 + p.accel_reject_m_s2, 2)),
       sin_dip_reject(std::sin(p.mag_dip_reject_deg * kDegToRad)),
       motion_bias_rate_hz(p.tau_motion_bias_s > 0 ? 1 / p.tau_motion_bias_s : 0.0),
-      heading_noise_density(std::pow(p.mag_heading_noise_deg * kDegToRad, 2) * 1.0),
+      // σ² over one second of readings: rad² × 1 s.
+      heading_noise_density(std::pow(p.mag_heading_noise_deg * kDegToRad, 2)),
       heading_walk_per_s(p.tau_mag_s > 0 ? heading_noise_density / (p.tau_mag_s * p.tau_mag_s)
                                          : 0.0),
       heading_walk_per_rad(2 * std::numbers::pi * p.gyro_scale_uncertainty *

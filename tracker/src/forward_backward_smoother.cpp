@@ -118,8 +118,6 @@ ImuSample ForwardBackwardSmoother::sample(std::size_t i) const {
   return s;
 }
 
-// The live tracker forward, its bias, σ and flags kept per sample (or, in gyro mode, its
-// estimates handed out).
 // The passes' parameters: the live ones, but each field reading tested on its own (no low-pass
 // before the test, no wait after a disturbance). A causal filter needs that hysteresis because it
 // cannot see what comes next; here a reading is held only where both passes, one from each
@@ -132,6 +130,8 @@ TrackerParams ForwardBackwardSmoother::pass_params() const {
   return p;
 }
 
+// The live tracker forward, its bias, σ and flags kept per sample (or, in gyro mode, its
+// estimates handed out).
 void ForwardBackwardSmoother::forward_pass(const std::function<void(const Estimate&)>* emit) {
   Tracker forward(emit ? params_ : pass_params());
   bool first = true;

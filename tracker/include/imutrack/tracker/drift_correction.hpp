@@ -61,10 +61,10 @@ struct DriftCorrectionState {
   double mag_norm_reference = 0;     ///< learned field norm, the magnetometer's unit (µT)
   double mag_sin_dip_reference = 0;  ///< sine of the learned dip angle (positive: field down)
   double mag_rejected_s = 0;         ///< how long magnetometer readings have been rejected, s
-  bool mag_test_started = false;
-  double mag_norm_lowpass = 0;     ///< the field's norm low-passed over tau_mag_test_s
-  double mag_sin_dip_lowpass = 0;  ///< ... and the sine of its dip
-  double mag_undisturbed_s = 0;    ///< how long the field has agreed with the reference again, s
+  bool mag_test_started = false;     ///< the low-passes below have their first reading
+  double mag_norm_lowpass = 0;       ///< the field's norm low-passed over tau_mag_test_s
+  double mag_sin_dip_lowpass = 0;    ///< ... and the sine of its dip
+  double mag_undisturbed_s = 0;      ///< how long the field has agreed with the reference again, s
   /// A field unlike the reference that agrees with itself: its norm, the sine of its dip, and
   /// for how long it has agreed while the sensor turned, s.
   double mag_candidate_norm = 0;
