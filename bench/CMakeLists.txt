@@ -3,10 +3,36 @@ find_package(benchmark REQUIRED)
 add_executable(integrator_bench integrator_bench.cpp)
 target_link_libraries(integrator_bench PRIVATE imutrack::tracker benchmark::benchmark imutrack_warnings)
 
-add_executable(tracker_modes_bench tracker_modes_bench.cpp)
-target_link_libraries(tracker_modes_bench PRIVATE imutrack::tracker imutrack::drivers
+add_executable(tracker_modes_bench tracker_modes_bench.cpp broad07_readings.cpp)
+target_link_libraries(tracker_modes_bench PRIVATE imutrack::tracker imutrack::logs
                                                   benchmark::benchmark imutrack_warnings)
 target_compile_definitions(tracker_modes_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The filters the tracker is measured against, built from their public source with the project's
+# own flags when it is there (scripts/fetch-reference-filters clones it into .reference/); their
+# rows join tracker_modes_bench's, in one process. Without it the benchmark has imutrack's rows only.
+set(IMUTRACK_FUSION_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.reference/Fusion" CACHE PATH
+    "x-io Fusion's source (its repository's root), for tracker_modes_bench")
+set(IMUTRACK_VQF_SOURCE_DIR "${PROJECT_SOURCE_DIR}/.reference/vqf" CACHE PATH
+    "VQF's source (its repository's root), for tracker_modes_bench")
+if(EXISTS "${IMUTRACK_FUSION_SOURCE_DIR}/Fusion/FusionAhrs.c")
+  set(CMAKE_C_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")  # the project's -O2 (C's default is -O3)
+  enable_language(C)
+  file(GLOB fusion_sources "${IMUTRACK_FUSION_SOURCE_DIR}/Fusion/*.c")
+  add_library(reference_fusion STATIC ${fusion_sources})
+  target_include_directories(reference_fusion SYSTEM PUBLIC "${IMUTRACK_FUSION_SOURCE_DIR}/Fusion")
+  target_link_libraries(reference_fusion PUBLIC m)
+  target_sources(tracker_modes_bench PRIVATE fusion_rows.cpp)
+  target_link_libraries(tracker_modes_bench PRIVATE reference_fusion)
+  message(STATUS "tracker_modes_bench: with x-io Fusion from ${IMUTRACK_FUSION_SOURCE_DIR}")
+endif()
+if(EXISTS "${IMUTRACK_VQF_SOURCE_DIR}/vqf/cpp/vqf.cpp")
+  add_library(reference_vqf STATIC "${IMUTRACK_VQF_SOURCE_DIR}/vqf/cpp/vqf.cpp")
+  target_include_directories(reference_vqf SYSTEM PUBLIC "${IMUTRACK_VQF_SOURCE_DIR}/vqf/cpp")
+  target_sources(tracker_modes_bench PRIVATE vqf_rows.cpp)
+  target_link_libraries(tracker_modes_bench PRIVATE reference_vqf)
+  message(STATUS "tracker_modes_bench: with VQF from ${IMUTRACK_VQF_SOURCE_DIR}")
+endif()
 
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE imutrack::replay ZLIB::ZLIB benchmark::benchmark

@@ -2,23 +2,20 @@
 // readings (fast rotation, accel and mag every sample, 286 Hz), looped, and with host-clock
 // timestamps. Each update depends on the one before, as in a stream.
 //   taskset -c 1 build/bench/tracker_modes_bench
+// With the reference filters' source present (scripts/fetch-reference-filters), x-io Fusion's and
+// VQF's rows (fusion_rows.cpp, vqf_rows.cpp) run in the same process over the same readings.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
-#include <string>
 #include <vector>
 
-#include "imutrack/logs/sample_log_reader.hpp"
+#include "broad07_readings.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
 namespace {
 
-const std::vector<imutrack::ImuSample>& broad07() {
-  static const auto samples = imutrack::read_sample_log(
-      std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/07_undisturbed_fast_rotation_B.csv.gz");
-  return samples;
-}
+using imutrack::bench::broad07;
 
 // The same readings with host-clock timestamps: each interval off by up to ±30% (a fixed
 // pseudo-random sequence), as a daemon that stamps samples on arrival sees them.
