@@ -63,10 +63,10 @@ void BM_Fusion(benchmark::State& state) {
       .sampleRate = kSampleRateHz,
       .convention = FusionConventionNwu,
       .gain = 0.5f,
-      .gyroscopeRange = 2000.0f,  // deg/s
+      .gyroscopeRange = 2000.0f,       // deg/s
       .accelerationRejection = 10.0f,  // deg
-      .magneticRejection = 10.0f,  // deg
-      .rejectionTimeout = 5.0f,  // s
+      .magneticRejection = 10.0f,      // deg
+      .rejectionTimeout = 5.0f,        // s
   };
   FusionAhrsSettings defaults = fusionAhrsDefaultSettings;
   defaults.sampleRate = kSampleRateHz;

@@ -17,7 +17,9 @@ struct VqfReading {
   std::array<vqf_real_t, 3> gyro_rad_s, accel_m_s2, mag_uT;
 };
 
-std::array<vqf_real_t, 3> to_array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+std::array<vqf_real_t, 3> to_array(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 const std::vector<VqfReading>& readings() {
   static const auto converted = [] {

@@ -387,7 +387,7 @@ TEST(DriftCorrection, ALastingNewFieldBecomesTheReference) {
 // The correction runs once per correction_period_s on what the samples since gathered. That must
 // give the estimate a correction at every sample gives, at any sensor rate and with a jittery
 // clock (periods of varying length). Between corrections the gyro's remaining bias drifts for one
-// period more (here up to 0.02 rad/s × 20 ms = 0.02°).
+// period more (here up to 0.02 rad/s × 40 ms = 0.05°).
 TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
   const struct { double rate_hz, jitter; } streams[] = {{100, 0}, {1000, 0}, {100, 0.3}};
   for (const auto& [rate, jitter] : streams) {
@@ -414,8 +414,8 @@ TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
       char name[64];
       std::snprintf(name, sizeof name, "%.0f Hz, jitter %.1f, %s", rate, jitter,
                     mode == TrackingMode::six_d ? "6d" : "9d");
-      // Measured: 0.001 and 0.016 at 100 Hz, 0.001 and 0.003 at 1 kHz, 0.001 and 0.002 with
-      // jitter; the error 0.08–0.11° in 6d, 0.36–0.40° in 9d.
+      // Measured (6d and 9d, 40 ms): 0.001 and 0.002 at 100 Hz, 0.002 and 0.010 at 1 kHz,
+      // 0.001 and 0.007 with jitter; the error 0.08–0.11° in 6d, 0.36–0.41° in 9d.
       EXPECT_LT(worst_apart, 0.04) << name;
       EXPECT_LT(worst_b, worst_a + 0.02) << name;
       EXPECT_LT(worst_b, 0.5) << name;

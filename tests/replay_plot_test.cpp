@@ -80,9 +80,9 @@ TEST(ReplayPlotCli, TheErrorAgainstTruthAndTheAttitudeWithoutAreValidSvg) {
                               error_svg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(parsed(error_svg),
-            "True 3 RMS error total 1.706 deg, heading 1.356 deg, inclination 1.035 deg over "
+            "True 3 RMS error total 1.690 deg, heading 1.333 deg, inclination 1.039 deg over "
             "33617 rows\n");
-  // 9d on this trial rejects the field at times (the report says 5.4% of the rows): shaded.
+  // 9d on this trial rejects the field at times (the report says 5.2% of the rows): shaded.
   EXPECT_GT(count(testing::read_file(error_svg), "fill=\"#9467bd\" fill-opacity=\"0.12\""), 0u);
 
   const auto attitude_svg = dir.file("attitude.svg");

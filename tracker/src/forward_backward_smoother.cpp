@@ -1,5 +1,6 @@
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -21,6 +22,9 @@ constexpr std::uint32_t kCorrectionFlags =
 // the field here (step 4 holds the heading).
 constexpr std::uint32_t kMagRejectedByBoth = 1u << 31;
 static_assert((kMagRejectedByBoth & (kStatusRejected | kCorrectionFlags)) == 0);
+
+// The passes' longest correction period, s (pass_params).
+constexpr double kPassCorrectionPeriodS = 0.02;
 
 // What has_ holds per sample.
 constexpr std::uint8_t kHasAccel = 1, kHasMag = 2, kForce = 4, kField = 8;
@@ -125,6 +129,10 @@ ImuSample ForwardBackwardSmoother::sample(std::size_t i) const {
 // the sensor turns fast were used, and 9D offline lost 0.1–0.8° on four of the nine BROAD trials.)
 TrackerParams ForwardBackwardSmoother::pass_params() const {
   TrackerParams p = params_;
+  // What the smoother keeps of the passes, per sample, is their bias and flags, which change
+  // once per correction: offline, with no per-sample budget, they change at least every 20 ms
+  // (on BROAD 07, at the live 40 ms the offline total is 0.12° worse).
+  p.drift.correction_period_s = std::min(p.drift.correction_period_s, kPassCorrectionPeriodS);
   p.drift.tau_mag_test_s = 0;
   p.drift.mag_undisturbed_min_s = 0;
   return p;

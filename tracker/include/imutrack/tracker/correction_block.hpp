@@ -1,6 +1,6 @@
 // The readings since the drift correction last ran. They are gathered sample by sample, and the
 // correction runs once per DriftCorrectionParams::correction_period_s on what was gathered,
-// whatever the sensor's rate: its time constants are seconds long, so a correction every 20 ms
+// whatever the sensor's rate: its time constants are 0.3 s and more, so a correction every 40 ms
 // loses nothing, and the per-sample path is a few additions instead of a correction.
 //
 // Accelerometer and magnetometer readings are summed in the body frame of the latest sample. A
@@ -51,7 +51,8 @@ struct CorrectionBlock {
     steady &= gyro_deviation2 < rest.gyro_deviation2;
     // The sums turn with every step, with or without a reading in this sample.
     accel_sum_m_s2 += accel_sum_m_s2.cross(phi);
-    mag_sum_uT += mag_sum_uT.cross(phi);
+    // A 6D stream never has a field: its sum stays zero and need not turn.
+    if (mag_samples) mag_sum_uT += mag_sum_uT.cross(phi);
     if (accel_m_s2) {
       accel_sum_m_s2 += *accel_m_s2;
       ++accel_samples;

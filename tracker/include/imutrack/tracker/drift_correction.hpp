@@ -1,5 +1,5 @@
 // The drift correction that follows the tracker's gyro steps. It is a complementary filter on
-// S³: the gyro integration is left exactly as it is, and every correction_period_s (20 ms by
+// S³: the gyro integration is left exactly as it is, and every correction_period_s (40 ms by
 // default, every sample at 0) the orientation is turned by a small world-frame rotation,
 // q ← exp(δ/2) ⊗ q (eq. 2.7), never an additive update that leaves the sphere. Between
 // corrections each sample only adds to a CorrectionBlock (correction_block.hpp), so the cost per

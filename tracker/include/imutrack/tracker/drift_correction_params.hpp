@@ -39,10 +39,14 @@ struct DriftCorrectionParams {
   double tau_mag_s = 20.0;
 
   /// The correction runs once per this long, s, on the means of the readings since it last
-  /// ran; the gyro is integrated at every sample regardless. Far shorter than the time constants
-  /// above, so the estimate is the same as with a correction at every sample (0, which costs
-  /// several times more per sample at high rates). Default 0.02 s.
-  double correction_period_s = 0.02;
+  /// ran; the gyro is integrated at every sample regardless. 0 corrects at every sample, which
+  /// costs several times more per sample at high rates. Default 0.04 s: a seventh of the
+  /// shortest time constant the correction runs (tau_mag_test_s, 0.3 s), so each of its
+  /// low-passes moves by under 13% of its input per correction, and the drift a remaining bias
+  /// adds between two corrections (0.1°/s, a learned bias's typical error: 0.004°) is far below
+  /// the estimate's noise; the estimate is then the same as with a correction at every sample
+  /// (tested). Half of the per-sample cost at 20 ms was the correction's.
+  double correction_period_s = 0.04;
 
   /// |g|, m/s², the norm the accelerometer should read when not accelerating. Default 9.81.
   double gravity_m_s2 = 9.81;
