@@ -21,7 +21,9 @@ struct CorrectionBlock {
   double duration_s = 0;  ///< time the block covers, s (the sum of its samples' intervals)
   unsigned samples = 0;   ///< samples in it
   Eigen::Vector3d gyro_sum_rad_s = Eigen::Vector3d::Zero();  ///< Σ ω, rad/s (body frame, unturned)
-  double gyro_deviation2_sum = 0;  ///< Σ |ω − ω̄|², (rad/s)²: ω̄ the low-passed rate
+  /// Σ |ω − ω̄|², (rad/s)², ω̄ the low-passed rate: complete only in a steady block (the one kind
+  /// whose noise is measured)
+  double gyro_deviation2_sum = 0;
   bool steady = true;  ///< every sample's ω and specific force near their low-passed values
   Eigen::Vector3d accel_sum_m_s2 = Eigen::Vector3d::Zero();  ///< S for the accelerometer, m/s²
   unsigned accel_samples = 0;                                ///< readings in accel_sum_m_s2
@@ -46,9 +48,15 @@ struct CorrectionBlock {
     duration_s += dt_s;
     ++samples;
     gyro_sum_rad_s += omega_rad_s;
-    const double gyro_deviation2 = (omega_rad_s - rest.gyro_rad_s).squaredNorm();
-    gyro_deviation2_sum += gyro_deviation2;
-    steady &= gyro_deviation2 < rest.gyro_deviation2;
+    // Once a sample has left the rest conditions the block is no rest, whatever follows: the
+    // deviations (and their sum, used only for a rest) are not needed until the next block.
+    if (steady) {
+      const double gyro_deviation2 = (omega_rad_s - rest.gyro_rad_s).squaredNorm();
+      gyro_deviation2_sum += gyro_deviation2;
+      steady =
+          gyro_deviation2 < rest.gyro_deviation2 &&
+          (!accel_m_s2 || (*accel_m_s2 - rest.accel_m_s2).squaredNorm() < rest.accel_deviation2);
+    }
     // The sums turn with every step, with or without a reading in this sample.
     accel_sum_m_s2 += accel_sum_m_s2.cross(phi);
     // A 6D stream never has a field: its sum stays zero and need not turn.
@@ -56,7 +64,6 @@ struct CorrectionBlock {
     if (accel_m_s2) {
       accel_sum_m_s2 += *accel_m_s2;
       ++accel_samples;
-      steady &= (*accel_m_s2 - rest.accel_m_s2).squaredNorm() < rest.accel_deviation2;
     }
     if (mag_uT) {
       mag_sum_uT += *mag_uT;
