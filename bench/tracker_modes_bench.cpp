@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "broad07_readings.hpp"
@@ -83,4 +84,23 @@ BENCHMARK(BM_ForwardBackward9d)->Name("offline_9d")->Unit(benchmark::kMillisecon
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Which reference filters this build has rows for (bench/CMakeLists.txt finds their source).
+  std::string reference = "none (scripts/fetch-reference-filters, then build again)";
+#if defined(IMUTRACK_WITH_FUSION) || defined(IMUTRACK_WITH_VQF)
+  reference.clear();
+#ifdef IMUTRACK_WITH_FUSION
+  reference += "x-io Fusion ";
+#endif
+#ifdef IMUTRACK_WITH_VQF
+  reference += "VQF ";
+#endif
+  reference += "(built with the project's flags)";
+#endif
+  benchmark::AddCustomContext("reference filters", reference);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
