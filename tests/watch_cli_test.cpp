@@ -67,15 +67,18 @@ TEST(WatchCli, JsonPassesTheDaemonsLinesThrough) {
 TEST(WatchCli, WaitsForTheDaemonAndFollowsItThroughARestart) {
   TempDir dir;
   const std::string socket = dir.file("d.sock");
-  // watch first, with nothing listening; the daemon comes after a second, goes after two more
-  // (its demo ends), and comes back.
+  // watch first, with nothing listening; the daemon comes once watch has said it cannot connect
+  // (not after a fixed sleep: a loaded or sanitized build can take longer than that to start),
+  // goes after two seconds (its demo ends), and comes back.
+  const std::string watch_txt = dir.file("watch.txt");
   const auto r =
-      run_command(kImutrack + " watch unix:" + socket + " --seconds 9 --rate 10 >" +
-                  dir.file("watch.txt") + " 2>&1 & watch=$!; sleep 1; " +
+      run_command(kImutrack + " watch unix:" + socket + " --seconds 10 --rate 10 >" + watch_txt +
+                  " 2>&1 & watch=$!; for i in $(seq 100); do grep -q 'cannot connect' " +
+                  watch_txt + " && break; sleep 0.1; done; " +
                   start_demo(socket, 2, dir.file("demo1.txt")) + "wait $demo; sleep 1; " +
                   start_demo(socket, 2.5, dir.file("demo2.txt")) + "wait $demo; wait $watch");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string watch = testing::read_file(dir.file("watch.txt"));
+  const std::string watch = testing::read_file(watch_txt);
   const auto waiting = watch.find("cannot connect to the daemon");
   const auto reconnecting = watch.find("reconnecting");
   ASSERT_NE(waiting, std::string::npos) << watch;

@@ -42,10 +42,10 @@ struct DriftCorrectionParams {
   /// ran; the gyro is integrated at every sample regardless. 0 corrects at every sample, which
   /// costs several times more per sample at high rates. Default 0.04 s: a seventh of the
   /// shortest time constant the correction runs (tau_mag_test_s, 0.3 s), so each of its
-  /// low-passes moves by under 13% of its input per correction, and the drift a remaining bias
-  /// adds between two corrections (0.1°/s, a learned bias's typical error: 0.004°) is far below
-  /// the estimate's noise; the estimate is then the same as with a correction at every sample
-  /// (tested). Half of the per-sample cost at 20 ms was the correction's.
+  /// low-passes moves by under 13% of its input per correction, and a remaining bias of 0.1°/s
+  /// drifts by 0.004° between two corrections, far below the estimate's noise; the estimate is
+  /// then the same as with a correction at every sample (tested). Half of the per-sample cost at
+  /// 20 ms was the correction's.
   double correction_period_s = 0.04;
 
   /// |g|, m/s², the norm the accelerometer should read when not accelerating. Default 9.81.
