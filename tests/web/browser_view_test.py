@@ -179,7 +179,9 @@ def main():
     try:
         wait_for("the emulated IMU", lambda: os.path.exists(link))
         daemon = start_daemon(link, listen_port, http_port, log)
-        wait_for("the daemon's web view", lambda: port_open(http_port))
+        # Both ports: the daemon opens them one after the other, and the stream is read at once.
+        wait_for("the daemon's web view and stream",
+                 lambda: port_open(http_port) and port_open(listen_port))
 
         options = webdriver.ChromeOptions()
         options.binary_location = "/usr/bin/chromium"
@@ -224,7 +226,8 @@ def main():
                  lambda: not driver.execute_script(READ_PAGE)["connected"])
         before = driver.execute_script(READ_PAGE)["events"]
         daemon = start_daemon(link, listen_port, http_port, log)
-        wait_for("the restarted daemon's web view", lambda: port_open(http_port))
+        wait_for("the restarted daemon's web view and stream",
+                 lambda: port_open(http_port) and port_open(listen_port))
         stream = StreamRecorder(listen_port)
         wait_for("the page to follow the restarted daemon",
                  lambda: (p := driver.execute_script(READ_PAGE))["connected"] and
