@@ -258,5 +258,59 @@ TEST(Tracker, ABrokenStateIsRestoredAndFlagged) {
   EXPECT_EQ(tracker.counters().state_restorations, 1u);
 }
 
+TEST(Tracker, TheFastPathAndTheGeneralPathAgreeToTheBit) {
+  // update() takes a fast path for a 6D or 9D stream without calibration matrices, and the
+  // general path otherwise. A magnetometer matrix of 2·I changes no bit of what 9D computes (the
+  // field's scale drops out, and doubling is exact), but sends every sample down the general
+  // path: the two trackers must agree on every estimate, flag and counter. The stream turns about
+  // a moving axis, rests, accelerates and has a gap, so that every part of the correction runs.
+  TrackerParams fast_params, general_params;
+  fast_params.mode = general_params.mode = TrackingMode::nine_d;
+  general_params.mag_matrix = 2 * Eigen::Matrix3d::Identity();
+  Tracker fast(fast_params), general(general_params);
+
+  const Vector3d gyro_bias(0.004, -0.003, 0.002);  // rad/s, learned at rest
+  Quaterniond truth = Quaterniond::Identity();
+  double t = 0;
+  std::uint32_t seen = 0;  // every flag any sample had
+  for (std::size_t k = 0; k < 6000; ++k) {
+    const bool resting = k > 2000 && k < 2600;
+    const double dt = k == 4000 ? 1.0 : 0.01;  // s; one gap beyond max_gap_s
+    t += dt;
+    const Vector3d omega = resting
+                               ? Vector3d::Zero()
+                               : Vector3d(0.6 * std::sin(0.5 * t), 0.4 * std::cos(0.3 * t), 0.8);
+    truth = s3::compose(truth, s3::exp_half<double>(omega * (dt / 2)));
+    // A sustained lift between 30 and 35 s (m/s²).
+    const Vector3d push = t > 30 && t < 35 ? Vector3d(0, 0, 4) : Vector3d::Zero();
+    ImuSample s;
+    s.t_s = t;
+    s.gyro_rad_s = omega + gyro_bias;
+    s.accel_m_s2 = truth.conjugate() * (Vector3d(0, 0, 9.81) + push);
+    s.mag_uT = truth.conjugate() * Vector3d(0, 20, -40);
+    const Estimate a = fast.update(s);
+    const Estimate& b = general.update(s);
+    ASSERT_EQ(a.q.coeffs(), b.q.coeffs()) << "sample " << k;
+    ASSERT_EQ(a.status, b.status) << "sample " << k;
+    ASSERT_EQ(a.bias_rad_s, b.bias_rad_s) << "sample " << k;
+    ASSERT_EQ(a.omega_rad_s, b.omega_rad_s) << "sample " << k;
+    ASSERT_EQ(a.t_s, b.t_s) << "sample " << k;
+    ASSERT_EQ(a.sequence, b.sequence) << "sample " << k;
+    ASSERT_EQ(a.bias_sigma_rad_s, b.bias_sigma_rad_s) << "sample " << k;
+    ASSERT_EQ(a.inclination_error_deg, b.inclination_error_deg) << "sample " << k;
+    ASSERT_EQ(a.heading_error_deg, b.heading_error_deg) << "sample " << k;
+    seen |= a.status;
+  }
+  // The stream did what it was meant to: a rest, a rejected acceleration, a gap, a learned bias.
+  EXPECT_TRUE(seen & kStatusAtRest);
+  EXPECT_TRUE(seen & kStatusAccelRejected);
+  EXPECT_TRUE(seen & kStatusGap);
+  const TrackerCounters& c = fast.counters();
+  EXPECT_EQ(c.gaps, 1u);
+  EXPECT_EQ(c.integrated, general.counters().integrated);
+  EXPECT_EQ(c.renormalizations, general.counters().renormalizations);
+  EXPECT_LT((fast.estimate().bias_rad_s - gyro_bias).norm(), 0.2 * gyro_bias.norm());
+}
+
 }  // namespace
 }  // namespace imutrack

@@ -1,6 +1,7 @@
 #include "imutrack/tracker/tracker.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 
@@ -56,6 +57,7 @@ void Tracker::set_gyro_bias(const Eigen::Vector3d& bias_rad_s) {
   params_.gyro_bias_rad_s = bias_rad_s;
   bias_seed_ = bias_rad_s;
   correction_ = DriftCorrection(params_.drift, params_.gyro_matrix.inverse());
+  fast_path_ = false;  // the next sample reports the new bias
 }
 
 void Tracker::set_orientation(const Eigen::Quaterniond& q) {
@@ -94,33 +96,62 @@ void Tracker::start(const ImuSample& sample) {
                          : Eigen::Vector3d(raw - params_.gyro_bias_rad_s);
 }
 
-[[gnu::always_inline]] inline void Tracker::correct_drift(const ImuSample& sample,
-                                                          const Eigen::Vector3d& omega, double dt) {
+template <bool kCalibrated>
+[[gnu::always_inline]] inline std::uint32_t Tracker::correct_drift(const ImuSample& sample,
+                                                                   const Eigen::Vector3d& omega,
+                                                                   double dt) {
   Eigen::Vector3d accel, mag;
   const Eigen::Vector3d* accel_used =
-      sample.accel_m_s2
-          ? reading_used(*sample.accel_m_s2, accel_is_calibrated_, params_.accel_matrix,
-                         params_.accel_bias, params_.max_specific_force_m_s2, accel)
-          : nullptr;
+      sample.accel_m_s2 ? reading_used(*sample.accel_m_s2, kCalibrated && accel_is_calibrated_,
+                                       params_.accel_matrix, params_.accel_bias,
+                                       params_.max_specific_force_m_s2, accel)
+                        : nullptr;
   const Eigen::Vector3d* mag_used =
       mode_ == TrackingMode::nine_d && sample.mag_uT
-          ? reading_used(*sample.mag_uT, mag_is_calibrated_, params_.mag_matrix, params_.mag_bias,
-                         params_.max_field_uT, mag)
+          ? reading_used(*sample.mag_uT, kCalibrated && mag_is_calibrated_, params_.mag_matrix,
+                         params_.mag_bias, params_.max_field_uT, mag)
           : nullptr;
-  if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]] {
-    Eigen::Quaterniond q = integrator_.orientation();
-    estimate_.status |= correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
-    integrator_.correct(q);
-    if (!params_.gyro_bias_rad_s.allFinite()) [[unlikely]] {
-      restore_state(estimate_.q);
-      return;
-    }
-    const DriftCorrectionState& c = correction_.state();
-    estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
-    estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
-    estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
+  if (correction_.gather(omega, accel_used, mag_used, dt)) [[unlikely]]
+    return correct_now();
+  return correction_.flags();
+}
+
+std::uint32_t Tracker::correct_now() {
+  Eigen::Quaterniond q = integrator_.orientation();
+  const std::uint32_t status = correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
+  integrator_.correct(q);
+  if (!params_.gyro_bias_rad_s.allFinite()) [[unlikely]]
+    return status | restore_state(estimate_.q);
+  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  const DriftCorrectionState& c = correction_.state();
+  estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
+  estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
+  estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
+  return status | correction_.flags();
+}
+
+template <bool kCalibrated>
+[[gnu::always_inline]] inline void Tracker::integrate(const ImuSample& sample,
+                                                      const Eigen::Vector3d& omega, double dt) {
+  ++counters_.integrated;
+  // Written first, so that nothing but `this` has to survive the correction's call.
+  estimate_.t_s = sample.t_s;
+  estimate_.omega_rad_s = omega;
+  estimate_.status = 0;
+  if (integrator_.step(omega, dt)) [[unlikely]] {
+    ++counters_.renormalizations;
+    estimate_.status = kStatusRenormalized;
   }
-  estimate_.status |= correction_.flags();
+  if (mode_ != TrackingMode::gyro)
+    estimate_.status |= correct_drift<kCalibrated>(sample, omega, dt);
+  // The last resort. The integrator keeps |q| at 1 (it renormalises); what could still break the
+  // state is a step that overflows, which no reading within the bounds makes. The sum of the
+  // coefficients is finite exactly when all four are (each is at most 1 in size); testing it
+  // costs nothing measurable, where testing |q|² − 1 cost 6 ns of a 13 ns gyro-mode update.
+  const Eigen::Quaterniond& q = integrator_.orientation();
+  if (!std::isfinite((q.w() + q.x()) + (q.y() + q.z()))) [[unlikely]]
+    estimate_.status |= restore_state(estimate_.q);
+  estimate_.q = q;
 }
 
 const Estimate& Tracker::refuse(const ImuSample& sample) {
@@ -134,7 +165,7 @@ const Estimate& Tracker::refuse(const ImuSample& sample) {
   return estimate_;
 }
 
-void Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
+std::uint32_t Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
   // estimate_ still holds the previous sample's orientation and bias. The drift correction's
   // state may be as broken as the orientation: it starts anew, seeded with that bias (so what
   // it had learned is kept, its uncertainty is not).
@@ -143,10 +174,29 @@ void Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
   params_.gyro_bias_rad_s = estimate_.bias_rad_s.allFinite() ? estimate_.bias_rad_s : bias_seed_;
   bias_seed_ = params_.gyro_bias_rad_s;
   correction_ = DriftCorrection(params_.drift, params_.gyro_matrix.inverse());
-  estimate_.status |= kStatusStateRestored;
+  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  return kStatusStateRestored;
 }
 
 const Estimate& Tracker::update(const ImuSample& sample) {
+  // The common case in a few tests: a stream under way without a calibration matrix (a bias is
+  // fine), a sample after the previous one within max_gap_s (which a non-finite time fails),
+  // a plausible rate. Everything else, and all that can happen to a stream, takes the general
+  // path below; both integrate the same way (integrate()).
+  if (fast_path_) [[likely]] {
+    const double dt = sample.t_s - estimate_.t_s;
+    const Eigen::Vector3d omega = sample.gyro_rad_s - params_.gyro_bias_rad_s;
+    if (dt > 0 && dt <= params_.max_gap_s && within_range(omega, params_.max_rate_rad_s))
+        [[likely]] {
+      estimate_.sequence = counters_.samples++;
+      integrate<false>(sample, omega, dt);
+      return estimate_;
+    }
+  }
+  return update_general(sample);
+}
+
+const Estimate& Tracker::update_general(const ImuSample& sample) {
   estimate_.sequence = counters_.samples++;
   estimate_.status = 0;
 
@@ -163,6 +213,7 @@ const Estimate& Tracker::update(const ImuSample& sample) {
     estimate_.t_s = sample.t_s;
     estimate_.omega_rad_s = omega;
     estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+    update_fast_path();
     return estimate_;
   }
   if (started_ && !(sample.t_s > estimate_.t_s)) {
@@ -180,25 +231,23 @@ const Estimate& Tracker::update(const ImuSample& sample) {
     correction_.restart_block();
     estimate_.status = kStatusGap;
   } else {
-    ++counters_.integrated;
-    if (integrator_.step(omega, dt)) {
-      ++counters_.renormalizations;
-      estimate_.status = kStatusRenormalized;
-    }
-    if (mode_ != TrackingMode::gyro) correct_drift(sample, omega, dt);
-    // The last resort. The integrator keeps |q| at 1 (it renormalises); what could still break the
-    // state is a step that overflows, which no reading within the bounds makes. The sum of the
-    // coefficients is finite exactly when all four are (each is at most 1 in size); testing it
-    // costs nothing measurable, where testing |q|² − 1 cost 6 ns of a 13 ns gyro-mode update.
-    const Eigen::Quaterniond& q = integrator_.orientation();
-    if (!std::isfinite((q.w() + q.x()) + (q.y() + q.z()))) [[unlikely]]
-      restore_state(estimate_.q);
+    integrate<true>(sample, omega, dt);
+    estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+    update_fast_path();
+    return estimate_;
   }
   estimate_.t_s = sample.t_s;
   estimate_.q = integrator_.orientation();
   estimate_.omega_rad_s = omega;
   estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  update_fast_path();
   return estimate_;
+}
+
+void Tracker::update_fast_path() {
+  fast_path_ = started_ && !resuming_ && !gyro_is_scaled_ &&
+               (mode_ == TrackingMode::gyro ||
+                (!accel_is_calibrated_ && (mode_ == TrackingMode::six_d || !mag_is_calibrated_)));
 }
 
 }  // namespace imutrack

@@ -49,7 +49,10 @@ class Tracker {
 
   /// The stream restarts (a device reconnected, its clock perhaps reset): the next sample sets a
   /// new time origin and is not integrated over (kStatusResumed); the orientation is kept.
-  void resume() { resuming_ = true; }
+  void resume() {
+    resuming_ = true;
+    fast_path_ = false;
+  }
 
   const Estimate& estimate() const { return estimate_; }
   const TrackerCounters& counters() const { return counters_; }
@@ -61,11 +64,26 @@ class Tracker {
 
  private:
   void start(const ImuSample& sample);
-  void correct_drift(const ImuSample& sample, const Eigen::Vector3d& omega, double dt);
+  /// Everything update() does that its fast path does not: the first sample, a resume, refused
+  /// samples, gaps, calibration matrices.
+  const Estimate& update_general(const ImuSample& sample);
+  /// Whether the next sample may take update()'s fast path.
+  void update_fast_path();
+  /// One interval integrated and the drift correction fed (and run when due); writes the
+  /// estimate's time, orientation, rate and status. kCalibrated: the accelerometer and
+  /// magnetometer may have calibration matrices to apply; else they have none.
+  template <bool kCalibrated>
+  void integrate(const ImuSample& sample, const Eigen::Vector3d& omega, double dt);
+  /// Feeds the drift correction (kCalibrated as for integrate()); returns the status bits it sets.
+  template <bool kCalibrated>
+  std::uint32_t correct_drift(const ImuSample& sample, const Eigen::Vector3d& omega, double dt);
+  /// The correction due now (kept out of line: once per correction_period_s); its status bits.
+  [[gnu::noinline]] std::uint32_t correct_now();
   /// ω = T (raw − b), rad/s.
   Eigen::Vector3d gyro_rate(const Eigen::Vector3d& raw) const;
   const Estimate& refuse(const ImuSample& sample);
-  void restore_state(const Eigen::Quaterniond& last_good_q);
+  /// Returns kStatusStateRestored.
+  std::uint32_t restore_state(const Eigen::Quaterniond& last_good_q);
 
   TrackerParams params_;
   TrackingMode mode_;
@@ -77,8 +95,9 @@ class Tracker {
   bool mag_is_calibrated_;    ///< a mag correction to apply (else the product is skipped)
   Estimate estimate_;
   TrackerCounters counters_;
-  bool started_ = false;   ///< a first valid sample has set the time origin
-  bool resuming_ = false;  ///< the next valid sample starts a new time origin
+  bool started_ = false;    ///< a first valid sample has set the time origin
+  bool resuming_ = false;   ///< the next valid sample starts a new time origin
+  bool fast_path_ = false;  ///< see update()
 };
 
 }  // namespace imutrack
