@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <thread>
@@ -548,86 +550,129 @@ TEST(Daemon, ARestartOrAReopenWithoutRotationKeepsEveryRowRecorded) {
 
 // Sensors without a clock, delivered as a USB-serial adapter does (62-byte packets or a 16 ms
 // latency timer, jitter, a crystal 80 ppm fast): every sample arrives, none shares a time, the
-// times follow the true ones, and the orientation is the one the true times give.
-TEST(Daemon, ClocklessDevicesBehindABurstyAdapterLoseNoSampleAndKeepTheirTimes) {
-  struct Case {
-    const char* protocol;
-    double rate_hz;
-    bool vectornav_ascii = false;  ///< $VNIMU lines, ~110 bytes: 921600 baud from 200 Hz
-  };
-  for (const Case c : {Case{"witmotion", 285.0}, Case{"ascii", 100.0}, Case{"witmotion", 1000.0},
-                       Case{"vectornav", 285.0, true}}) {
-    testing::TempDir dir;
-    EmulatorOptions e;
-    e.protocol = c.protocol;
-    e.protocol_options.vectornav_ascii = c.vectornav_ascii;
-    e.adapter_latency_s = 0.016;
-    e.jitter_s = 0.0003;
-    e.crystal_ppm = 80.0;
-    e.baud = c.rate_hz > 500 || c.vectornav_ascii ? 921600 : 115200;
-    e.keep_true_times = true;
-    daemon::DaemonConfig config;
-    config.record_path = dir.file("samples.csv");
-    auto samples = coning(c.rate_hz, 4.0);
-    Rig rig(e, samples, config);
-    std::atomic<bool> done{false};
-    rig.device = std::thread([&] {
-      rig.imu->run(rig.stop);
-      done = true;
-    });
-    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    ProtocolClient client(rig.address());
-    client.send("?DEVICE;\n");
-    const json device = wait_for(client, "DEVICE");
-    rig.daemon->stop();
-    rig.server.join();
-    const std::string name = std::string(c.protocol) + (c.vectornav_ascii ? " ascii" : "") +
-                             " at " + std::to_string(c.rate_hz) + " Hz";
-    EXPECT_EQ(device["out_of_order"], 0) << name << ": " << device.dump();
-    EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
-    std::vector<ImuSample> recorded;
-    SampleLogReader reader(config.record_path);
-    for (ImuSample s; reader.next(s);) recorded.push_back(s);
-    const std::vector<double>& truth = rig.imu->true_times_s();
-    ASSERT_EQ(recorded.size(), truth.size()) << name;  // no sample lost
-    // After the first second: the times less their typical delay (no receiver can see that: a
-    // frame is complete only when its last byte is in, and the adapter holds it on), and the
-    // orientation from them against the same samples at their true times (the gyro alone: the
-    // coning's accelerometer here is not consistent with its motion).
-    std::size_t first = 0;
-    while (truth[first] - truth.front() < 1.0) ++first;
-    std::vector<double> delays;
-    for (std::size_t k = first; k < truth.size(); ++k) delays.push_back(recorded[k].t_s - truth[k]);
-    std::nth_element(delays.begin(), delays.begin() + delays.size() / 2, delays.end());
-    const double typical = delays[delays.size() / 2];
-    double worst = 0;
-    for (std::size_t k = first; k + 1 < truth.size(); ++k) {
-      worst = std::max(worst, std::abs(recorded[k].t_s - truth[k] - typical));
-      EXPECT_GT(recorded[k + 1].t_s, recorded[k].t_s) << name << ", sample " << k;
-    }
-    EXPECT_LT(worst, 0.5 / c.rate_hz + 4e-3) << name;
-    TrackerParams gyro_only;
-    gyro_only.mode = TrackingMode::gyro;
-    Tracker estimated(gyro_only), ideal(gyro_only);
-    double angle2 = 0;
-    for (std::size_t k = first; k < truth.size(); ++k) {
-      ImuSample at_true = recorded[k];
-      at_true.t_s = truth[k];
-      const double a =
-          s3::rotation_angle(estimated.update(recorded[k]).q.conjugate() * ideal.update(at_true).q);
-      angle2 += a * a;
-    }
-    // This run is 4 s, and its least delay may be found only late in it (a step of a few ms at
-    // 0.6 rad/s): 0.03-0.11 deg measured for WitMotion, 0.14-0.16 deg for the 100 Hz text lines.
-    // Over minutes the times converge (SampleClock's tests, bench/clockless_timing).
-    const double rms_deg =
-        std::sqrt(angle2 / static_cast<double>(truth.size() - first)) * 180 / std::numbers::pi;
-    std::printf("%s: worst time error %.3f ms, orientation %.3f deg RMS\n", name.c_str(),
-                worst * 1e3, rms_deg);
-    EXPECT_LT(rms_deg, 0.25) << name;
-  }
+// times follow the true ones, and the orientation is the one the true times give. Each protocol
+// without a clock at 100, 285 and 1,000 Hz, at the lowest standard baud rate that carries it
+// (VectorNav's ~110-byte $VNIMU records at 1 kHz would need more than 921600 baud). 4 s each;
+// IMUTRACK_CLOCKLESS_SECONDS sets another length (issue 14's 10-minute runs:
+// IMUTRACK_CLOCKLESS_SECONDS=600, one --gtest_filter per case).
+struct ClocklessCase {
+  const char* protocol;
+  double rate_hz;
+  bool vectornav_ascii = false;  ///< $VNIMU lines instead of VectorNav's binary output
+};
+
+class ClocklessDevice : public ::testing::TestWithParam<ClocklessCase> {};
+
+std::string clockless_case_name(const ::testing::TestParamInfo<ClocklessCase>& info) {
+  return std::string(info.param.protocol) + (info.param.vectornav_ascii ? "_ascii_" : "_") +
+         std::to_string(static_cast<int>(info.param.rate_hz)) + "hz";
 }
+
+// The lowest standard baud rate at which these frames fill at most 80% of the line (10 bits a
+// byte); 0 if none does.
+double baud_for(const ClocklessCase& c, const ImuSample& sample) {
+  DecoderOptions options;
+  options.vectornav_ascii = c.vectornav_ascii;
+  std::vector<std::uint8_t> frame;
+  make_encoder(c.protocol, options)->encode(sample, frame);
+  for (const double baud : {115200.0, 230400.0, 460800.0, 921600.0}) {
+    if (c.rate_hz * static_cast<double>(frame.size()) * 10 <= 0.8 * baud) return baud;
+  }
+  return 0;
+}
+
+TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
+  const ClocklessCase c = GetParam();
+  const char* seconds_env = std::getenv("IMUTRACK_CLOCKLESS_SECONDS");
+  const double seconds = seconds_env ? std::atof(seconds_env) : 4.0;
+  ASSERT_GE(seconds, 2.0) << "IMUTRACK_CLOCKLESS_SECONDS";
+  testing::TempDir dir;
+  EmulatorOptions e;
+  e.protocol = c.protocol;
+  e.protocol_options.vectornav_ascii = c.vectornav_ascii;
+  e.adapter_latency_s = 0.016;
+  e.jitter_s = 0.0003;
+  e.crystal_ppm = 80.0;
+  e.baud = baud_for(c, coning(c.rate_hz, 0.1).front());
+  ASSERT_GT(e.baud, 0) << "no standard baud rate carries this case";
+  e.keep_true_times = true;
+  daemon::DaemonConfig config;
+  config.record_path = dir.file("samples.csv");
+  auto samples = coning(c.rate_hz, seconds);
+  Rig rig(e, samples, config);
+  std::atomic<bool> done{false};
+  rig.device = std::thread([&] {
+    rig.imu->run(rig.stop);
+    done = true;
+  });
+  while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ProtocolClient client(rig.address());
+  client.send("?DEVICE;\n");
+  const json device = wait_for(client, "DEVICE");
+  rig.daemon->stop();
+  rig.server.join();
+  const std::string name = std::string(c.protocol) + (c.vectornav_ascii ? " ascii" : "") + " at " +
+                           std::to_string(c.rate_hz) + " Hz";
+  EXPECT_EQ(device["out_of_order"], 0) << name << ": " << device.dump();
+  EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
+  std::vector<ImuSample> recorded;
+  SampleLogReader reader(config.record_path);
+  for (ImuSample s; reader.next(s);) recorded.push_back(s);
+  const std::vector<double>& truth = rig.imu->true_times_s();
+  ASSERT_EQ(recorded.size(), truth.size()) << name;  // no sample lost
+  // After the first second: the times less their typical delay (no receiver can see that: a
+  // frame is complete only when its last byte is in, and the adapter holds it on), and the
+  // orientation from them against the same samples at their true times (the gyro alone: the
+  // coning's accelerometer here is not consistent with its motion).
+  std::size_t first = 0;
+  while (truth[first] - truth.front() < 1.0) ++first;
+  std::vector<double> delays;
+  for (std::size_t k = first; k < truth.size(); ++k) delays.push_back(recorded[k].t_s - truth[k]);
+  std::nth_element(delays.begin(), delays.begin() + delays.size() / 2, delays.end());
+  const double typical = delays[delays.size() / 2];
+  double worst = 0, error2 = 0;  // s, s²
+  for (std::size_t k = first; k < truth.size(); ++k) {
+    const double error = recorded[k].t_s - truth[k] - typical;
+    error2 += error * error;
+    worst = std::max(worst, std::abs(error));
+    if (k > 0) {
+      EXPECT_GT(recorded[k].t_s, recorded[k - 1].t_s) << name << ", sample " << k;
+    }
+  }
+  EXPECT_LT(worst, 0.5 / c.rate_hz + 4e-3) << name;
+  TrackerParams gyro_only;
+  gyro_only.mode = TrackingMode::gyro;
+  Tracker estimated(gyro_only), ideal(gyro_only);
+  double angle2 = 0;
+  for (std::size_t k = first; k < truth.size(); ++k) {
+    ImuSample at_true = recorded[k];
+    at_true.t_s = truth[k];
+    const double a =
+        s3::rotation_angle(estimated.update(recorded[k]).q.conjugate() * ideal.update(at_true).q);
+    angle2 += a * a;
+  }
+  // In a 4 s run the least delay may be found only late (a step of a few ms at 0.6 rad/s):
+  // 0.03-0.11 deg measured for WitMotion, 0.14-0.16 deg for the 100 Hz text lines. Over
+  // minutes the times converge (SampleClock's tests, bench/clockless_timing).
+  const double rms_deg =
+      std::sqrt(angle2 / static_cast<double>(truth.size() - first)) * 180 / std::numbers::pi;
+  std::printf(
+      "%s at %.0f baud, %.0f s: %zu samples, %zu recorded; time error after the first second "
+      "%.3f ms RMS, %.3f ms worst; orientation %.3f deg RMS\n",
+      name.c_str(), e.baud, seconds, truth.size(), recorded.size(),
+      std::sqrt(error2 / static_cast<double>(truth.size() - first)) * 1e3, worst * 1e3, rms_deg);
+  EXPECT_LT(rms_deg, 0.25) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Daemon, ClocklessDevice,
+    ::testing::Values(ClocklessCase{"witmotion", 100.0}, ClocklessCase{"witmotion", 285.0},
+                      ClocklessCase{"witmotion", 1000.0}, ClocklessCase{"ascii", 100.0},
+                      ClocklessCase{"ascii", 285.0}, ClocklessCase{"ascii", 1000.0},
+                      ClocklessCase{"vectornav", 100.0, true},
+                      ClocklessCase{"vectornav", 285.0, true}),
+    clockless_case_name);
 
 TEST(DaemonCli, AnUnwritableRecordingStopsTheStartWithItsReason) {
   testing::TempDir dir;

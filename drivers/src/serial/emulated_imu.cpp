@@ -200,6 +200,11 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
                                            static_cast<double>(samples_.size() - 1)
                                      : 0.0);
   } while (options_.loop && !stop.load());
+  // The last bytes reach the adapter as the UART sends them and leave with its packet or its
+  // latency timer, as all the others did (sent at once, the last sample came in early).
+  if (options_.adapter_latency_s > 0 && !wire_.empty()) {
+    if (!wait_until(wire_.back().arrives_s + options_.adapter_latency_s, stop)) return counters_;
+  }
   for (const WireByte& b : wire_) adapter_.push_back(b.value);
   wire_.clear();
   flush_adapter();
