@@ -179,10 +179,10 @@ std::uint32_t Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
 }
 
 const Estimate& Tracker::update(const ImuSample& sample) {
-  // The common case in a few tests: a stream under way without a calibration matrix (a bias is
-  // fine), a sample after the previous one within max_gap_s (which a non-finite time fails),
-  // a plausible rate. Everything else, and all that can happen to a stream, takes the general
-  // path below; both integrate the same way (integrate()).
+  // The common case, told by a few comparisons: a stream under way without a calibration matrix
+  // (a bias is fine), a sample after the previous one within max_gap_s (which a non-finite time
+  // fails), a plausible rate. Everything else, and all that can happen to a stream, takes the
+  // general path below; both integrate the same way (integrate()).
   if (fast_path_) [[likely]] {
     const double dt = sample.t_s - estimate_.t_s;
     const Eigen::Vector3d omega = sample.gyro_rad_s - params_.gyro_bias_rad_s;
