@@ -232,9 +232,6 @@ const Estimate& Tracker::update_general(const ImuSample& sample) {
     estimate_.status = kStatusGap;
   } else {
     integrate<true>(sample, omega, dt);
-    estimate_.bias_rad_s = params_.gyro_bias_rad_s;
-    update_fast_path();
-    return estimate_;
   }
   estimate_.t_s = sample.t_s;
   estimate_.q = integrator_.orientation();
