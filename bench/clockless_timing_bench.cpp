@@ -6,7 +6,9 @@
 // far above the stream's, before the stream has shown its least); the worst error of the
 // offline two-sided times (offline_worst_ms); and the RMS orientation error of a coning gyro
 // integrated at the causal and offline times against the true ones (orient_deg,
-// offline_orient_deg).
+// offline_orient_deg). The second argument is the host: 0 quiet; 1 busy for the first 3 s (50
+// holds a second of up to 30 ms), scored from 10 s after; 2 busy from 40 s to 70 s (5 holds a
+// second of up to 300 ms, what piled up read in 4 KB pieces), scored from 80 s.
 //   build/bench/clockless_timing_bench
 #include <benchmark/benchmark.h>
 
@@ -47,6 +49,19 @@ void BM_SampleClock(benchmark::State& state) {
   model.seconds = 600.0;
   model.bytes_per_sample = s.bytes_per_sample;
   model.baud_bytes_per_s = s.baud_bytes_per_s;
+  double scored_after_s = 1.0;
+  if (state.range(1) == 1) {
+    model.loaded_for_s = 3.0;
+    model.loaded_holds_per_s = 50.0;
+    model.loaded_hold_s = 0.03;
+    scored_after_s = 13.0;
+  } else if (state.range(1) == 2) {
+    model.loaded_from_s = 40.0;
+    model.loaded_for_s = 30.0;
+    model.loaded_holds_per_s = 5.0;
+    model.loaded_hold_s = 0.3;
+    scored_after_s = 80.0;
+  }
   const auto d = imutrack::testing::simulate_serial_delivery(model);
   std::vector<double> times(d.true_times_s.size()), out(4096);
   for (auto _ : state) {
@@ -59,12 +74,13 @@ void BM_SampleClock(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(times.data());
     state.counters["lost"] = static_cast<double>(d.true_times_s.size() - next);
+    state.counters["missing"] = static_cast<double>(clock.counters().missing_periods);
   }
-  // The least transport delay of the scored stream (after its first second): the constant no
+  // The least transport delay of the scored stream (once scored): the constant no
   // receiver can see. The very first chunk, sent through an empty adapter, comes sooner than any
   // later one can, so it is not the stream's.
   const auto scored = [&](std::size_t k) {
-    return d.true_times_s[k] - d.true_times_s.front() >= 1.0;
+    return d.true_times_s[k] - d.true_times_s.front() >= scored_after_s;
   };
   double least_delay = 1e300;
   for (std::size_t i = 0, k = 0; i < d.chunks.size(); ++i) {
@@ -118,7 +134,7 @@ void BM_SampleClock(benchmark::State& state) {
   state.counters["offline_worst_ms"] = refined_worst * 1e3;
 
   // What the times do to an orientation: a coning motion's gyro (0.6 rad/s) integrated at the
-  // estimated times against the same samples at the true ones, after the first second, RMS.
+  // estimated times against the same samples at the true ones, once scored, RMS.
   const auto orientation_rms_deg = [&](const std::vector<double>& t) {
     const imutrack::testing::ConingMotion motion{.half_cone_rad = 0.3, .cone_rate_rad_s = 2.0};
     const auto samples = imutrack::testing::coning_samples(motion, s.rate_hz, model.seconds);
@@ -148,7 +164,9 @@ void BM_SampleClock(benchmark::State& state) {
   // items_per_second: chunks timed a second
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * d.chunks.size()));
 }
-BENCHMARK(BM_SampleClock)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SampleClock)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 8, 1), {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -18,7 +19,7 @@ namespace {
 struct TimingError {
   std::size_t timed = 0;
   double offset_s = 0;            ///< the stream's least transport delay
-  double rms_s = 0, worst_s = 0;  ///< of the times less that offset, after the first second
+  double rms_s = 0, worst_s = 0;  ///< of the times less that offset, once scored
   bool increasing = true, causal = true;
 };
 
@@ -28,7 +29,7 @@ struct TimingError {
 // With two_sided, the causal times are refined offline as decode and replay do.
 TimingError time_stream(const testing::SerialDelivery& d, SampleClock& clock,
                         const std::vector<bool>& lost_bytes = {},
-                        TwoSidedTimes* two_sided = nullptr) {
+                        TwoSidedTimes* two_sided = nullptr, double scored_after_s = 1.0) {
   std::vector<double> times, out(4096);
   std::vector<double> arrivals;  // per sample: its chunk's arrival
   TimingError e;
@@ -67,7 +68,7 @@ TimingError time_stream(const testing::SerialDelivery& d, SampleClock& clock,
   for (std::size_t k = 0; k < times.size() && k < d.true_times_s.size(); ++k) {
     if (k > 0 && !(times[k] > times[k - 1])) e.increasing = false;
     if (times[k] > arrivals[k]) e.causal = false;
-    if (d.true_times_s[k] < d.true_times_s.front() + 1.0) continue;
+    if (d.true_times_s[k] < d.true_times_s.front() + scored_after_s) continue;
     const double err = times[k] - d.true_times_s[k] - e.offset_s;
     sum2 += err * err, ++counted;
     e.worst_s = std::max(e.worst_s, std::abs(err));
@@ -120,6 +121,90 @@ TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
     EXPECT_LT(e.worst_s, 2e-3) << stream.name;
     EXPECT_EQ(clock.counters().missing_periods, 0u) << stream.name;
     EXPECT_NEAR(clock.period_s() * stream.rate_hz, 1.0, 1e-4) << stream.name;  // 80 ppm fast
+  }
+}
+
+// A stream on a busy host: from loaded_from_s after its start, for loaded_for_s, the reader is
+// held up holds_per_s times a second for up to hold_s, and reads return at most the tty's 4 KB.
+testing::SerialDelivery busy_host_delivery(const Stream& stream, unsigned seed, double seconds,
+                                           double loaded_from_s, double loaded_for_s,
+                                           double holds_per_s, double hold_s) {
+  testing::SerialDeliveryModel model;
+  model.rate_hz = stream.rate_hz;
+  model.seconds = seconds;
+  model.bytes_per_sample = stream.bytes_per_sample;
+  model.baud_bytes_per_s = stream.baud_bytes_per_s;
+  model.loaded_from_s = loaded_from_s;
+  model.loaded_for_s = loaded_for_s;
+  model.loaded_holds_per_s = holds_per_s;
+  model.loaded_hold_s = hold_s;
+  model.seed = seed;
+  return testing::simulate_serial_delivery(model);
+}
+
+// Busy for the first 3 s (50 holds a second of up to 30 ms: the reader waits three quarters of
+// the time), then prompt: the arrivals' mean delay drops for good, which biases a fit over them
+// for as long as it remembers. The estimate must be back at the least delay within 10 s of the
+// load's end. (Before the least-delayed chunks' own slope was fitted and an early estimate was
+// raised after the young phase, WitMotion at 100 Hz was still 12 ms off then.)
+TEST(SampleClock, ABusyStartIsForgottenWithinTenSecondsOfItsEnd) {
+  for (const Stream& stream : kStreams) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const auto d = busy_host_delivery(stream, seed, 60.0, 0.0, 3.0, 50.0, 0.03);
+      SampleClock clock;
+      const TimingError e = time_stream(d, clock, {}, nullptr, 13.0);
+      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
+      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
+      EXPECT_TRUE(e.increasing) << name;
+      EXPECT_TRUE(e.causal) << name;
+      EXPECT_LT(e.rms_s, 0.5e-3) << name;
+      EXPECT_LT(e.worst_s, 1.5e-3) << name;
+      EXPECT_EQ(clock.counters().missing_periods, 0u) << name;
+    }
+  }
+}
+
+// Busy for 30 s in the middle (5 holds a second of up to 300 ms): what piled up comes at a
+// hold's end in 4 KB reads, the first of which holds only the oldest samples, so it looks like a
+// pause. It is not one: no period is missing. (Counted as a pause at once, as before, each such
+// read made the index jump, the period fit followed, and the times of every stream at 285 Hz and
+// up ran ~100 ms off for good.)
+TEST(SampleClock, ReadsAHostHeldUpAreNotPauses) {
+  for (const Stream& stream : kStreams) {
+    for (unsigned seed = 1; seed <= 2; ++seed) {
+      const auto d = busy_host_delivery(stream, seed, 100.0, 40.0, 30.0, 5.0, 0.3);
+      SampleClock clock;
+      const TimingError e = time_stream(d, clock, {}, nullptr, 80.0);
+      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
+      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
+      EXPECT_TRUE(e.increasing) << name;
+      EXPECT_TRUE(e.causal) << name;
+      EXPECT_EQ(clock.counters().pauses, 0u) << name;
+      EXPECT_EQ(clock.counters().missing_periods, 0u) << name;
+      EXPECT_LT(e.rms_s, 0.5e-3) << name;
+      EXPECT_LT(e.worst_s, 1e-3) << name;
+    }
+  }
+}
+
+// Holds of up to 600 ms twice a second chain into stalls of more than pause_s: those are taken
+// for pauses and periods are counted missing that were not (a causal clock cannot tell them from
+// a sensor that stopped). What must not happen is the clock running off for good: the period
+// moves no faster than a crystal does, so 10 s after the load the times are back within a few
+// ms. (Without that limit they stayed 0.2-0.7 s off.)
+TEST(SampleClock, AHostStalledForSecondsDoesNotRunTheClockOff) {
+  for (const Stream& stream : kStreams) {
+    for (unsigned seed = 1; seed <= 2; ++seed) {
+      const auto d = busy_host_delivery(stream, seed, 100.0, 40.0, 30.0, 2.0, 0.6);
+      SampleClock clock;
+      const TimingError e = time_stream(d, clock, {}, nullptr, 80.0);
+      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
+      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
+      EXPECT_TRUE(e.increasing) << name;
+      EXPECT_TRUE(e.causal) << name;
+      EXPECT_LT(e.rms_s, 1.5e-3) << name;
+      EXPECT_LT(e.worst_s, 3e-3) << name;
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 
 namespace imutrack::testing {
 
@@ -52,10 +53,47 @@ SerialDelivery simulate_serial_delivery(const SerialDeliveryModel& m) {
   if (buffered > 0) send(last_packet_s + m.latency_timer_s);
   // A packet of bytes that completes no sample still arrives; the clock sees chunks with samples.
   std::erase_if(d.chunks, [](const DeliveredChunk& c) { return c.samples == 0; });
-  // Reads return in order even when the jitter would swap two close packets.
-  for (std::size_t i = 1; i < d.chunks.size(); ++i) {
-    d.chunks[i].arrival_s = std::max(d.chunks[i].arrival_s, d.chunks[i - 1].arrival_s);
+  // A busy host's holds: the packets that come during one are read at its end. Its own random
+  // numbers, so that the unloaded delivery stays the same for a seed.
+  std::vector<std::pair<double, double>> holds;  // start, end, s
+  if (m.loaded_for_s > 0.0 && m.loaded_holds_per_s > 0.0) {
+    std::mt19937 load_rng(m.seed + 1000);
+    std::exponential_distribution<double> next_hold(m.loaded_holds_per_s);
+    std::uniform_real_distribution<double> hold(0.0, m.loaded_hold_s);
+    const double until_s = 1.0 + m.loaded_from_s + m.loaded_for_s;
+    for (double h = 1.0 + m.loaded_from_s + next_hold(load_rng); h < until_s;
+         h += next_hold(load_rng)) {
+      holds.emplace_back(h, h + hold(load_rng));
+    }
   }
+  std::size_t next = 0;
+  for (DeliveredChunk& c : d.chunks) {
+    while (next < holds.size() && holds[next].second <= c.arrival_s) ++next;
+    for (std::size_t h = next; h < holds.size() && holds[h].first <= c.arrival_s; ++h) {
+      c.arrival_s = std::max(c.arrival_s, holds[h].second);
+    }
+  }
+  // Reads return in order even when the jitter would swap two close packets; a packet that came
+  // while a read was held up returns with it.
+  const std::size_t samples_per_read = std::max<std::size_t>(1, m.read_bytes / m.bytes_per_sample);
+  constexpr double kReadAgain_s = 20e-6;  // the next read of a backlog
+  std::vector<DeliveredChunk> reads;
+  for (const DeliveredChunk& c : d.chunks) {
+    if (reads.empty() || c.arrival_s > reads.back().arrival_s) {
+      reads.push_back(c);
+      continue;
+    }
+    std::size_t left = c.samples;
+    while (left > 0) {
+      if (reads.back().samples >= samples_per_read) {
+        reads.push_back({reads.back().arrival_s + kReadAgain_s, 0});
+      }
+      const std::size_t take = std::min(left, samples_per_read - reads.back().samples);
+      reads.back().samples += take;
+      left -= take;
+    }
+  }
+  d.chunks = std::move(reads);
   return d;
 }
 

@@ -21,6 +21,17 @@ struct SerialDeliveryModel {
   double latency_timer_s = 0.016;     ///< FTDI's default
   std::size_t packet_bytes = 62;      ///< payload of a 64-byte full-speed USB packet
   double host_jitter_s = 0.0003;      ///< scheduling delay before the read returns, up to
+  /// A busy host (other programs starting, a build or a test suite in parallel): for
+  /// loaded_for_s from loaded_from_s after the sensor's first sample, s, the reader is held up
+  /// loaded_holds_per_s times a second (at random) for up to loaded_hold_s each time, and what
+  /// came meanwhile returns in one read at the end of the hold.
+  double loaded_from_s = 0.0;
+  double loaded_for_s = 0.0;
+  double loaded_holds_per_s = 20.0;
+  double loaded_hold_s = 0.03;
+  /// The most one read returns, bytes: the tty layer's buffer (n_tty's 4 KB), so that what piled
+  /// up during a hold comes in several reads, all at its end.
+  std::size_t read_bytes = 4095;
   unsigned seed = 1;
 };
 

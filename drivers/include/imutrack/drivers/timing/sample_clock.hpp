@@ -16,15 +16,28 @@
 //   is also remembered: the least of arrival − T·index over the last envelope_s, in blocks, is a
 //   line the estimate is never above. An adapter's least delay comes back only when the USB
 //   frames' phase to the samples does (every 1 ms / crystal error: 12.5 s at 80 ppm), so a creep
-//   alone would drift up to a frame late in between. While the fit
-//   is young (settle_s), the estimate can also run early of the envelope; it is then raised by
-//   the least lateness of the last gap_window_s, so it meets the envelope from both sides.
+//   alone would drift up to a frame late in between. The estimate can also run early of the
+//   envelope (the fit is young, or the host was too busy to read for a while): whenever every
+//   chunk of the last gap_window_s came late of it, it is raised by the least of those
+//   latenesses, half a period a sample at most, so it meets the envelope from both sides.
+// - delays that change for good bias a fit over all arrivals: a host busy for the first
+//   seconds (the reads held up by tens of ms) and then prompt makes the arrivals' slope too
+//   flat for as long as the fit remembers, and the line with it. So the least-delayed chunks of
+//   the envelope's blocks are fitted too, again through those within two USB frames of the line
+//   under them (the blocks in which nothing was read promptly drop out), and when that slope
+//   parts from the arrivals' by more than a frame across the memory, it is the period.
 // - a frame lost on the way (the decoder skipped bytes: without that, no frame is lost) shows as
 //   every later arrival coming a period later than the estimate: when the least lateness over
 //   gap_window_s after the loss exceeds ~half a period, the missing periods are counted and
 //   skipped, so the tracker sees a missing sample, not a long one. Lateness alone is no evidence:
-//   an adapter's packets can beat with the sample period and arrive late for seconds. A pause
-//   longer than max_delay_s is skipped at once.
+//   an adapter's packets can beat with the sample period and arrive late for seconds. A chunk
+//   later than any transport delay (max_delay_s) is watched the same way: a busy host may have
+//   held the read up, and all its samples are then in it and in the next chunks (counting them
+//   missing at once made a loaded host's times run ~100 ms off for good); only a pause makes
+//   every later chunk late too. A pause longer than pause_s is skipped at once.
+// - once the fit is mature, the period moves no faster than period_drift_per_s: stalls of
+//   seconds that are taken for pauses make the index jump, and a fit free to follow would run
+//   the estimate off, and the skips that brings would pull it further still.
 //
 // Causal: a chunk's samples are timed when it arrives (only the very first chunk, if it holds
 // several samples, waits for the second, which tells the period). No allocation, no throw.
@@ -44,14 +57,23 @@ struct SampleClockParams {
   /// 2e-5 of a period is 20 µs a second: what a crystal's drift (ppm over minutes) needs.
   double creep = 2e-5;
   double tau_period_s = 20.0;  ///< memory of the period fit, s: long next to the delays' spread
+  /// Fastest relative change of the period once the fit has tau_period_s of data, per second:
+  /// a crystal's frequency drifts by ppm over minutes (0.5 ppm/s in a warm-up), so 5 ppm/s is
+  /// ten times what a sensor does and far less than what a host's delays can pull a fit by.
+  double period_drift_per_s = 5e-6;
   /// After bytes were lost, a lost frame is declared when every chunk over this long arrived
   /// more than gap_threshold periods after the estimate, s: long enough to hold least-delayed
   /// chunks.
   double gap_window_s = 0.5;
   double gap_threshold = 0.6;  ///< periods of lateness over the whole window that mean a loss
   /// A chunk whose first sample could not have been taken until this long after the estimate
-  /// ends a pause at once, s: longer than any transport delay (FTDI's latency timer: 16 ms).
+  /// may be a read a busy host held up (its samples are all there) or a short pause of the
+  /// sensor (they were never taken): it is watched as after lost bytes, and a pause is declared
+  /// if every chunk of the next windows comes more than half this late, s. Longer than any
+  /// transport delay (FTDI's latency timer: 16 ms).
   double max_delay_s = 0.1;
+  /// A chunk this late is a pause at once, s: longer than a busy host holds a read up.
+  double pause_s = 1.0;
   double settle_s = 2.0;  ///< no loss is declared before the period fit has this much data, s
   /// Memory of the least-delay line, s: longer than the beat of the adapter's 1 ms USB frames
   /// with a crystal 80 ppm off (12.5 s), short next to the minutes over which its drift moves
@@ -63,7 +85,7 @@ struct SampleClockParams {
 struct SampleClockCounters {
   std::uint64_t samples = 0;          ///< timed
   std::uint64_t missing_periods = 0;  ///< samples the device sent that never arrived
-  std::uint64_t pauses = 0;           ///< gaps longer than max_delay_s
+  std::uint64_t pauses = 0;           ///< gaps longer than pause_s
 };
 
 class SampleClock {
@@ -91,15 +113,19 @@ class SampleClock {
   void watch_for_loss(double arrival_s, double lateness_s);
   std::size_t time_with_period(double arrival_s, std::size_t n, double* out);
   void remember_least_delay(double arrival_s, double index);
+  void fit_envelope();  ///< the least-delayed chunks' slope, when the delays changed
+  void watch_from(double arrival_s, bool after_held_read);  ///< a loss is suspected
+  void set_period(double period_s);                         ///< rate-limited once the fit is mature
   double least_delay_offset_s() const;  ///< the line's time at index 0; +inf when unknown
 
   SampleClockParams params_;
   SampleClockCounters counters_;
   bool started_ = false;
   double period_s_ = 0.0;
-  double last_t_s_ = 0.0;  ///< time given to the latest sample
-  double index_ = -1.0;    ///< device sample index of the latest sample (missing ones counted)
-  double skip_ = 0.0;      ///< periods to skip before the next sample (a loss just found)
+  double period_set_s_ = 0.0;  ///< arrival when period_s_ was last set
+  double last_t_s_ = 0.0;      ///< time given to the latest sample
+  double index_ = -1.0;        ///< device sample index of the latest sample (missing ones counted)
+  double skip_ = 0.0;          ///< periods to skip before the next sample (a loss just found)
   std::size_t pending_n_ = 0;
   double pending_arrival_s_ = 0.0;
 
@@ -114,15 +140,20 @@ class SampleClock {
   // watched after bytes were lost.
   int loss_blocks_left_ = 0;  ///< half windows still to watch; 0: no loss suspected
   int loss_blocks_seen_ = 0;
+  bool loss_after_held_read_ = false;  ///< the watch began with a held-up read, not lost bytes
   double block_start_s_ = 0.0;
   double block_min_s_ = 1e300, previous_block_min_s_ = 1e300;
-  double raise_s_ = 0.0;  ///< added to the next sample's time: the young estimate ran early
+  double raise_s_ = 0.0;  ///< still to add to the coming samples' times: the estimate ran early
 
   // The least-delayed chunk of each envelope block: (index of its last sample, arrival).
   struct EnvelopePoint {
     double index = 0.0, arrival_s = 0.0;
   };
   static constexpr std::size_t kEnvelopeBlocks = 40;
+  static constexpr std::size_t kEnvelopeBlocksForPeriod = 8;  ///< 4 s: fewer tell no slope
+  static constexpr int kEnvelopeRounds = 8;  ///< refits through the points near the line, at most
+  double arrival_period_s_ = 0.0;            ///< slope of all arrivals, s
+  double envelope_period_s_ = 0.0;  ///< slope of the least-delayed chunks, s; 0 while not used
   std::array<EnvelopePoint, kEnvelopeBlocks> envelope_{};
   std::size_t envelope_count_ = 0, envelope_next_ = 0;  ///< ring of the finished blocks
   EnvelopePoint envelope_block_{};                      ///< the block being filled
