@@ -124,22 +124,40 @@ TEST(SampleClock, BurstyDeliveryLosesNothingAndTimesWithinHalfAMillisecond) {
   }
 }
 
-// A stream on a busy host: from loaded_from_s after its start, for loaded_for_s, the reader is
-// held up holds_per_s times a second for up to hold_s, and reads return at most the tty's 4 KB.
-testing::SerialDelivery busy_host_delivery(const Stream& stream, unsigned seed, double seconds,
-                                           double loaded_from_s, double loaded_for_s,
-                                           double holds_per_s, double hold_s) {
+// A busy host: from `from_s` after the stream's start, for `for_s`, the reader is held up
+// holds_per_s times a second for up to hold_s, and reads return at most the tty's 4 KB.
+struct BusyHost {
+  double from_s, for_s, holds_per_s, hold_s;
+};
+
+struct BusyRun {
+  std::string name;
+  TimingError error;  ///< scored from scored_after_s
+  SampleClockCounters counters;
+};
+
+// The stream timed on that host. Whatever the host does, every sample is timed, in order, and
+// none is placed after the bytes that carried it.
+BusyRun time_on_busy_host(const Stream& stream, unsigned seed, double seconds, const BusyHost& host,
+                          double scored_after_s) {
   testing::SerialDeliveryModel model;
   model.rate_hz = stream.rate_hz;
   model.seconds = seconds;
   model.bytes_per_sample = stream.bytes_per_sample;
   model.baud_bytes_per_s = stream.baud_bytes_per_s;
-  model.loaded_from_s = loaded_from_s;
-  model.loaded_for_s = loaded_for_s;
-  model.loaded_holds_per_s = holds_per_s;
-  model.loaded_hold_s = hold_s;
+  model.loaded_from_s = host.from_s;
+  model.loaded_for_s = host.for_s;
+  model.loaded_holds_per_s = host.holds_per_s;
+  model.loaded_hold_s = host.hold_s;
   model.seed = seed;
-  return testing::simulate_serial_delivery(model);
+  const auto d = testing::simulate_serial_delivery(model);
+  SampleClock clock;
+  BusyRun run{std::string(stream.name) + ", seed " + std::to_string(seed),
+              time_stream(d, clock, {}, nullptr, scored_after_s), clock.counters()};
+  EXPECT_EQ(run.error.timed, d.true_times_s.size()) << run.name;
+  EXPECT_TRUE(run.error.increasing) << run.name;
+  EXPECT_TRUE(run.error.causal) << run.name;
+  return run;
 }
 
 // Busy for the first 3 s (50 holds a second of up to 30 ms: the reader waits three quarters of
@@ -150,16 +168,10 @@ testing::SerialDelivery busy_host_delivery(const Stream& stream, unsigned seed, 
 TEST(SampleClock, ABusyStartIsForgottenWithinTenSecondsOfItsEnd) {
   for (const Stream& stream : kStreams) {
     for (unsigned seed = 1; seed <= 3; ++seed) {
-      const auto d = busy_host_delivery(stream, seed, 60.0, 0.0, 3.0, 50.0, 0.03);
-      SampleClock clock;
-      const TimingError e = time_stream(d, clock, {}, nullptr, 13.0);
-      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
-      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
-      EXPECT_TRUE(e.increasing) << name;
-      EXPECT_TRUE(e.causal) << name;
-      EXPECT_LT(e.rms_s, 0.5e-3) << name;
-      EXPECT_LT(e.worst_s, 1.5e-3) << name;
-      EXPECT_EQ(clock.counters().missing_periods, 0u) << name;
+      const BusyRun run = time_on_busy_host(stream, seed, 60.0, {0.0, 3.0, 50.0, 0.03}, 13.0);
+      EXPECT_LT(run.error.rms_s, 0.5e-3) << run.name;
+      EXPECT_LT(run.error.worst_s, 1.5e-3) << run.name;
+      EXPECT_EQ(run.counters.missing_periods, 0u) << run.name;
     }
   }
 }
@@ -167,22 +179,16 @@ TEST(SampleClock, ABusyStartIsForgottenWithinTenSecondsOfItsEnd) {
 // Busy for 30 s in the middle (5 holds a second of up to 300 ms): what piled up comes at a
 // hold's end in 4 KB reads, the first of which holds only the oldest samples, so it looks like a
 // pause. It is not one: no period is missing. (Counted as a pause at once, as before, each such
-// read made the index jump, the period fit followed, and the times of every stream at 285 Hz and
-// up ran ~100 ms off for good.)
+// read made the index jump, the period fit followed, and the times of every stream but
+// WitMotion at 100 Hz ran ~100 ms off for good.)
 TEST(SampleClock, ReadsAHostHeldUpAreNotPauses) {
   for (const Stream& stream : kStreams) {
     for (unsigned seed = 1; seed <= 2; ++seed) {
-      const auto d = busy_host_delivery(stream, seed, 100.0, 40.0, 30.0, 5.0, 0.3);
-      SampleClock clock;
-      const TimingError e = time_stream(d, clock, {}, nullptr, 80.0);
-      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
-      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
-      EXPECT_TRUE(e.increasing) << name;
-      EXPECT_TRUE(e.causal) << name;
-      EXPECT_EQ(clock.counters().pauses, 0u) << name;
-      EXPECT_EQ(clock.counters().missing_periods, 0u) << name;
-      EXPECT_LT(e.rms_s, 0.5e-3) << name;
-      EXPECT_LT(e.worst_s, 1e-3) << name;
+      const BusyRun run = time_on_busy_host(stream, seed, 100.0, {40.0, 30.0, 5.0, 0.3}, 80.0);
+      EXPECT_EQ(run.counters.pauses, 0u) << run.name;
+      EXPECT_EQ(run.counters.missing_periods, 0u) << run.name;
+      EXPECT_LT(run.error.rms_s, 0.5e-3) << run.name;
+      EXPECT_LT(run.error.worst_s, 1e-3) << run.name;
     }
   }
 }
@@ -195,15 +201,9 @@ TEST(SampleClock, ReadsAHostHeldUpAreNotPauses) {
 TEST(SampleClock, AHostStalledForSecondsDoesNotRunTheClockOff) {
   for (const Stream& stream : kStreams) {
     for (unsigned seed = 1; seed <= 2; ++seed) {
-      const auto d = busy_host_delivery(stream, seed, 100.0, 40.0, 30.0, 2.0, 0.6);
-      SampleClock clock;
-      const TimingError e = time_stream(d, clock, {}, nullptr, 80.0);
-      const std::string name = std::string(stream.name) + ", seed " + std::to_string(seed);
-      EXPECT_EQ(e.timed, d.true_times_s.size()) << name;
-      EXPECT_TRUE(e.increasing) << name;
-      EXPECT_TRUE(e.causal) << name;
-      EXPECT_LT(e.rms_s, 1.5e-3) << name;
-      EXPECT_LT(e.worst_s, 3e-3) << name;
+      const BusyRun run = time_on_busy_host(stream, seed, 100.0, {40.0, 30.0, 2.0, 0.6}, 80.0);
+      EXPECT_LT(run.error.rms_s, 1.5e-3) << run.name;
+      EXPECT_LT(run.error.worst_s, 3e-3) << run.name;
     }
   }
 }
