@@ -616,6 +616,8 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
                            std::to_string(c.rate_hz) + " Hz";
   EXPECT_EQ(device["out_of_order"], 0) << name << ": " << device.dump();
   EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
+  EXPECT_EQ(device["timing"]["pauses"], 0) << name << ": " << device.dump();
+  EXPECT_TRUE(device["timing"]["late_reads"].is_number_unsigned()) << device.dump();
   std::vector<ImuSample> recorded;
   SampleLogReader reader(config.record_path);
   for (ImuSample s; reader.next(s);) recorded.push_back(s);

@@ -187,6 +187,11 @@ TEST(SampleClock, ReadsAHostHeldUpAreNotPauses) {
       const BusyRun run = time_on_busy_host(stream, seed, 100.0, {40.0, 30.0, 5.0, 0.3}, 80.0);
       EXPECT_EQ(run.counters.pauses, 0u) << run.name;
       EXPECT_EQ(run.counters.missing_periods, 0u) << run.name;
+      // The user can see them where a hold outlasts the 4 KB of a read (at 100 Hz it holds
+      // 0.4-1.2 s of samples, and no read looks late).
+      if (stream.rate_hz > 200.0) {
+        EXPECT_GT(run.counters.late_reads, 0u) << run.name;
+      }
       EXPECT_LT(run.error.rms_s, 0.5e-3) << run.name;
       EXPECT_LT(run.error.worst_s, 1e-3) << run.name;
     }

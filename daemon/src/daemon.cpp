@@ -223,7 +223,8 @@ Reply Daemon::timing_report() const {
   return {{"from", last_time_source_ == TimeSource::device ? "device clock" : "arrivals"},
           {"period_s", clock.period_s()},
           {"missing_periods", clock.counters().missing_periods},
-          {"pauses", clock.counters().pauses}};
+          {"pauses", clock.counters().pauses},
+          {"late_reads", clock.counters().late_reads}};
 }
 
 std::string Daemon::device_report() const {

@@ -67,6 +67,7 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
     // Later than any transport delay: a read a busy host held up (every sample is in it or in
     // the next chunks) or a short pause of the sensor (the samples between were never taken).
     // Only the next windows tell: if every chunk of them comes this late, periods are missing.
+    ++counters_.late_reads;
     watch_from(arrival_s, true);
   }
   if (late_s > params_.pause_s) {

@@ -86,6 +86,10 @@ struct SampleClockCounters {
   std::uint64_t samples = 0;          ///< timed
   std::uint64_t missing_periods = 0;  ///< samples the device sent that never arrived
   std::uint64_t pauses = 0;           ///< gaps longer than pause_s
+  /// Chunks whose first sample came later than any transport delay but within pause_s: the
+  /// first read of a backlog after the host held its reader up (or a short pause of the sensor,
+  /// which then also counts missing periods).
+  std::uint64_t late_reads = 0;
 };
 
 class SampleClock {
