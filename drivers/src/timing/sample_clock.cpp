@@ -63,12 +63,12 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
   };
   const double earliest_first = last_t_s_ + (1.0 + skip_) * step;
   const double late_s = latest(0) - earliest_first;
-  if (late_s > params_.max_delay_s && late_s <= params_.pause_s && loss_blocks_left_ == 0) {
+  if (late_s > params_.max_delay_s && late_s <= params_.pause_s) {
     // Later than any transport delay: a read a busy host held up (every sample is in it or in
     // the next chunks) or a short pause of the sensor (the samples between were never taken).
     // Only the next windows tell: if every chunk of them comes this late, periods are missing.
     ++counters_.late_reads;
-    watch_from(arrival_s, true);
+    if (loss_blocks_left_ == 0) watch_from(arrival_s, true);
   }
   if (late_s > params_.pause_s) {
     // A pause (or a long loss): the chunk's samples are placed at their latest, and the periods
@@ -164,7 +164,7 @@ void SampleClock::fit_envelope() {
   // Least squares through the points, then again through those within two USB frames of the
   // line under them, until that set holds: the blocks in which a busy host read nothing
   // promptly lie above the others and drop out.
-  std::array<bool, kEnvelopeBlocks> used{};
+  std::array<bool, kEnvelopeBlocks> used;
   used.fill(true);
   double period_s = 0.0;
   for (int round = 0; round < kEnvelopeRounds; ++round) {
