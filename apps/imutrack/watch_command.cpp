@@ -124,7 +124,10 @@ int run_watch(const WatchArguments& a) {
       while (!done(shown)) {
         if (elapsed() >= next_device_poll) {
           client->send("?DEVICE;\n");
-          next_device_poll = elapsed() + 1.0;
+          // Every second; every tenth of one while the report has no sample yet (a daemon that
+          // just started knows its mode and rate only from the first samples).
+          const bool has_samples = device.is_object() && device.value("samples", 0) > 0;
+          next_device_poll = elapsed() + (has_samples ? 1.0 : 0.1);
         }
         const std::string text = client->line(0.2);
         if (text.empty()) {
