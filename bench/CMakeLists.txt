@@ -83,7 +83,7 @@ if(IMUTRACK_BUILD_TESTS)
 endif()
 
 add_executable(clockless_timing_bench clockless_timing_bench.cpp ../tests/support/serial_delivery.cpp
-               ../tests/support/synthetic_motion.cpp)
+               ../tests/support/synthetic_motion.cpp ../tests/support/clockless_stream.cpp)
 target_include_directories(clockless_timing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(clockless_timing_bench PRIVATE imutrack::drivers benchmark::benchmark
                                                      imutrack_warnings)

@@ -9,6 +9,13 @@
 // offline_orient_deg). The second argument is the host: 0 quiet; 1 busy for the first 3 s (50
 // holds a second of up to 30 ms), scored from 10 s after; 2 busy from 40 s to 70 s (5 holds a
 // second of up to 300 ms, what piled up read in 4 KB pieces), scored from 80 s.
+//
+// BM_ClocklessTiming: the protocols' real bytes (their encoders' frames, whose text lines vary
+// in length) through the same adapter on a quiet host, decoded and timed by ClocklessTiming as
+// the daemon times them: second argument 0 by the arrivals alone, 1 with the line's rate (the
+// bytes around each sample bound its time). late_ms is the median of the times' error, how late
+// they are of when the samples were taken; rms_ms and worst_ms are of the error less it, after
+// the first second; orient_deg as above.
 //   build/bench/clockless_timing_bench
 #include <benchmark/benchmark.h>
 
@@ -18,10 +25,13 @@
 #include <numbers>
 #include <vector>
 
+#include "imutrack/drivers/protocols/decoder.hpp"
+#include "imutrack/drivers/timing/clockless_timing.hpp"
 #include "imutrack/drivers/timing/sample_clock.hpp"
 #include "imutrack/drivers/timing/two_sided_times.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "support/clockless_stream.hpp"
 #include "support/serial_delivery.hpp"
 #include "support/synthetic_motion.hpp"
 
@@ -166,6 +176,93 @@ void BM_SampleClock(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleClock)
     ->ArgsProduct({benchmark::CreateDenseRange(0, 8, 1), {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
+
+struct ProtocolStream {
+  const char* protocol;
+  bool vectornav_ascii;
+  double rate_hz;
+  double baud;  ///< the lowest standard rate the frames fill at most 80% of
+};
+
+constexpr ProtocolStream kProtocolStreams[] = {
+    {"witmotion", false, 100, 115200},  {"witmotion", false, 285, 115200},
+    {"witmotion", false, 1000, 460800}, {"ascii", false, 100, 115200},
+    {"ascii", false, 285, 230400},      {"ascii", false, 1000, 921600},
+    {"vectornav", true, 100, 230400},   {"vectornav", true, 285, 460800},
+};
+
+struct TimeCollector final : imutrack::SampleSink {
+  std::vector<double>* times_s = nullptr;
+  void on_sample(const imutrack::DeviceSample& s) override {
+    if (s.has_gyro) times_s->push_back(s.imu.t_s);
+  }
+};
+
+void BM_ClocklessTiming(benchmark::State& state) {
+  const ProtocolStream& p = kProtocolStreams[state.range(0)];
+  const bool by_bytes = state.range(1) == 1;
+  const imutrack::testing::ClocklessStream stream{p.protocol, p.vectornav_ascii, p.rate_hz, p.baud};
+  const auto sent = imutrack::testing::clockless_stream_bytes(stream, 600.0);
+  imutrack::DecoderOptions options;
+  options.vectornav_ascii = p.vectornav_ascii;
+  std::vector<double> times;
+  times.reserve(sent.true_times_s.size());
+  for (auto _ : state) {
+    times.clear();
+    const auto decoder = imutrack::make_decoder(p.protocol, options);
+    imutrack::ClocklessTiming timing;
+    timing.set_line_rate(by_bytes ? p.baud : 0.0);
+    TimeCollector sink;
+    sink.times_s = &times;
+    std::size_t begin = 0;
+    for (const auto& packet : sent.packets) {
+      timing.feed(*decoder, std::span(sent.bytes).subspan(begin, packet.end_byte - begin),
+                  packet.arrival_s, sink);
+      begin = packet.end_byte;
+    }
+    benchmark::DoNotOptimize(times.data());
+  }
+  const auto scored = [&](std::size_t k) {
+    return sent.true_times_s[k] - sent.true_times_s.front() >= 1.0;
+  };
+  std::vector<double> errors;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (scored(k)) errors.push_back(times[k] - sent.true_times_s[k]);
+  }
+  std::vector<double> sorted = errors;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  const double late = sorted[sorted.size() / 2];
+  double sum2 = 0, worst = 0;
+  for (const double e : errors)
+    sum2 += (e - late) * (e - late), worst = std::max(worst, std::abs(e - late));
+  imutrack::TrackerParams gyro_only;
+  gyro_only.mode = imutrack::TrackingMode::gyro;
+  imutrack::Tracker estimated(gyro_only), ideal(gyro_only);
+  double angle2 = 0.0;
+  std::size_t counted = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (!scored(k)) continue;
+    imutrack::ImuSample at_estimate = sent.samples[k], at_true = sent.samples[k];
+    at_estimate.t_s = times[k];
+    at_true.t_s = sent.true_times_s[k];
+    const double a =
+        imutrack::s3::rotation_angle(estimated.update(at_estimate).q, ideal.update(at_true).q);
+    angle2 += a * a, ++counted;
+  }
+  state.counters["Hz"] = p.rate_hz;
+  state.counters["lost"] = static_cast<double>(sent.true_times_s.size() - times.size());
+  state.counters["late_ms"] = late * 1e3;
+  state.counters["rms_ms"] = std::sqrt(sum2 / static_cast<double>(errors.size())) * 1e3;
+  state.counters["worst_ms"] = worst * 1e3;
+  state.counters["orient_deg"] =
+      std::sqrt(angle2 / static_cast<double>(counted)) * 180.0 / std::numbers::pi;
+  // items_per_second: reads decoded and timed a second
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * sent.packets.size()));
+}
+BENCHMARK(BM_ClocklessTiming)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 7, 1), {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

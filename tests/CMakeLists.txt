@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(imutrack_tests
   support/synthetic_motion.cpp
   support/serial_delivery.cpp
+  support/clockless_stream.cpp
   s3_test.cpp
   gyro_integrator_test.cpp
   tracker_test.cpp
@@ -34,6 +35,7 @@ add_executable(imutrack_tests
   output_safety_test.cpp
   output_file_test.cpp
   sample_clock_test.cpp
+  clockless_timing_test.cpp
   stream_health_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp

@@ -21,6 +21,7 @@
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "support/clockless_stream.hpp"
 #include "support/daemon_rig.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/run_command.hpp"
@@ -568,19 +569,6 @@ std::string clockless_case_name(const ::testing::TestParamInfo<ClocklessCase>& i
          std::to_string(static_cast<int>(info.param.rate_hz)) + "hz";
 }
 
-// The lowest standard baud rate at which these frames fill at most 80% of the line (10 bits a
-// byte); 0 if none does.
-double baud_for(const ClocklessCase& c, const ImuSample& sample) {
-  DecoderOptions options;
-  options.vectornav_ascii = c.vectornav_ascii;
-  std::vector<std::uint8_t> frame;
-  make_encoder(c.protocol, options)->encode(sample, frame);
-  for (const double baud : {115200.0, 230400.0, 460800.0, 921600.0}) {
-    if (c.rate_hz * static_cast<double>(frame.size()) * 10 <= 0.8 * baud) return baud;
-  }
-  return 0;
-}
-
 TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   const ClocklessCase c = GetParam();
   const char* seconds_env = std::getenv("IMUTRACK_CLOCKLESS_SECONDS");
@@ -593,11 +581,13 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   e.adapter_latency_s = 0.016;
   e.jitter_s = 0.0003;
   e.crystal_ppm = 80.0;
-  e.baud = baud_for(c, coning(c.rate_hz, 0.1).front());
+  e.baud = testing::lowest_standard_baud(c.protocol, c.vectornav_ascii, c.rate_hz,
+                                         coning(c.rate_hz, 1.0));
   ASSERT_GT(e.baud, 0) << "no standard baud rate carries this case";
   e.keep_true_times = true;
   daemon::DaemonConfig config;
   config.record_path = dir.file("samples.csv");
+  config.baud = static_cast<int>(e.baud);  // the line's rate: the bytes behind a sample time it
   auto samples = coning(c.rate_hz, seconds);
   Rig rig(e, samples, config);
   std::atomic<bool> done{false};
@@ -618,6 +608,7 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   EXPECT_EQ(device["timing"]["missing_periods"], 0) << name << ": " << device.dump();
   EXPECT_EQ(device["timing"]["pauses"], 0) << name << ": " << device.dump();
   EXPECT_TRUE(device["timing"]["late_reads"].is_number_unsigned()) << device.dump();
+  EXPECT_EQ(device["timing"]["by_bytes"], true) << device.dump();
   std::vector<ImuSample> recorded;
   SampleLogReader reader(config.record_path);
   for (ImuSample s; reader.next(s);) recorded.push_back(s);
@@ -642,7 +633,13 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
       EXPECT_GT(recorded[k].t_s, recorded[k - 1].t_s) << name << ", sample " << k;
     }
   }
-  EXPECT_LT(worst, 0.5 / c.rate_hz + 4e-3) << name;
+  // The bytes around each sample bound its time (the daemon knows the line's baud rate): issue
+  // 14's 1 ms worst after the first second and 0.5 ms RMS, with every read on this host's
+  // schedule. 0.03-0.10 ms worst measured in 4 s runs, 0.06-1.8 ms in 10-minute ones with all
+  // eight at once (docs/devices.md).
+  const double rms_ms = std::sqrt(error2 / static_cast<double>(truth.size() - first)) * 1e3;
+  EXPECT_LT(worst, 1e-3) << name;
+  EXPECT_LT(rms_ms, 0.5) << name;
   TrackerParams gyro_only;
   gyro_only.mode = TrackingMode::gyro;
   Tracker estimated(gyro_only), ideal(gyro_only);
@@ -654,17 +651,15 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
         s3::rotation_angle(estimated.update(recorded[k]).q.conjugate() * ideal.update(at_true).q);
     angle2 += a * a;
   }
-  // In a 4 s run the least delay may be found only late (a step of a few ms at 0.6 rad/s):
-  // 0.03-0.11 deg measured for WitMotion, 0.14-0.16 deg for the 100 Hz text lines. Over
-  // minutes the times converge (SampleClock's tests, bench/clockless_timing).
+  // 0.000-0.002 deg measured in 4 s runs (by the arrivals alone the 100 Hz text lines' times
+  // were 6 ms late for their first 1.6 s: 0.14-0.16 deg).
   const double rms_deg =
       std::sqrt(angle2 / static_cast<double>(truth.size() - first)) * 180 / std::numbers::pi;
   std::printf(
       "%s at %.0f baud, %.0f s: %zu samples, %zu recorded; time error after the first second "
       "%.3f ms RMS, %.3f ms worst; orientation %.3f deg RMS\n",
-      name.c_str(), e.baud, seconds, truth.size(), recorded.size(),
-      std::sqrt(error2 / static_cast<double>(truth.size() - first)) * 1e3, worst * 1e3, rms_deg);
-  EXPECT_LT(rms_deg, 0.25) << name;
+      name.c_str(), e.baud, seconds, truth.size(), recorded.size(), rms_ms, worst * 1e3, rms_deg);
+  EXPECT_LT(rms_deg, 0.1) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(

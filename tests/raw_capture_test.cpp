@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,8 +12,10 @@
 
 #include "imutrack/drivers/protocols/encoder.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/replay/replay.hpp"
+#include "support/clockless_stream.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
@@ -100,6 +103,72 @@ TEST(RawCapture, MalformedHeadersAreRefusedWithTheirLine) {
     EXPECT_NE(std::string(e.what()).find(path + ":2: expected a \"# key: value\""),
               std::string::npos)
         << e.what();
+  }
+}
+
+TEST(RawCapture, TheBaudRateIsReadAndAMalformedOneRefusedWithItsLine) {
+  TempDir dir;
+  const auto good = dir.file("good.imucap");
+  CaptureWriter(good, {{"device", "/dev/ttyUSB0"}, {"baud", "230400"}}).flush();
+  EXPECT_EQ(FileByteSource(good).baud(), 230400.0);
+  const auto none = dir.file("none.imucap");
+  CaptureWriter(none, {{"device", "/dev/ttyUSB0"}}).flush();
+  EXPECT_EQ(FileByteSource(none).baud(), 0.0);
+  for (const char* value : {"fast", "-9600", "115200.5", ""}) {
+    const auto bad = dir.write(
+        "bad.imucap", std::string(kCaptureMagic) + "# device: /dev/x\n# baud: " + value + "\n\n");
+    try {
+      FileByteSource s(bad);
+      FAIL() << value;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad + ":3: baud: expected a whole number of bits/s"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// The 100 Hz text lines of the ascii stream through a simulated USB-serial adapter, recorded as
+// `capture` records a port (a record a read, the line's baud rate in the header): `decode` times
+// them by their bytes, within a millisecond of when each sample was taken; without the baud rate
+// by the arrivals alone, late by most of a packet's wait.
+TEST(DecodeCli, ACaptureWithItsBaudRateIsTimedByItsBytes) {
+  TempDir dir;
+  const testing::ClocklessStream stream{"ascii", false, 100.0, 115200.0};
+  const auto sent = testing::clockless_stream_bytes(stream, 20.0);
+  for (const bool with_baud : {true, false}) {
+    const auto capture = dir.file(with_baud ? "with.imucap" : "without.imucap");
+    {
+      std::vector<std::pair<std::string, std::string>> metadata{{"protocol", "ascii"}};
+      if (with_baud) metadata.emplace_back("baud", "115200");
+      CaptureWriter writer(capture, metadata);
+      std::size_t begin = 0;
+      for (const auto& p : sent.packets) {
+        writer.write(std::span(sent.bytes).subspan(begin, p.end_byte - begin), p.arrival_s);
+        begin = p.end_byte;
+      }
+    }
+    const auto out = dir.file(with_baud ? "with.csv" : "without.csv");
+    const auto r = testing::run_imutrack("decode --protocol ascii " + capture + " -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    SampleLogReader reader(out);
+    std::vector<double> errors;  // s, after the first second
+    std::size_t k = 0;
+    for (ImuSample s; reader.next(s); ++k) {
+      ASSERT_LT(k, sent.true_times_s.size());
+      if (sent.true_times_s[k] - sent.true_times_s.front() >= 1.0)
+        errors.push_back(s.t_s - sent.true_times_s[k]);
+    }
+    EXPECT_EQ(k, sent.true_times_s.size());
+    std::sort(errors.begin(), errors.end());
+    const double median = errors[errors.size() / 2];
+    const double spread = std::max(median - errors.front(), errors.back() - median);
+    if (with_baud) {
+      EXPECT_LT(median, 0.5e-3);
+      EXPECT_LT(spread, 1e-3);
+    } else {
+      EXPECT_GT(median, 2e-3);
+    }
   }
 }
 

@@ -24,6 +24,7 @@ Reply json_vector(const Eigen::Vector3d& v) {
 
 Daemon::Daemon(DaemonConfig config)
     : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
+  timing_.set_line_rate(config_.baud);
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
   }
@@ -222,6 +223,7 @@ Reply Daemon::timing_report() const {
   const SampleClock& clock = timing_.clock();
   return {{"from", last_time_source_ == TimeSource::device ? "device clock" : "arrivals"},
           {"period_s", clock.period_s()},
+          {"by_bytes", timing_.times_by_bytes()},
           {"missing_periods", clock.counters().missing_periods},
           {"pauses", clock.counters().pauses},
           {"late_reads", clock.counters().late_reads}};

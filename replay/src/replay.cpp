@@ -183,7 +183,10 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
     throw std::invalid_argument("--protocol: unknown protocol \"" + options.protocol + "\"");
   auto bytes = std::make_unique<FileByteSource>(options.log_path);
   const bool timed = bytes->has_receive_times();
-  return std::make_unique<DecodedSampleSource>(std::move(bytes), std::move(decoder), timed);
+  const double baud = bytes->baud();
+  auto source = std::make_unique<DecodedSampleSource>(std::move(bytes), std::move(decoder), timed);
+  source->set_line_rate(baud);
+  return source;
 }
 
 ReplayReport run_replay(const ReplayOptions& options) {

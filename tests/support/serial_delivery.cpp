@@ -25,17 +25,25 @@ SerialDelivery simulate_serial_delivery(const SerialDeliveryModel& m) {
   // Bytes on the wire, then packets: full (at the next 1 ms USB frame) or on the latency timer.
   std::size_t buffered = 0;            // bytes in the adapter
   std::size_t complete_in_buffer = 0;  // samples whose last byte is buffered
+  std::size_t bytes_in = 0;            // bytes put on the wire so far
   double last_packet_s = 0.0;
   double wire_free_s = 0.0;
   const auto send = [&](double at_s) {
-    d.chunks.push_back({at_s + jitter(rng), complete_in_buffer});
+    const double arrival_s = at_s + jitter(rng);
+    d.chunks.push_back({arrival_s, complete_in_buffer});
+    // Reads return in order, even when the jitter would swap two close packets.
+    d.packets.push_back(
+        {d.packets.empty() ? arrival_s : std::max(arrival_s, d.packets.back().arrival_s),
+         bytes_in});
     buffered = complete_in_buffer = 0;
     last_packet_s = at_s;
   };
   const double byte_s = m.baud_bytes_per_s > 0 ? 1.0 / m.baud_bytes_per_s : 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     double byte_time = std::max(d.true_times_s[k], wire_free_s);
-    for (std::size_t b = 0; b < m.bytes_per_sample; ++b) {
+    const std::size_t frame =
+        m.frame_bytes.empty() ? m.bytes_per_sample : m.frame_bytes[k % m.frame_bytes.size()];
+    for (std::size_t b = 0; b < frame; ++b) {
       byte_time += byte_s;
       // The latency timer ran out while bytes waited.
       while (buffered > 0 && last_packet_s + m.latency_timer_s <= byte_time) {
@@ -45,7 +53,8 @@ SerialDelivery simulate_serial_delivery(const SerialDeliveryModel& m) {
         last_packet_s = byte_time - std::fmod(byte_time - last_packet_s, m.latency_timer_s);
       }
       ++buffered;
-      if (b + 1 == m.bytes_per_sample) ++complete_in_buffer;
+      ++bytes_in;
+      if (b + 1 == frame) ++complete_in_buffer;
       if (buffered == m.packet_bytes) send(std::ceil(byte_time * 1000.0) / 1000.0);
     }
     wire_free_s = byte_time;

@@ -64,6 +64,7 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
     out.imu.gyro_rad_s = triplet(frame + 8, kGyroFullScaleDegS) * kDegToRad;
     out.has_gyro = true;
     out.orientation = from_angles(frame + 14);
+    out.frame_offset = frame_offset_;
     return FrameResult::sample;
   }
   const std::uint8_t type = frame[1];
@@ -103,6 +104,7 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
     default:
       break;  // time, pressure, GPS: not used
   }
+  if (!group_has_data_) group_.frame_offset = frame_offset_;
   group_has_data_ = true;
   group_.imu.t_s = host_time_s;
   group_.imu.time_source = TimeSource::host;

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "imutrack/drivers/protocols/little_endian.hpp"
@@ -71,6 +72,15 @@ FileByteSource::FileByteSource(std::string path) : path_(std::move(path)) {
   file_ = std::fopen(path_.c_str(), "rb");
   if (!file_) throw IoError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
   if (!capture_) return;
+  try {
+    read_header();
+  } catch (...) {
+    std::fclose(file_);  // a constructor that throws runs no destructor
+    throw;
+  }
+}
+
+void FileByteSource::read_header() {
   // Header: the magic line, metadata lines, an empty line.
   char line[4096];
   std::size_t number = 0;
@@ -93,8 +103,20 @@ FileByteSource::FileByteSource(std::string path) : path_(std::move(path)) {
     std::size_t v = colon + 1;
     while (v < s.size() && s[v] == ' ') ++v;
     metadata_.emplace_back(s.substr(2, colon - 2), s.substr(v));
+    if (metadata_.back().first == "baud") baud_ = parse_baud(metadata_.back().second, number);
   }
   throw IoError::in_file(path_, "capture header has no end (an empty line)");
+}
+
+double FileByteSource::parse_baud(const std::string& value, std::size_t line) const {
+  char* end = nullptr;
+  errno = 0;
+  const long baud = std::strtol(value.c_str(), &end, 10);
+  if (value.empty() || *end != '\0' || errno != 0 || baud <= 0) {
+    throw IoError::at_line(
+        path_, line, "baud: expected a whole number of bits/s above 0, got " + quote_field(value));
+  }
+  return static_cast<double>(baud);
 }
 
 FileByteSource::~FileByteSource() {

@@ -13,6 +13,10 @@ DecodedSampleSource::DecodedSampleSource(std::unique_ptr<ByteSource> bytes,
       has_receive_times_(has_receive_times),
       chunk_(64 * 1024) {}
 
+void DecodedSampleSource::set_line_rate(double baud) {
+  timing_.set_line_rate(baud);
+}
+
 void DecodedSampleSource::on_sample(const DeviceSample& s) {
   if (!s.has_gyro) {
     ++without_gyro_;
@@ -52,11 +56,15 @@ bool DecodedSampleSource::next(ImuSample& sample) {
       } else {
         decoder_->feed(bytes, r.host_time_s, *this);  // device times, or none to be had
       }
-      // The last sample of the chunk was complete when the chunk arrived: its bound.
+      // The first and last samples of the chunk were taken by the bounds it gave them.
       for (std::size_t i = 0; i < fed_.size(); ++i) {
-        const bool ends_chunk = i + 1 == fed_.size() && fed_[i].time_source == TimeSource::host;
-        two_sided_.push(fed_[i], ends_chunk ? r.host_time_s : std::nan(""),
-                        timing_.clock().period_s());
+        double bound = std::nan("");
+        if (fed_[i].time_source == TimeSource::host) {
+          if (i + 1 == fed_.size()) bound = timing_.last_sent_by_s();
+          if (i == 0) bound = std::fmin(bound, timing_.first_sent_by_s());  // fmin: NaN-aware
+          if (std::isinf(bound)) bound = std::nan("");
+        }
+        two_sided_.push(fed_[i], bound, timing_.clock().period_s());
       }
       for (ImuSample s; two_sided_.pop(s);) ready_.push_back(s);
       if (untimed_) {

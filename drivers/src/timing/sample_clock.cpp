@@ -11,20 +11,29 @@ namespace {
 constexpr double kMinSpacing_s = 1e-9;
 // A full-speed USB frame, s: an adapter's packets leave on its boundaries.
 constexpr double kUsbFrame_s = 1e-3;
+// The most creep while the fit is young (SampleClockParams::creep).
+constexpr double kMostCreep = 5e-2;
 }  // namespace
 
-std::size_t SampleClock::time_chunk(double arrival_s, std::size_t n, std::span<double> out,
+void SampleClock::start_over(const SampleClockParams& params) {
+  const SampleClockCounters counters = counters_;
+  *this = SampleClock(params);
+  counters_ = counters;
+}
+
+std::size_t SampleClock::time_chunk(const ChunkBounds& bounds, std::size_t n, std::span<double> out,
                                     bool bytes_lost) {
+  const double arrival_s = bounds.last_s;
   if (bytes_lost && started_) watch_from(arrival_s, false);
   if (n == 0) return 0;
   if (!started_) {
     const std::size_t total = pending_n_ + n;
     if (total == 1) {
-      out[0] = arrival_s;
+      out[0] = std::min(arrival_s, bounds.first_s);
       started_ = true;
-      last_t_s_ = arrival_s;
+      last_t_s_ = out[0];
       index_ = 0.0;
-      fit(arrival_s, index_);
+      fit(out[0], index_, arrival_s);
       counters_.samples = 1;
       return 1;
     }
@@ -35,31 +44,37 @@ std::size_t SampleClock::time_chunk(double arrival_s, std::size_t n, std::span<d
       return 0;
     }
     // The new chunk's samples were taken after the pending ones: the time between the chunks
-    // over their count is the first estimate of the period.
-    period_s_ = (arrival_s - pending_arrival_s_) / static_cast<double>(n);
+    // over their count is the first estimate of the period, or the time to its first sample
+    // when that is bounded and shorter (a looser bound on the pending ones would spread them back
+    // by too long a period: too early).
+    period_s_ = std::min((arrival_s - pending_arrival_s_) / static_cast<double>(n),
+                         bounds.first_s - pending_arrival_s_);
     for (std::size_t j = 0; j < pending_n_; ++j) {
       out[j] = pending_arrival_s_ - static_cast<double>(pending_n_ - 1 - j) * period_s_;
     }
     started_ = true;
     last_t_s_ = pending_arrival_s_;
     index_ = static_cast<double>(pending_n_ - 1);
-    fit(pending_arrival_s_, index_);
+    fit(pending_arrival_s_, index_, pending_arrival_s_);
     counters_.samples = pending_n_;
     const std::size_t first = pending_n_;
     pending_n_ = 0;
-    return first + time_with_period(arrival_s, n, out.data() + first);
+    return first + time_with_period(bounds, n, out.data() + first);
   }
-  return time_with_period(arrival_s, n, out.data());
+  return time_with_period(bounds, n, out.data());
 }
 
-std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, double* out) {
+std::size_t SampleClock::time_with_period(const ChunkBounds& bounds, std::size_t n, double* out) {
+  const double arrival_s = bounds.last_s, first_sent_by_s = bounds.first_s;
   if (!(period_s_ > 0.0)) {  // one sample so far: the first chunk after it tells the period
     period_s_ = std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
   }
   const double period = period_s_;
   const double step = period * (1.0 + creep_);
   const auto latest = [&](std::size_t j) {  // sample j of the chunk was taken no later than this
-    return arrival_s - static_cast<double>(n - 1 - j) * period;
+    const auto jd = static_cast<double>(j);
+    return std::min(arrival_s - (static_cast<double>(n - 1) - jd) * period,
+                    first_sent_by_s + jd * period);
   };
   const double earliest_first = last_t_s_ + (1.0 + skip_) * step;
   const double late_s = latest(0) - earliest_first;
@@ -90,17 +105,21 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
     // More samples than the period fits between the previous sample and this arrival (the fit
     // is off, early on): spread them evenly up to the arrival.
     const double spacing =
-        std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
+        std::max((latest(n - 1) - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
     for (std::size_t j = 0; j < n; ++j) out[j] = last_t_s_ + static_cast<double>(j + 1) * spacing;
     raise_s_ = 0.0;
   } else {
     // Never above the remembered least-delay line; coming down to it at most half a period a
     // sample, so the intervals the tracker sees stay positive and near the period.
-    const double line_s = least_delay_offset_s();
+    // The line rises by the period plus its uncertainty (the creep beyond its floor: three
+    // standard errors while the fit is young): extrapolated from a block seconds back, a young
+    // period's own error would put it below the samples.
+    const double line_step = period * (1.0 + std::max(creep_ - params_.creep, 0.0));
+    const double line_s = least_delay_offset_s(line_step);
     const double first_index = index_ + skip_ + 1.0;
     double t = last_t_s_ + skip_ * period;
     for (std::size_t j = 0; j < n; ++j) {
-      const double line = line_s + (first_index + static_cast<double>(j)) * period;
+      const double line = line_s + (first_index + static_cast<double>(j)) * line_step;
       const double lift = std::min(raise_s_, 0.5 * period);
       const double wanted = t + step + lift;
       const double next = std::max(std::min({wanted, latest(j), line}), t + 0.5 * period);
@@ -113,9 +132,19 @@ std::size_t SampleClock::time_with_period(double arrival_s, std::size_t n, doubl
   skip_ = 0.0;
   last_t_s_ = out[n - 1];
   counters_.samples += n;
-  watch_for_loss(arrival_s, arrival_s - last_t_s_);
-  fit(arrival_s, index_);
-  remember_least_delay(arrival_s, index_);
+  // The chunk as one point of the line (a sample's index, the time it was taken by at the
+  // latest): its last sample at its bound, or its first at its own when that says more or the
+  // last one's is no delay. Never extrapolated with the period, which is what the points fit.
+  const bool by_first =
+      std::isfinite(first_sent_by_s) &&
+      (!bounds.last_is_delay || first_sent_by_s + static_cast<double>(n - 1) * period < arrival_s);
+  const double point_s = by_first ? first_sent_by_s : arrival_s;
+  const double point_index = by_first ? index_ - static_cast<double>(n - 1) : index_;
+  watch_for_loss(arrival_s, point_s - (by_first ? out[0] : out[n - 1]));
+  if (by_first || bounds.last_is_delay) {
+    fit(point_s, point_index, arrival_s);
+    remember_least_delay(point_s, point_index, arrival_s);
+  }
   return n;
 }
 
@@ -129,9 +158,9 @@ void SampleClock::watch_from(double arrival_s, bool after_held_read) {
   block_start_s_ = arrival_s;
 }
 
-void SampleClock::remember_least_delay(double arrival_s, double index) {
+void SampleClock::remember_least_delay(double arrival_s, double index, double now_s) {
   const double block_s = params_.envelope_s / static_cast<double>(kEnvelopeBlocks);
-  if (!envelope_block_empty_ && arrival_s - envelope_block_start_s_ >= block_s) {
+  if (!envelope_block_empty_ && now_s - envelope_block_start_s_ >= block_s) {
     envelope_[envelope_next_] = envelope_block_;
     envelope_next_ = (envelope_next_ + 1) % kEnvelopeBlocks;
     envelope_count_ = std::min(envelope_count_ + 1, kEnvelopeBlocks);
@@ -143,7 +172,7 @@ void SampleClock::remember_least_delay(double arrival_s, double index) {
   const double delay = arrival_s - period_s_ * index;
   if (envelope_block_empty_ ||
       delay < envelope_block_.arrival_s - period_s_ * envelope_block_.index) {
-    if (envelope_block_empty_) envelope_block_start_s_ = arrival_s;
+    if (envelope_block_empty_) envelope_block_start_s_ = now_s;
     envelope_block_ = {index, arrival_s};
     envelope_block_empty_ = false;
   }
@@ -219,14 +248,14 @@ void SampleClock::set_period(double period_s) {
   period_set_s_ = fit_last_s_;
 }
 
-double SampleClock::least_delay_offset_s() const {
+double SampleClock::least_delay_offset_s(double step_s) const {
   if (envelope_block_empty_ || fit_last_s_ - fit_start_s_ < params_.envelope_after_s) {
     return 1e300;
   }
   // Each block's point seen with the period fitted now, which follows the crystal's drift.
-  double least = envelope_block_.arrival_s - period_s_ * envelope_block_.index;
+  double least = envelope_block_.arrival_s - step_s * envelope_block_.index;
   for (std::size_t b = 0; b < envelope_count_; ++b) {
-    least = std::min(least, envelope_[b].arrival_s - period_s_ * envelope_[b].index);
+    least = std::min(least, envelope_[b].arrival_s - step_s * envelope_[b].index);
   }
   return least;
 }
@@ -265,16 +294,16 @@ void SampleClock::watch_for_loss(double arrival_s, double lateness_s) {
   block_start_s_ = arrival_s;
 }
 
-void SampleClock::fit(double arrival_s, double index) {
+void SampleClock::fit(double arrival_s, double index, double now_s) {
   if (weight_ == 0.0) {
     weight_ = 1.0;
     mean_index_ = index;
     mean_arrival_s_ = arrival_s;
-    fit_start_s_ = fit_last_s_ = block_start_s_ = arrival_s;
+    fit_start_s_ = fit_last_s_ = block_start_s_ = now_s;
     return;
   }
-  const double forget = std::exp(-(arrival_s - fit_last_s_) / params_.tau_period_s);
-  fit_last_s_ = arrival_s;
+  const double forget = std::exp(-std::max(now_s - fit_last_s_, 0.0) / params_.tau_period_s);
+  fit_last_s_ = now_s;
   weight_ = forget * weight_ + 1.0;
   const double d_index = index - mean_index_;
   const double d_arrival_s = arrival_s - mean_arrival_s_;
@@ -289,7 +318,7 @@ void SampleClock::fit(double arrival_s, double index) {
     // Standard error of the slope: the residuals' variance over the spread of the indices.
     const double residual_var = std::max(0.0, arrival_var_ - covariance_ * period_s);
     const double se = std::sqrt(residual_var / ((weight_ - 2.0) * index_var_));
-    creep_ = std::clamp(3.0 * se / period_s, params_.creep, 1e-2);
+    creep_ = std::clamp(3.0 * se / period_s, params_.creep, kMostCreep);
   }
 }
 

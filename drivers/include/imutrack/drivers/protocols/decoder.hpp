@@ -44,6 +44,11 @@ class Decoder {
   virtual void feed(std::span<const std::uint8_t> bytes, double host_time_s, SampleSink& sink) = 0;
 
   virtual const DecoderCounters& counters() const = 0;
+  /// Bytes fed so far, in every call since the decoder was made (DeviceSample::frame_offset
+  /// counts from the same start).
+  virtual std::uint64_t bytes_fed() const = 0;
+  /// Bytes held for a frame not complete yet (the start of the next one, after a feed).
+  virtual std::size_t bytes_pending() const = 0;
   /// The protocol's command-line name ("xsens", "mip", ...).
   virtual std::string_view protocol() const = 0;
   /// The unit of the samples' field (ImuSample::mag_uT): "uT", or for devices that report no

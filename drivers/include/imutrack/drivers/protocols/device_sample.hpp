@@ -16,6 +16,10 @@ struct DeviceSample {
   /// which), gyro, and accel/mag when the frame had them. Meaningful only when has_gyro.
   ImuSample imu;
   bool has_gyro = false;  ///< the frame carried an angular rate (frames without one still count)
+  /// Where the frame began in the decoder's byte stream: how many bytes had been fed to the
+  /// decoder before its first one. With Decoder::bytes_fed() after a feed, the bytes the line
+  /// carried from the frame's start to the end of the chunk (ClocklessTiming times by them).
+  std::uint64_t frame_offset = 0;
 
   std::optional<std::uint64_t> packet_counter;  ///< device packet counter, wraps unrolled
   std::optional<std::uint64_t> device_ticks;    ///< device clock in its own ticks, wraps unrolled

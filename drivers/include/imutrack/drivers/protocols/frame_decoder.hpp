@@ -15,6 +15,9 @@
 //   FrameLength frame_length(const uint8_t* p, size_t available) const;
 //   static bool checksum_ok(const uint8_t* frame, size_t n);
 //   FrameResult decode(const uint8_t* frame, size_t n, double host_time_s, DeviceSample& out);
+//   // optional, for a protocol that gathers a sample over several frames: the stream offset of
+//   // the frame decode() gets next, for DeviceSample::frame_offset.
+//   void set_frame_offset(uint64_t offset);
 #pragma once
 
 #include <algorithm>
@@ -64,12 +67,15 @@ class FrameDecoder final : public Decoder {
       const std::size_t n = std::min(bytes.size(), buffer_.size() - end_);
       std::memcpy(buffer_.data() + end_, bytes.data(), n);
       end_ += n;
+      fed_ += n;
       bytes = bytes.subspan(n);
       scan(host_time_s, sink);
     }
   }
 
   const DecoderCounters& counters() const override { return counters_; }
+  std::uint64_t bytes_fed() const override { return fed_; }
+  std::size_t bytes_pending() const override { return end_; }
   std::string_view protocol() const override { return Protocol::kName; }
   std::string_view mag_unit() const override {
     if constexpr (requires { protocol_.mag_unit(); }) {
@@ -118,8 +124,15 @@ class FrameDecoder final : public Decoder {
       }
       ++counters_.frames;
       sample_ = DeviceSample{};
+      // A protocol that gathers a sample over several frames gives it its first frame's offset;
+      // any other sample is its frame's.
+      constexpr bool kGathers = requires(Protocol & p) {
+        p.set_frame_offset(std::uint64_t{});
+      };
+      if constexpr (kGathers) protocol_.set_frame_offset(buffer_offset_ + pos);
       switch (protocol_.decode(data + pos, frame, host_time_s, sample_)) {
         case FrameResult::sample:
+          if constexpr (!kGathers) sample_.frame_offset = buffer_offset_ + pos;
           ++counters_.samples;
           sink.on_sample(sample_);
           break;
@@ -137,12 +150,15 @@ class FrameDecoder final : public Decoder {
     // Keep the unfinished frame (at most kMaxFrameBytes − 1 bytes) at the front.
     std::memmove(buffer_.data(), buffer_.data() + pos, end_ - pos);
     end_ -= pos;
+    buffer_offset_ += pos;
   }
 
   Protocol protocol_;
   std::vector<std::uint8_t>
       buffer_;  ///< allocated once; holds at most one unfinished frame + a read
   std::size_t end_ = 0;
+  std::uint64_t fed_ = 0;            ///< bytes fed in every call so far
+  std::uint64_t buffer_offset_ = 0;  ///< stream offset of buffer_[0]
   DecoderCounters counters_;
   DeviceSample sample_;
 };

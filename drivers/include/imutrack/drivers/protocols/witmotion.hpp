@@ -52,8 +52,12 @@ struct Protocol {
   static bool checksum_ok(const std::uint8_t* frame, std::size_t n);
   FrameResult decode(const std::uint8_t* frame, std::size_t n, double host_time_s,
                      DeviceSample& out);
+  /// The stream offset of the frame decode() gets next: a cycle's sample carries its first
+  /// frame's (DeviceSample::frame_offset), the earliest of its bytes.
+  void set_frame_offset(std::uint64_t offset) { frame_offset_ = offset; }
 
  private:
+  std::uint64_t frame_offset_ = 0;
   DeviceSample group_;  ///< the cycle being assembled
   bool group_has_data_ = false;
   std::uint8_t previous_type_ = 0;    ///< type of the previous 11-byte frame in this cycle

@@ -66,13 +66,19 @@ class FileByteSource final : public ByteSource {
 
   bool has_receive_times() const { return capture_; }
   const std::vector<std::pair<std::string, std::string>>& metadata() const { return metadata_; }
+  /// The line's baud rate, from the capture's `# baud:` line; 0 without one (a plain dump).
+  double baud() const { return baud_; }
   /// Bytes of a last record cut short (a crash while recording), ignored.
   std::uint64_t truncated_tail_bytes() const { return truncated_tail_bytes_; }
 
  private:
+  void read_header();
+  double parse_baud(const std::string& value, std::size_t line) const;
+
   std::string path_;
   std::FILE* file_ = nullptr;
   bool capture_ = false;
+  double baud_ = 0.0;
   std::vector<std::pair<std::string, std::string>> metadata_;
   std::vector<std::uint8_t> record_;  ///< the current record
   std::size_t record_pos_ = 0;        ///< bytes of it already returned

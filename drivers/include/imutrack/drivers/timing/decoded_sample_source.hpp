@@ -27,6 +27,9 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
                       bool has_receive_times);
 
   bool next(ImuSample& sample) override;
+  /// The serial line's rate, bits/s, as the capture recorded it (ClocklessTiming::set_line_rate):
+  /// the bytes behind a sample then bound its time too.
+  void set_line_rate(double baud);
 
   const DecoderCounters& decoder_counters() const { return decoder_->counters(); }
   std::string mag_unit() const { return std::string(decoder_->mag_unit()); }

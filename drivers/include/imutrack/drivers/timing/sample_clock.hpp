@@ -14,12 +14,15 @@
 //   settles onto the lower envelope of the arrivals: the samples that came with the least delay.
 //   This is the minimum-delay idea of Olson's passive synchronisation (IROS 2010). The envelope
 //   is also remembered: the least of arrival − T·index over the last envelope_s, in blocks, is a
-//   line the estimate is never above. An adapter's least delay comes back only when the USB
-//   frames' phase to the samples does (every 1 ms / crystal error: 12.5 s at 80 ppm), so a creep
-//   alone would drift up to a frame late in between. The estimate can also run early of the
-//   envelope (the fit is young, or the host was too busy to read for a while): whenever every
-//   chunk of the last gap_window_s came late of it, it is raised by the least of those
-//   latenesses, half a period a sample at most, so it meets the envelope from both sides.
+//   line the estimate is never above (rising by T plus its uncertainty, the creep beyond its
+//   floor: from a block seconds back, a young period's error would put it below the samples,
+//   2.8 ms early for WitMotion at 100 Hz timed by its bytes). An adapter's least delay comes
+//   back only when the USB frames' phase to the samples does (every 1 ms / crystal error:
+//   12.5 s at 80 ppm), so a creep alone would drift up to a frame late in between. The
+//   estimate can also run early of the envelope (the fit is young, or the host was too busy to read
+//   for a while): whenever every chunk of the last gap_window_s came late of it, it is raised by
+//   the least of those latenesses, half a period a sample at most, so it meets the envelope from
+//   both sides.
 // - delays that change for good bias a fit over all arrivals: a host busy for the first
 //   seconds (the reads held up by tens of ms) and then prompt makes the arrivals' slope too
 //   flat for as long as the fit remembers, and the line with it. So the least-delayed chunks of
@@ -38,6 +41,11 @@
 // - once the fit is mature, the period moves no faster than period_drift_per_s: stalls of
 //   seconds that are taken for pauses make the index jump, and a fit free to follow would run
 //   the estimate off, and the skips that brings would pull it further still.
+// - a chunk may tell more than its arrival (ChunkBounds: ClocklessTiming's bounds from the bytes
+//   around its samples): the last sample's bound, the first one's, and whether the last one's is
+//   a delay like the others or only a bound (its frame waited for the next one's bytes). The
+//   chunk is one point of the fit and the line: its first sample at its bound when that says
+//   more, never a bound extrapolated with the period the points fit.
 //
 // Causal: a chunk's samples are timed when it arrives (only the very first chunk, if it holds
 // several samples, waits for the second, which tells the period). No allocation, no throw.
@@ -46,6 +54,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 namespace imutrack {
@@ -53,7 +62,9 @@ namespace imutrack {
 struct SampleClockParams {
   /// Least fraction of a period by which the estimate runs ahead of the fitted period per
   /// sample, so it settles onto the least-delayed arrivals rather than drifting early. The creep
-  /// used is larger while the fit is uncertain: three standard errors of the fitted period.
+  /// used is larger while the fit is uncertain: three standard errors of the fitted period, up to
+  /// 5% (the first second's fit can be a few per cent short; running late, the estimate meets the
+  /// chunks' bounds, where running early only the raise below would lift it, half a second on).
   /// 2e-5 of a period is 20 µs a second: what a crystal's drift (ppm over minutes) needs.
   double creep = 2e-5;
   double tau_period_s = 20.0;  ///< memory of the period fit, s: long next to the delays' spread
@@ -92,6 +103,19 @@ struct SampleClockCounters {
   std::uint64_t late_reads = 0;
 };
 
+/// What one chunk says of its samples' times, host clock, s.
+struct ChunkBounds {
+  /// The last sample was taken by then: the chunk's arrival, or earlier.
+  double last_s = 0.0;
+  /// The first sample was taken by then; +inf: nothing more than last_s tells.
+  double first_s = std::numeric_limits<double>::infinity();
+  /// last_s is as close to the sample as the transport allows (an arrival: its delay is one of
+  /// the delays the least-delay line is made of). False when the last frame is known to have
+  /// waited (its packet was filled by the next frame's bytes): a bound on its time, but no
+  /// measure of the line, which it would bias.
+  bool last_is_delay = true;
+};
+
 class SampleClock {
  public:
   explicit SampleClock(SampleClockParams params = {}) : params_(params) {}
@@ -102,7 +126,17 @@ class SampleClock {
   /// how many: pending + n, or 0 while the period is unknown (the first chunk holding several
   /// samples: its samples are timed with the next chunk's). out must hold pending() + n.
   std::size_t time_chunk(double arrival_s, std::size_t n, std::span<double> out,
+                         bool bytes_lost = false) {
+    return time_chunk(ChunkBounds{.last_s = arrival_s}, n, out, bytes_lost);
+  }
+  /// The same with more known of the chunk than its arrival (ClocklessTiming: the bytes around
+  /// its samples).
+  std::size_t time_chunk(const ChunkBounds& bounds, std::size_t n, std::span<double> out,
                          bool bytes_lost = false);
+
+  /// Forgets the stream's timing (period, offset, least-delay line) and starts again with the
+  /// next chunk as if it were the first, keeping the counters: what it learned was wrong.
+  void start_over(const SampleClockParams& params);
 
   /// Samples given to time_chunk() and not timed yet.
   std::size_t pending() const { return pending_n_; }
@@ -113,14 +147,17 @@ class SampleClock {
   const SampleClockCounters& counters() const { return counters_; }
 
  private:
-  void fit(double arrival_s, double index);
+  /// Adds the point (index, arrival_s): sample `index` was taken by arrival_s at the latest; the
+  /// fit forgets with the chunks' arrivals (now_s).
+  void fit(double arrival_s, double index, double now_s);
   void watch_for_loss(double arrival_s, double lateness_s);
-  std::size_t time_with_period(double arrival_s, std::size_t n, double* out);
-  void remember_least_delay(double arrival_s, double index);
+  std::size_t time_with_period(const ChunkBounds& bounds, std::size_t n, double* out);
+  void remember_least_delay(double arrival_s, double index, double now_s);
   void fit_envelope();  ///< the least-delayed chunks' slope, when the delays changed
   void watch_from(double arrival_s, bool after_held_read);  ///< a loss is suspected
   void set_period(double period_s);                         ///< rate-limited once the fit is mature
-  double least_delay_offset_s() const;  ///< the line's time at index 0; +inf when unknown
+  /// The line's time at index 0, for a line rising by step_s a sample; +inf when unknown.
+  double least_delay_offset_s(double step_s) const;
 
   SampleClockParams params_;
   SampleClockCounters counters_;
