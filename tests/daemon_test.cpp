@@ -633,12 +633,13 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
       EXPECT_GT(recorded[k].t_s, recorded[k - 1].t_s) << name << ", sample " << k;
     }
   }
-  // The bytes around each sample bound its time (the daemon knows the line's baud rate): issue
-  // 14's 1 ms worst after the first second and 0.5 ms RMS, with every read on this host's
-  // schedule. 0.03-0.10 ms worst measured in 4 s runs, 0.06-1.8 ms in 10-minute ones with all
-  // eight at once (docs/devices.md).
+  // The bytes around each sample bound its time (the daemon knows the line's baud rate): 0.03-0.10
+  // ms worst measured in 4 s runs, 0.05-0.29 ms in 10-minute ones two at a time. With all eight
+  // 10-minute runs on two cores at once the 100 Hz streams had 1.6-4.0 ms excursions (the
+  // host as loaded as that), so a test beside others allows 2 ms; issue 14's 1 ms
+  // is asserted on the same code path without a scheduler in tests/clockless_timing_test.cpp.
   const double rms_ms = std::sqrt(error2 / static_cast<double>(truth.size() - first)) * 1e3;
-  EXPECT_LT(worst, 1e-3) << name;
+  EXPECT_LT(worst, 2e-3) << name;
   EXPECT_LT(rms_ms, 0.5) << name;
   TrackerParams gyro_only;
   gyro_only.mode = TrackingMode::gyro;
