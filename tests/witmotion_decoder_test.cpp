@@ -78,6 +78,25 @@ TEST(WitMotionDecoder, ElevenByteCyclesBecomeOneSampleEachWithoutWaiting) {
   EXPECT_NEAR(euler_yaw_deg(*sink.samples[1].orientation), 90.0, 1e-9);
 }
 
+TEST(WitMotionDecoder, ACycleOfOneFrameTypeIsOutAtEachFrameOnceLearned) {
+  // Only the rate output enabled: each 0x52 frame is a cycle. Its second frame shows that and
+  // ends two cycles; no sample may stay behind after that.
+  witmotion::Decoder decoder;
+  CollectingSink sink;
+  std::vector<std::size_t> after_frame;
+  for (int k = 0; k < 5; ++k) {
+    decoder.feed(frame(0x52, static_cast<std::int16_t>(k * 100), 0, 0, 2600), k * 0.01, sink);
+    after_frame.push_back(sink.samples.size());
+  }
+  EXPECT_EQ(after_frame, (std::vector<std::size_t>{0, 2, 3, 4, 5}));
+  ASSERT_EQ(sink.samples.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(sink.samples[k].imu.gyro_rad_s.x(), k * 100 / 32768.0 * 2000 * kDegToRad, 1e-12);
+    EXPECT_EQ(sink.samples[k].frame_offset, 11u * k);
+  }
+  EXPECT_EQ(decoder.counters().samples, 5u);
+}
+
 TEST(WitMotionDecoder, TheMagnetometerFrameGivesTheFieldInCounts) {
   witmotion::Decoder decoder;
   CollectingSink sink;

@@ -74,9 +74,7 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
     if (cycle_last_type_ == 0) cycle_last_type_ = highest_type_;
     out = group_;
     result = FrameResult::sample;
-    group_ = DeviceSample{};
-    group_has_data_ = false;
-    highest_type_ = 0;
+    start_cycle();
   }
   previous_type_ = type;
   if (type > highest_type_) highest_type_ = type;
@@ -108,16 +106,33 @@ FrameResult Protocol::decode(const std::uint8_t* frame, std::size_t n, double ho
   group_has_data_ = true;
   group_.imu.t_s = host_time_s;
   group_.imu.time_source = TimeSource::host;
-  // Emit at the learned end of a cycle, unless a sample for the previous cycle goes out now.
-  if (result == FrameResult::no_sample && type == cycle_last_type_) {
-    out = group_;
-    result = FrameResult::sample;
-    group_ = DeviceSample{};
-    group_has_data_ = false;
-    highest_type_ = 0;
-    previous_type_ = 0;
+  // Emit at the learned end of a cycle; if a sample for the previous cycle goes out now, this
+  // one follows it through take_completed.
+  if (type == cycle_last_type_) {
+    if (result == FrameResult::sample) {
+      group_complete_ = true;
+    } else {
+      out = group_;
+      result = FrameResult::sample;
+      start_cycle();
+    }
   }
   return result;
+}
+
+bool Protocol::take_completed(DeviceSample& out) {
+  if (!group_complete_) return false;
+  out = group_;
+  start_cycle();
+  return true;
+}
+
+void Protocol::start_cycle() {
+  group_ = DeviceSample{};
+  group_has_data_ = false;
+  group_complete_ = false;
+  highest_type_ = 0;
+  previous_type_ = 0;
 }
 
 }  // namespace imutrack::witmotion

@@ -18,6 +18,8 @@
 //   // optional, for a protocol that gathers a sample over several frames: the stream offset of
 //   // the frame decode() gets next, for DeviceSample::frame_offset.
 //   void set_frame_offset(uint64_t offset);
+//   // optional, for such a protocol: a second sample the last decode() completed, if any.
+//   bool take_completed(DeviceSample& out);
 #pragma once
 
 #include <algorithm>
@@ -135,6 +137,12 @@ class FrameDecoder final : public Decoder {
           if constexpr (!kGathers) sample_.frame_offset = buffer_offset_ + pos;
           ++counters_.samples;
           sink.on_sample(sample_);
+          if constexpr (requires(Protocol & p, DeviceSample & s) { p.take_completed(s); }) {
+            if (protocol_.take_completed(sample_)) {
+              ++counters_.samples;
+              sink.on_sample(sample_);
+            }
+          }
           break;
         case FrameResult::unknown:
           ++counters_.unknown_messages;

@@ -6,7 +6,8 @@
 // (raw counts, a model-dependent unit: kMagUnit "counts"), 0x59 quaternion (raw/32768, q0
 // scalar). A cycle of frames (0x51, 0x52, 0x53 ...) is combined into one sample. The decoder
 // learns the cycle's last type from the first cycle and emits at it, with no waiting; until
-// then, and whenever a frame is lost, it emits when the types start over.
+// then, and whenever a frame is lost, it emits when the types start over. A cycle of one type
+// (only 0x52 enabled) is learned at its second frame, which then gives two samples.
 //
 // 20-byte 0x61 frames (the BLE models, also over their USB serial): 0x55 0x61 | accel, gyro,
 // angles as int16 LE, same scales, and no checksum. Their only protection is alignment. A
@@ -55,14 +56,21 @@ struct Protocol {
   /// The stream offset of the frame decode() gets next: a cycle's sample carries its first
   /// frame's (DeviceSample::frame_offset), the earliest of its bytes.
   void set_frame_offset(std::uint64_t offset) { frame_offset_ = offset; }
+  /// A second sample from the frame decode() just had: when the cycle is one frame long, the
+  /// frame that shows it (the types starting over) both ends the previous cycle and is a whole
+  /// cycle itself.
+  bool take_completed(DeviceSample& out);
 
  private:
+  void start_cycle();
+
   std::uint64_t frame_offset_ = 0;
   DeviceSample group_;  ///< the cycle being assembled
   bool group_has_data_ = false;
   std::uint8_t previous_type_ = 0;    ///< type of the previous 11-byte frame in this cycle
   std::uint8_t cycle_last_type_ = 0;  ///< learned last type of a cycle; 0 until learned
   std::uint8_t highest_type_ = 0;     ///< highest type seen in the current cycle
+  bool group_complete_ = false;       ///< group_ is a whole cycle waiting for take_completed
 };
 
 using Decoder = FrameDecoder<Protocol>;
