@@ -192,35 +192,14 @@ constexpr ProtocolStream kProtocolStreams[] = {
     {"vectornav", true, 100, 230400},   {"vectornav", true, 285, 460800},
 };
 
-struct TimeCollector final : imutrack::SampleSink {
-  std::vector<double>* times_s = nullptr;
-  void on_sample(const imutrack::DeviceSample& s) override {
-    if (s.has_gyro) times_s->push_back(s.imu.t_s);
-  }
-};
-
 void BM_ClocklessTiming(benchmark::State& state) {
   const ProtocolStream& p = kProtocolStreams[state.range(0)];
   const bool by_bytes = state.range(1) == 1;
   const imutrack::testing::ClocklessStream stream{p.protocol, p.vectornav_ascii, p.rate_hz, p.baud};
   const auto sent = imutrack::testing::clockless_stream_bytes(stream, 600.0);
-  imutrack::DecoderOptions options;
-  options.vectornav_ascii = p.vectornav_ascii;
   std::vector<double> times;
-  times.reserve(sent.true_times_s.size());
   for (auto _ : state) {
-    times.clear();
-    const auto decoder = imutrack::make_decoder(p.protocol, options);
-    imutrack::ClocklessTiming timing;
-    timing.set_line_rate(by_bytes ? p.baud : 0.0);
-    TimeCollector sink;
-    sink.times_s = &times;
-    std::size_t begin = 0;
-    for (const auto& packet : sent.packets) {
-      timing.feed(*decoder, std::span(sent.bytes).subspan(begin, packet.end_byte - begin),
-                  packet.arrival_s, sink);
-      begin = packet.end_byte;
-    }
+    times = imutrack::testing::time_clockless_bytes(stream, sent, by_bytes ? p.baud : 0.0).times_s;
     benchmark::DoNotOptimize(times.data());
   }
   const auto scored = [&](std::size_t k) {

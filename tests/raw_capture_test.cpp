@@ -111,9 +111,26 @@ TEST(RawCapture, TheBaudRateIsReadAndAMalformedOneRefusedWithItsLine) {
   const auto good = dir.file("good.imucap");
   CaptureWriter(good, {{"device", "/dev/ttyUSB0"}, {"baud", "230400"}}).flush();
   EXPECT_EQ(FileByteSource(good).baud(), 230400.0);
+  EXPECT_EQ(FileByteSource(good).line_rate_baud(), 230400.0);
   const auto none = dir.file("none.imucap");
   CaptureWriter(none, {{"device", "/dev/ttyUSB0"}}).flush();
   EXPECT_EQ(FileByteSource(none).baud(), 0.0);
+  // A USB CDC-ACM device's capture: the baud rate is recorded, but no UART paced its bytes.
+  const auto cdc = dir.file("cdc.imucap");
+  CaptureWriter(cdc, {{"device", "/dev/ttyACM0"}, {"baud", "115200"}, {"bytes_paced", "no"}})
+      .flush();
+  EXPECT_EQ(FileByteSource(cdc).baud(), 115200.0);
+  EXPECT_EQ(FileByteSource(cdc).line_rate_baud(), 0.0);
+  const auto unclear = dir.write(
+      "unclear.imucap", std::string(kCaptureMagic) + "# baud: 9600\n# bytes_paced: maybe\n\n");
+  try {
+    FileByteSource s(unclear);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(unclear + ":3: bytes_paced: expected yes or no, got "),
+              std::string::npos)
+        << e.what();
+  }
   for (const char* value : {"fast", "-9600", "115200.5", ""}) {
     const auto bad = dir.write(
         "bad.imucap", std::string(kCaptureMagic) + "# device: /dev/x\n# baud: " + value + "\n\n");

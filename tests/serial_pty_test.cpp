@@ -12,6 +12,7 @@
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/drivers/serial/emulated_imu.hpp"
 #include "imutrack/drivers/serial/serial_port.hpp"
+#include "imutrack/drivers/timing/clockless_timing.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "support/decoder_harness.hpp"
 #include "support/temp_dir.hpp"
@@ -85,6 +86,7 @@ TEST_P(SerialPty, EmulatorToDecoderLosesNothing) {
                                                                               : "libserialport"),
             std::string::npos)
       << reader.port->describe();
+  EXPECT_EQ(reader.port->line_rate_baud(), 115200.0);  // the emulator paces what it sends
   std::atomic<bool> stop{false}, done{false};
   std::thread player([&] {
     imu.run(stop);
@@ -172,6 +174,72 @@ INSTANTIATE_TEST_SUITE_P(BothBackends, SerialPty,
                            return test_case.param == SerialBackend::termios ? "termios"
                                                                             : "libserialport";
                          });
+
+// A clockless sensor on a native UART (no adapter): a frame reaches the reader when its last byte
+// has left, so its bytes, at the port's rate, date it back to when it began. (Written at once
+// instead, as the emulator did, the text lines were dated 2.7 ms early.)
+TEST(SerialPty, ANativePortsClocklessFramesAreDatedToWhenTheyBegan) {
+  const auto sent = samples(600);  // 3 s at 200 Hz
+  EmulatorOptions options;
+  options.protocol = "ascii";
+  options.baud = 115200;
+  options.keep_true_times = true;
+  EmulatedImu imu(options, sent);
+  auto port = open_serial_port(imu.device_path(), 115200, SerialBackend::termios);
+  ClocklessTiming timing;
+  timing.set_line_rate(port->line_rate_baud());
+  const auto decoder = make_decoder("ascii");
+  testing::CollectingSink sink;
+  std::atomic<bool> stop{false}, done{false};
+  std::thread player([&] {
+    imu.run(stop);
+    done = true;
+  });
+  std::vector<std::uint8_t> buffer(4096);
+  const double deadline = host_monotonic_s() + 10.0;
+  while (sink.samples.size() < sent.size() && host_monotonic_s() < deadline) {
+    const ReadResult r = port->read(buffer, 0.05);
+    if (r.status == ReadResult::timeout && done) break;
+    if (r.status == ReadResult::data) {
+      timing.feed(*decoder, std::span(buffer).first(r.bytes), r.host_time_s, sink);
+    }
+  }
+  stop = true;
+  player.join();
+  ASSERT_EQ(sink.samples.size(), sent.size());
+  EXPECT_TRUE(timing.times_by_bytes());
+  const std::vector<double>& truth = imu.true_times_s();
+  std::vector<double> errors;  // s, after the first second
+  for (std::size_t k = 200; k < sent.size(); ++k)
+    errors.push_back(sink.samples[k].imu.t_s - truth[k]);
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  const double median = errors[errors.size() / 2];
+  EXPECT_GT(median, -0.3e-3);  // never before the sample was taken, but for the 3% UART margin
+  EXPECT_LT(median, 0.5e-3);
+}
+
+TEST(SerialPort, OnlyAUartPacesTheBytes) {
+  // A sysfs of three ports: a microcontroller's own USB (cdc_acm), an FTDI bridge, a native UART.
+  testing::TempDir dir;
+  const auto sysfs = dir.path() / "sys";
+  const auto port = [&](const std::string& name, const std::string& driver) {
+    std::filesystem::create_directories(sysfs / "class/tty" / name / "device");
+    std::filesystem::create_directory_symlink("../../../../bus/drivers/" + driver,
+                                              sysfs / "class/tty" / name / "device/driver");
+  };
+  port("ttyACM3", "cdc_acm");
+  port("ttyUSB0", "ftdi_sio");
+  port("ttyS4", "serial8250");
+  EXPECT_FALSE(bytes_paced_by_baud("/dev/ttyACM3", sysfs.string()));
+  EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyUSB0", sysfs.string()));
+  EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyS4", sysfs.string()));
+  EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyUSB9", sysfs.string()));  // not in sysfs: trusted
+  EXPECT_FALSE(bytes_paced_by_baud("/dev/rfcomm0", sysfs.string()));
+  // A udev link (/dev/serial/by-id/...) is followed to the device it names.
+  dir.write("ttyACM3", "");
+  std::filesystem::create_symlink(dir.path() / "ttyACM3", dir.path() / "usb-Teensy-if00");
+  EXPECT_FALSE(bytes_paced_by_baud(dir.file("usb-Teensy-if00"), sysfs.string()));
+}
 
 TEST(SerialPort, MissingPortsAndUsbIdentitiesAreReportedByName) {
   try {

@@ -28,10 +28,13 @@ struct CaptureArguments {
 // Runs the command as its arguments say; the options above only fill them in.
 int run_capture(CaptureArguments& a) {
   auto port = open_serial_port(a.device, a.baud);
-  CaptureWriter writer(a.output, {{"device", a.device},
-                                  {"baud", std::to_string(a.baud)},
-                                  {"protocol", a.protocol},
-                                  {"start", utc_now_iso8601()}});
+  std::vector<std::pair<std::string, std::string>> metadata{{"device", a.device},
+                                                            {"baud", std::to_string(a.baud)},
+                                                            {"protocol", a.protocol},
+                                                            {"start", utc_now_iso8601()}};
+  // No UART paced a USB CDC device's bytes: decode must not bound its samples by them.
+  if (port->line_rate_baud() == 0.0) metadata.emplace_back("bytes_paced", "no");
+  CaptureWriter writer(a.output, metadata);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   // A recording: an existing file is never overwritten, the next free name is taken instead.

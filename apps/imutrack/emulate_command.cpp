@@ -96,9 +96,10 @@ std::function<int()> add_emulate_command(CLI::App& app) {
                   "Deliver through a USB-serial adapter with this latency timer, s (FTDI: 0.016): "
                   "bytes come in 62-byte packets or when the timer runs out (default 0: none)")
       ->check(cli::non_negative_number);
-  cmd->add_option("--adapter-baud", o->baud,
-                  "With --adapter-latency: the sensor's baud rate, bytes reaching the adapter as a "
-                  "UART sends them (default 0: a frame at once)")
+  cmd->add_option("--baud,--adapter-baud", o->baud,
+                  "The sensor's UART rate: a frame's bytes leave one by one at it, into the "
+                  "adapter if there is one, else the frame is written when its last byte has left "
+                  "(default 0: a frame at once, as a USB CDC device sends it)")
       ->check(cli::non_negative_number);
   cmd->add_option("--jitter", o->jitter_s, "Each packet leaves up to this much later, s")
       ->check(cli::non_negative_number);

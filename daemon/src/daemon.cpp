@@ -20,11 +20,20 @@ Reply json_vector(const Eigen::Vector3d& v) {
   return Reply::array({v.x(), v.y(), v.z()});
 }
 
+// The path a device spec names now: a usb:VID:PID identity resolved, if its adapter is there.
+std::string device_path(const std::string& spec) {
+  if (spec.rfind("usb:", 0) != 0) return spec;
+  try {
+    return resolve_usb_identity(spec);
+  } catch (const IoError&) {
+    return spec;
+  }
+}
+
 }  // namespace
 
 Daemon::Daemon(DaemonConfig config)
     : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
-  timing_.set_line_rate(config_.baud);
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
   }
@@ -44,6 +53,8 @@ Recorder::Metadata Daemon::recording_metadata() const {
       {"protocol", config_.protocol},
       {"baud", std::to_string(config_.baud)},
       {"calibration", config_.calibration_path.empty() ? "none" : config_.calibration_path}};
+  // A capture replays with the bytes' bounds only if a UART paced them (FileByteSource).
+  if (!bytes_paced_by_baud(device_path(config_.device))) m.emplace_back("bytes_paced", "no");
   // A field in no physical unit is said so: mx,my,mz are µT otherwise.
   const auto decoder = make_decoder(config_.protocol, config_.protocol_options);
   if (decoder->mag_unit() != "uT") m.emplace_back("mag_unit", std::string(decoder->mag_unit()));
@@ -96,7 +107,7 @@ void Daemon::open_device() {
     return;
   }
   spdlog::info("device connected: {}", device_->describe());
-  timing_.restart();
+  timing_.set_line_rate(device_->line_rate_baud());
   health_.connected(now, tracker_.counters());
   sniffer_ = std::make_unique<ProtocolSniffer>();
   connection_bytes_ = connection_samples_ = connection_out_of_order_ = 0;

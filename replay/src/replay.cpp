@@ -183,9 +183,9 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
     throw std::invalid_argument("--protocol: unknown protocol \"" + options.protocol + "\"");
   auto bytes = std::make_unique<FileByteSource>(options.log_path);
   const bool timed = bytes->has_receive_times();
-  const double baud = bytes->baud();
+  const double line_rate_baud = bytes->line_rate_baud();
   auto source = std::make_unique<DecodedSampleSource>(std::move(bytes), std::move(decoder), timed);
-  source->set_line_rate(baud);
+  source->set_line_rate(line_rate_baud);
   return source;
 }
 

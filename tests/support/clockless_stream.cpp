@@ -77,17 +77,15 @@ ClocklessStreamBytes clockless_stream_bytes(const ClocklessStream& stream, doubl
   return out;
 }
 
-TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double seconds,
-                                           double line_rate_baud, unsigned seed) {
-  const ClocklessStreamBytes sent = clockless_stream_bytes(stream, seconds, seed);
-  TimedClocklessStream out;
-  out.samples = sent.samples;
-  out.true_times_s = sent.true_times_s;
+ClocklessTimes time_clockless_bytes(const ClocklessStream& stream, const ClocklessStreamBytes& sent,
+                                    double line_rate_baud) {
   DecoderOptions options;
   options.vectornav_ascii = stream.vectornav_ascii;
   const auto decoder = make_decoder(stream.protocol, options);
   ClocklessTiming timing;
   timing.set_line_rate(line_rate_baud);
+  ClocklessTimes out;
+  out.times_s.reserve(sent.true_times_s.size());
   TimeCollector sink;
   sink.times_s = &out.times_s;
   std::size_t begin = 0;
@@ -98,6 +96,16 @@ TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double
   }
   out.times_by_bytes = timing.times_by_bytes();
   out.missing_periods = timing.clock().counters().missing_periods;
+  return out;
+}
+
+TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double seconds,
+                                           double line_rate_baud, unsigned seed) {
+  ClocklessStreamBytes sent = clockless_stream_bytes(stream, seconds, seed);
+  TimedClocklessStream out;
+  static_cast<ClocklessTimes&>(out) = time_clockless_bytes(stream, sent, line_rate_baud);
+  out.samples = std::move(sent.samples);
+  out.true_times_s = std::move(sent.true_times_s);
   return out;
 }
 

@@ -26,12 +26,15 @@ struct ClocklessStreamBytes {
   std::vector<DeliveredPacket> packets;  ///< how the host read it (serial_delivery.hpp)
 };
 
-struct TimedClocklessStream {
+struct ClocklessTimes {
+  std::vector<double> times_s;  ///< ClocklessTiming's times for the samples it delivered
+  bool times_by_bytes = false;  ///< ClocklessTiming::times_by_bytes() at the end
+  std::uint64_t missing_periods = 0;
+};
+
+struct TimedClocklessStream : ClocklessTimes {
   std::vector<ImuSample> samples;    ///< the motion's samples, in the order they were sent
   std::vector<double> true_times_s;  ///< when sample k was taken (the sensor's crystal)
-  std::vector<double> times_s;       ///< ClocklessTiming's times for the samples it delivered
-  bool times_by_bytes = false;       ///< ClocklessTiming::times_by_bytes() at the end
-  std::uint64_t missing_periods = 0;
 };
 
 /// The lowest standard baud rate at which the longest of these samples' frames, at rate_hz,
@@ -49,8 +52,12 @@ std::vector<ImuSample> clockless_stream_samples(double rate_hz, double seconds);
 ClocklessStreamBytes clockless_stream_bytes(const ClocklessStream& stream, double seconds,
                                             unsigned seed = 1);
 
-/// The same, timed: `line_rate_baud` is what ClocklessTiming is told the line runs at
-/// (0: nothing, times by the arrivals alone).
+/// Those bytes decoded and timed as the daemon times them, packet by packet: `line_rate_baud` is
+/// what ClocklessTiming is told the line runs at (0: nothing, times by the arrivals alone).
+ClocklessTimes time_clockless_bytes(const ClocklessStream& stream, const ClocklessStreamBytes& sent,
+                                    double line_rate_baud);
+
+/// Both: `seconds` of the stream, sent and timed.
 TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double seconds,
                                            double line_rate_baud, unsigned seed = 1);
 

@@ -124,18 +124,24 @@ void EmulatedImu::flush_adapter() {
   adapter_.clear();
 }
 
-// Bytes the sensor puts on the wire at `due`: written at once, or sent through the adapter, which
-// forwards them when a packet is full or its latency timer runs out (in wait_until()).
-void EmulatedImu::deliver(std::vector<std::uint8_t>& bytes, double due) {
-  if (options_.adapter_latency_s <= 0) {
-    send(bytes);
-    return;
-  }
+// Bytes the sensor puts on the wire at `due`. A UART at options_.baud sends them one by one; the
+// adapter forwards them when a packet is full or its latency timer runs out (in wait_until()).
+// Without an adapter the frame is written when its last byte has left the UART (a native port),
+// or at once without a baud rate (a USB CDC device, which has no UART).
+bool EmulatedImu::deliver(std::vector<std::uint8_t>& bytes, double due,
+                          const std::atomic<bool>& stop) {
   const double byte_s = options_.baud > 0 ? 10.0 / options_.baud : 0.0;
+  if (options_.adapter_latency_s <= 0) {
+    wire_free_s_ = std::max(wire_free_s_, due) + byte_s * static_cast<double>(bytes.size());
+    if (byte_s > 0 && !sleep_until(wire_free_s_, stop)) return false;
+    send(bytes);
+    return true;
+  }
   for (const std::uint8_t b : bytes) {
     wire_free_s_ = std::max(wire_free_s_, due) + byte_s;
     wire_.push_back({b, wire_free_s_});
   }
+  return true;
 }
 
 bool EmulatedImu::wait_until(double deadline, const std::atomic<bool>& stop) {
@@ -192,7 +198,7 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
       bytes.clear();
       encoder_->encode(shifted, bytes);
       if (options_.keep_true_times) true_times_s_.push_back(due);
-      deliver(bytes, due);
+      if (!deliver(bytes, due, stop)) return counters_;
       ++counters_.samples_sent;
     }
     played_s += samples_.back().t_s - t0 +

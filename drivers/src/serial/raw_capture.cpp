@@ -103,7 +103,9 @@ void FileByteSource::read_header() {
     std::size_t v = colon + 1;
     while (v < s.size() && s[v] == ' ') ++v;
     metadata_.emplace_back(s.substr(2, colon - 2), s.substr(v));
-    if (metadata_.back().first == "baud") baud_ = parse_baud(metadata_.back().second, number);
+    const auto& [key, value] = metadata_.back();
+    if (key == "baud") baud_ = parse_baud(value, number);
+    if (key == "bytes_paced") paced_ = parse_paced(value, number);
   }
   throw IoError::in_file(path_, "capture header has no end (an empty line)");
 }
@@ -117,6 +119,14 @@ double FileByteSource::parse_baud(const std::string& value, std::size_t line) co
         path_, line, "baud: expected a whole number of bits/s above 0, got " + quote_field(value));
   }
   return static_cast<double>(baud);
+}
+
+bool FileByteSource::parse_paced(const std::string& value, std::size_t line) const {
+  if (value != "yes" && value != "no") {
+    throw IoError::at_line(path_, line,
+                           "bytes_paced: expected yes or no, got " + quote_field(value));
+  }
+  return value == "yes";
 }
 
 FileByteSource::~FileByteSource() {

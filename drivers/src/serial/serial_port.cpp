@@ -134,7 +134,8 @@ void hold_exclusively(int fd, const std::string& path) {
 // Pseudo-terminals and tty devices through termios: raw, 8N1, no flow control.
 class TermiosPort final : public ByteSource {
  public:
-  TermiosPort(std::string path, int baud) : path_(std::move(path)), baud_(baud) {
+  TermiosPort(std::string path, int baud)
+      : path_(std::move(path)), baud_(baud), paced_(bytes_paced_by_baud(path_)) {
     fd_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (fd_ < 0 && errno == EBUSY) {
       throw SerialPortBusy(path_ + ": in use by another program" + holders_of(path_));
@@ -172,10 +173,12 @@ class TermiosPort final : public ByteSource {
   std::string describe() const override {
     return path_ + " at " + std::to_string(baud_) + " baud (termios, pseudo-terminal)";
   }
+  double line_rate_baud() const override { return paced_ ? baud_ : 0.0; }
 
  private:
   std::string path_;
   int baud_;
+  bool paced_;
   int fd_ = -1;
 };
 
@@ -188,7 +191,8 @@ std::string sp_error(const std::string& what) {
 
 class LibSerialPort final : public ByteSource {
  public:
-  LibSerialPort(std::string path, int baud) : path_(std::move(path)), baud_(baud) {
+  LibSerialPort(std::string path, int baud)
+      : path_(std::move(path)), baud_(baud), paced_(bytes_paced_by_baud(path_)) {
     // libserialport 0.1.1 looks ports up in sysfs by their /dev name and does not follow links
     // (/dev/serial/by-id/..., udev names): resolve them first.
     char resolved[PATH_MAX];
@@ -237,12 +241,15 @@ class LibSerialPort final : public ByteSource {
   }
   int poll_fd() const override { return fd_; }
   std::string describe() const override {
-    return path_ + " at " + std::to_string(baud_) + " baud (libserialport)";
+    return path_ + " at " + std::to_string(baud_) + " baud (libserialport" +
+           (paced_ ? ")" : "; USB CDC-ACM or Bluetooth, bytes not paced by the baud rate)");
   }
+  double line_rate_baud() const override { return paced_ ? baud_ : 0.0; }
 
  private:
   std::string path_;
   int baud_;
+  bool paced_;
   sp_port* port_ = nullptr;
   int fd_ = -1;
 };
@@ -254,6 +261,16 @@ bool is_pseudo_terminal(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0 || !S_ISCHR(st.st_mode)) return false;
   const unsigned m = major(st.st_rdev);
   return m >= kFirstPtyMajor && m <= kLastPtyMajor;
+}
+
+bool bytes_paced_by_baud(const std::string& path, const std::string& sysfs) {
+  std::error_code e;
+  const std::filesystem::path device = std::filesystem::weakly_canonical(path, e);
+  const std::string name = (e ? std::filesystem::path(path) : device).filename().string();
+  if (name.rfind("rfcomm", 0) == 0) return false;
+  const auto driver = std::filesystem::read_symlink(
+      std::filesystem::path(sysfs) / "class/tty" / name / "device/driver", e);
+  return e || driver.filename() != "cdc_acm";
 }
 
 std::vector<SerialPortInfo> list_serial_ports() {

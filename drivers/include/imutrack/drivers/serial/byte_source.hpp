@@ -34,6 +34,10 @@ class ByteSource {
   virtual int poll_fd() const = 0;
   /// What it is, for logs: "/dev/ttyUSB0 at 115200 baud (libserialport)".
   virtual std::string describe() const = 0;
+  /// The rate, bits/s, at which a UART sent these bytes one after another, when the source knows
+  /// one did; 0 when none did or it cannot tell (a USB CDC-ACM device, a plain dump). Clockless
+  /// timing bounds each sample by it (ClocklessTiming::set_line_rate).
+  virtual double line_rate_baud() const { return 0.0; }
 };
 
 }  // namespace imutrack

@@ -42,8 +42,9 @@ struct EmulatorOptions {
   /// holds adapter_packet_bytes or the timer runs out. 0: no adapter.
   double adapter_latency_s = 0.0;
   std::size_t adapter_packet_bytes = 62;  ///< a 64-byte full-speed USB packet, less 2 status
-  /// With an adapter: the sensor's baud rate, so bytes reach the adapter one by one as a UART
-  /// sends them (10 bits a byte). 0: a frame's bytes all at once.
+  /// The sensor's UART rate, bits/s: a frame's bytes leave it one by one (10 bits a byte), into
+  /// the adapter if there is one, else written when the last has left (a native port). 0: a
+  /// frame's bytes all at once, as a USB CDC device sends them.
   double baud = 0.0;
   double jitter_s = 0.0;  ///< each packet leaves up to this much later, s
   /// Keep the host time at which each sample was taken (true_times_s()), for tests.
@@ -81,7 +82,7 @@ class EmulatedImu {
   void open_pty();
   void close_pty();
   void send(std::vector<std::uint8_t>& bytes);
-  void deliver(std::vector<std::uint8_t>& bytes, double due);
+  bool deliver(std::vector<std::uint8_t>& bytes, double due, const std::atomic<bool>& stop);
   bool wait_until(double deadline, const std::atomic<bool>& stop);
   void flush_adapter();
   void drain(const std::atomic<bool>& stop);

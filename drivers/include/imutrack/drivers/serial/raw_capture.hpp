@@ -68,17 +68,21 @@ class FileByteSource final : public ByteSource {
   const std::vector<std::pair<std::string, std::string>>& metadata() const { return metadata_; }
   /// The line's baud rate, from the capture's `# baud:` line; 0 without one (a plain dump).
   double baud() const { return baud_; }
+  /// baud(), unless the capture says `# bytes_paced: no` (its port was a USB CDC-ACM device).
+  double line_rate_baud() const override { return paced_ ? baud_ : 0.0; }
   /// Bytes of a last record cut short (a crash while recording), ignored.
   std::uint64_t truncated_tail_bytes() const { return truncated_tail_bytes_; }
 
  private:
   void read_header();
   double parse_baud(const std::string& value, std::size_t line) const;
+  bool parse_paced(const std::string& value, std::size_t line) const;
 
   std::string path_;
   std::FILE* file_ = nullptr;
   bool capture_ = false;
   double baud_ = 0.0;
+  bool paced_ = true;
   std::vector<std::pair<std::string, std::string>> metadata_;
   std::vector<std::uint8_t> record_;  ///< the current record
   std::size_t record_pos_ = 0;        ///< bytes of it already returned

@@ -39,6 +39,14 @@ std::unique_ptr<ByteSource> open_serial_port(const std::string& spec, int baud,
 /// True if path names a pseudo-terminal (after following symbolic links).
 bool is_pseudo_terminal(const std::string& path);
 
+/// Whether a UART sends the port's bytes at the baud rate set on it. False for a USB CDC-ACM
+/// device (the cdc_acm driver: /dev/ttyACMn, a microcontroller's own USB) and a Bluetooth RFCOMM
+/// link (/dev/rfcommN): both ignore the baud rate and hand over a frame as fast as their link
+/// goes, so a frame's bytes say nothing of when it began. True otherwise: USB-serial bridges
+/// (FTDI, CH340, CP210x), native UARTs, pseudo-terminals (whose writer is trusted to pace them,
+/// as the emulator does) and ports sysfs does not know. `sysfs` is the sysfs mount, for tests.
+bool bytes_paced_by_baud(const std::string& path, const std::string& sysfs = "/sys");
+
 struct SerialPortInfo {
   std::string path;         ///< /dev/ttyUSB0
   std::string description;  ///< libserialport's description
