@@ -625,10 +625,18 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   std::nth_element(delays.begin(), delays.begin() + delays.size() / 2, delays.end());
   const double typical = delays[delays.size() / 2];
   double worst = 0, error2 = 0;  // s, s²
+  std::size_t excursions = 0, after_late_write = 0;  // errors over 1 ms; those 0.5 s after one
   for (std::size_t k = first; k < truth.size(); ++k) {
     const double error = recorded[k].t_s - truth[k] - typical;
     error2 += error * error;
     worst = std::max(worst, std::abs(error));
+    if (std::abs(error) > 1e-3) {
+      ++excursions;
+      const auto& late = rig.imu->late_writes();
+      after_late_write += std::any_of(late.begin(), late.end(), [&](const auto& w) {
+        return w.late_s > 1e-3 && w.due_s <= truth[k] + 0.05 && w.due_s > truth[k] - 0.5;
+      });
+    }
     if (k > 0) {
       EXPECT_GT(recorded[k].t_s, recorded[k - 1].t_s) << name << ", sample " << k;
     }
@@ -658,8 +666,10 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
       std::sqrt(angle2 / static_cast<double>(truth.size() - first)) * 180 / std::numbers::pi;
   std::printf(
       "%s at %.0f baud, %.0f s: %zu samples, %zu recorded; time error after the first second "
-      "%.3f ms RMS, %.3f ms worst; orientation %.3f deg RMS\n",
-      name.c_str(), e.baud, seconds, truth.size(), recorded.size(), rms_ms, worst * 1e3, rms_deg);
+      "%.3f ms RMS, %.3f ms worst (%zu over 1 ms, %zu of them within 0.5 s after the emulator "
+      "wrote over 1 ms late); orientation %.3f deg RMS\n",
+      name.c_str(), e.baud, seconds, truth.size(), recorded.size(), rms_ms, worst * 1e3,
+      excursions, after_late_write, rms_deg);
   EXPECT_LT(rms_deg, 0.1) << name;
 }
 

@@ -115,6 +115,12 @@ void EmulatedImu::send(std::vector<std::uint8_t>& bytes) {
   counters_.bytes_sent += done;
 }
 
+void EmulatedImu::note_lateness(double due_s) {
+  const double late_s = host_monotonic_s() - due_s;
+  counters_.most_late_s = std::max(counters_.most_late_s, late_s);
+  if (options_.keep_true_times && late_s > 0.5e-3) late_writes_.push_back({due_s, late_s});
+}
+
 void EmulatedImu::flush_adapter() {
   if (adapter_.empty()) return;
   if (options_.jitter_s > 0) {
@@ -134,6 +140,7 @@ bool EmulatedImu::deliver(std::vector<std::uint8_t>& bytes, double due,
   if (options_.adapter_latency_s <= 0) {
     wire_free_s_ = std::max(wire_free_s_, due) + byte_s * static_cast<double>(bytes.size());
     if (byte_s > 0 && !sleep_until(wire_free_s_, stop)) return false;
+    note_lateness(wire_free_s_);
     send(bytes);
     return true;
   }
@@ -156,6 +163,7 @@ bool EmulatedImu::wait_until(double deadline, const std::atomic<bool>& stop) {
     const double next_s = std::min(full_s, timer_from_s + options_.adapter_latency_s);
     if (next_s > deadline) break;
     if (!sleep_until(next_s, stop)) return false;
+    note_lateness(next_s);
     if (adapter_.empty() && !wire_.empty()) adapter_timer_start_s_ = wire_.front().arrives_s;
     while (!wire_.empty() && wire_.front().arrives_s <= next_s &&
            adapter_.size() < options_.adapter_packet_bytes) {

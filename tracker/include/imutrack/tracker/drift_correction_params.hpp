@@ -75,12 +75,14 @@ struct DriftCorrectionParams {
   /// tau_mag_s it sets how much the heading may drift when the gyro is still: the heading
   /// correction is a Kalman filter whose gain is tau_mag_s's while the sensor does not turn, and
   /// rises with the uncertainty that turning (gyro_scale_uncertainty) and rejected readings add.
-  /// Default 2°.
+  /// Default 4°.
   double mag_heading_noise_deg = 4.0;
   /// The gyro's scale and cross-axis error, as a fraction of the angle turned: a consumer MEMS
   /// gyro's sensitivity tolerance is 1–3% uncalibrated, a factory-calibrated module's 0.1–0.5%.
   /// The heading's uncertainty grows by this fraction of every turn (as a random walk matching
-  /// it over one full turn), so a fast-turning sensor leans on the field sooner. Default 0.005.
+  /// it over one full turn), so a fast-turning sensor leans on the field sooner. Default 0 (off):
+  /// on BROAD, 0.001 brings 08 (fast turns) from 4.9° to 3.6° but costs 07, 15 and 24 0.1–0.4°
+  /// each (docs/replay.md): set it from the gyro's datasheet or a scale calibration.
   double gyro_scale_uncertainty = 0.0;
   /// The norm and dip are tested low-passed over this, s. Default 0.3 s.
   double tau_mag_test_s = 0.3;

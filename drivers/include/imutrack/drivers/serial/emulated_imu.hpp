@@ -58,6 +58,9 @@ struct EmulatorCounters {
   std::uint64_t bytes_dropped = 0;
   std::uint64_t disconnects = 0;
   std::uint64_t bytes_unread = 0;  ///< lost because the reader fell behind and the pty was full
+  /// The most a write went out after it was due, s: the host woke the emulator that late. A
+  /// sample's true time does not know of it, so a reader's times may seem off by as much.
+  double most_late_s = 0.0;
 };
 
 class EmulatedImu {
@@ -77,6 +80,12 @@ class EmulatedImu {
   /// With keep_true_times: when each sample sent was taken, host monotonic seconds (the time
   /// a perfect receiver would give it, before the adapter held its bytes back).
   const std::vector<double>& true_times_s() const { return true_times_s_; }
+  struct LateWrite {
+    double due_s;   ///< host monotonic seconds
+    double late_s;  ///< how much later it went out
+  };
+  /// With keep_true_times: the writes that went out over half a millisecond late.
+  const std::vector<LateWrite>& late_writes() const { return late_writes_; }
 
  private:
   void open_pty();
@@ -85,6 +94,7 @@ class EmulatedImu {
   bool deliver(std::vector<std::uint8_t>& bytes, double due, const std::atomic<bool>& stop);
   bool wait_until(double deadline, const std::atomic<bool>& stop);
   void flush_adapter();
+  void note_lateness(double due_s);
   void drain(const std::atomic<bool>& stop);
 
   EmulatorOptions options_;
@@ -96,6 +106,7 @@ class EmulatedImu {
   std::mt19937 rng_;
   EmulatorCounters counters_;
   std::vector<double> true_times_s_;
+  std::vector<LateWrite> late_writes_;
   struct WireByte {
     std::uint8_t value;
     double arrives_s;  ///< when its last bit reaches the adapter, host monotonic seconds
