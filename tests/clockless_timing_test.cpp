@@ -22,20 +22,20 @@ using testing::ClocklessStream;
 struct Figures {
   std::size_t timed = 0;
   bool increasing = true;
-  double median_s = 0;            ///< of the times' error, in [from_s, to_s)
+  double median_s = 0;            ///< of the times' error, from from_s on
   double rms_s = 0, worst_s = 0;  ///< of the times less that median
 };
 
 // The times' error against the true ones less its median: the delay from a sample to its first
 // byte, which no receiver can see, is a constant of the sensor.
-Figures figures(const testing::TimedClocklessStream& s, double from_s, double to_s = 1e300) {
+Figures figures(const testing::TimedClocklessStream& s, double from_s) {
   Figures f;
   f.timed = s.times_s.size();
   std::vector<double> errors;
   for (std::size_t k = 0; k < s.times_s.size() && k < s.true_times_s.size(); ++k) {
     if (k > 0 && !(s.times_s[k] > s.times_s[k - 1])) f.increasing = false;
     const double since_s = s.true_times_s[k] - s.true_times_s.front();
-    if (since_s >= from_s && since_s < to_s) errors.push_back(s.times_s[k] - s.true_times_s[k]);
+    if (since_s >= from_s) errors.push_back(s.times_s[k] - s.true_times_s[k]);
   }
   std::vector<double> sorted = errors;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),

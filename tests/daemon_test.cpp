@@ -624,7 +624,7 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   for (std::size_t k = first; k < truth.size(); ++k) delays.push_back(recorded[k].t_s - truth[k]);
   std::nth_element(delays.begin(), delays.begin() + delays.size() / 2, delays.end());
   const double typical = delays[delays.size() / 2];
-  double worst = 0, error2 = 0;  // s, s²
+  double worst = 0, error2 = 0;                      // s, s²
   std::size_t excursions = 0, after_late_write = 0;  // errors over 1 ms; those 0.5 s after one
   for (std::size_t k = first; k < truth.size(); ++k) {
     const double error = recorded[k].t_s - truth[k] - typical;
@@ -668,8 +668,8 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
       "%s at %.0f baud, %.0f s: %zu samples, %zu recorded; time error after the first second "
       "%.3f ms RMS, %.3f ms worst (%zu over 1 ms, %zu of them within 0.5 s after the emulator "
       "wrote over 1 ms late); orientation %.3f deg RMS\n",
-      name.c_str(), e.baud, seconds, truth.size(), recorded.size(), rms_ms, worst * 1e3,
-      excursions, after_late_write, rms_deg);
+      name.c_str(), e.baud, seconds, truth.size(), recorded.size(), rms_ms, worst * 1e3, excursions,
+      after_late_write, rms_deg);
   EXPECT_LT(rms_deg, 0.1) << name;
 }
 

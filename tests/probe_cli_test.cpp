@@ -38,7 +38,8 @@ TEST(ProbeCli, FindsEveryProtocolAndItsRateOnAnEmulatedDevice) {
     const double rate = std::stod(out.substr(out.rfind(", ", at) + 2));
     EXPECT_NEAR(rate, 200.0, 10.0) << protocol << ": " << out;
     const bool clock = protocol == "xsens" || protocol == "mip" || protocol == "vectornav";
-    EXPECT_NE(out.find(clock ? "with a device clock" : "no device clock"), std::string::npos)
+    EXPECT_NE(out.find(clock ? "with a device clock" : "no device clock (times from the bytes)"),
+              std::string::npos)
         << out;
     EXPECT_NE(out.find("imutrack run --device " + link + " --protocol " + protocol),
               std::string::npos)

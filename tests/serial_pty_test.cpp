@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
 #include <map>
 #include <ostream>
 #include <thread>
@@ -219,18 +220,28 @@ TEST(SerialPty, ANativePortsClocklessFramesAreDatedToWhenTheyBegan) {
 }
 
 TEST(SerialPort, OnlyAUartPacesTheBytes) {
-  // A sysfs of three ports: a microcontroller's own USB (cdc_acm), an FTDI bridge, a native UART.
+  // A sysfs of four ports: a microcontroller's own USB (cdc_acm), WCH's CH9102 bridge (cdc_acm
+  // too, but a UART), an FTDI bridge and a native UART. As in sysfs, a tty's device is a link to
+  // its USB interface, whose parent holds the USB device's ids.
   testing::TempDir dir;
   const auto sysfs = dir.path() / "sys";
-  const auto port = [&](const std::string& name, const std::string& driver) {
-    std::filesystem::create_directories(sysfs / "class/tty" / name / "device");
-    std::filesystem::create_directory_symlink("../../../../bus/drivers/" + driver,
-                                              sysfs / "class/tty" / name / "device/driver");
+  const auto port = [&](const std::string& name, const std::string& driver,
+                        const std::string& vendor) {
+    const auto usb = sysfs / "devices/usb1" / name;
+    std::filesystem::create_directories(usb / "1-1:1.0");
+    std::ofstream(usb / "idVendor") << vendor << "\n";
+    std::filesystem::create_directory_symlink(sysfs / "bus/drivers" / driver,
+                                              usb / "1-1:1.0/driver");
+    std::filesystem::create_directories(sysfs / "class/tty" / name);
+    std::filesystem::create_directory_symlink(usb / "1-1:1.0",
+                                              sysfs / "class/tty" / name / "device");
   };
-  port("ttyACM3", "cdc_acm");
-  port("ttyUSB0", "ftdi_sio");
-  port("ttyS4", "serial8250");
+  port("ttyACM3", "cdc_acm", "16c0");  // a Teensy
+  port("ttyACM4", "cdc_acm", "1a86");  // a CH9102
+  port("ttyUSB0", "ftdi_sio", "0403");
+  port("ttyS4", "serial8250", "");
   EXPECT_FALSE(bytes_paced_by_baud("/dev/ttyACM3", sysfs.string()));
+  EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyACM4", sysfs.string()));
   EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyUSB0", sysfs.string()));
   EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyS4", sysfs.string()));
   EXPECT_TRUE(bytes_paced_by_baud("/dev/ttyUSB9", sysfs.string()));  // not in sysfs: trusted

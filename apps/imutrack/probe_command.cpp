@@ -42,23 +42,35 @@ bool confident(const ProtocolGuess& g) {
   return !g.protocol.empty() && g.samples >= 10 && g.decoded_share >= 0.9;
 }
 
-void report(const std::string& device, int baud, bool pty, const ProtocolGuess& g) {
+// What kind of port it is, when that changes what the baud rate means.
+enum class PortKind { uart, pseudo_terminal, no_uart };
+
+void report(const std::string& device, int baud, PortKind kind, const ProtocolGuess& g) {
+  const char* how = kind == PortKind::pseudo_terminal ? " (a pseudo-terminal: any baud rate works)"
+                    : kind == PortKind::no_uart
+                        ? " (USB CDC-ACM or Bluetooth, no UART: any baud rate works)"
+                        : "";
+  const char* timing = g.device_clock              ? "with a device clock"
+                       : kind == PortKind::no_uart ? "no device clock (times from the arrivals)"
+                                                   : "no device clock (times from the bytes)";
   std::printf(
       "%s: %s at %d baud%s: %.1f%% of %llu bytes in %llu frames, %.1f samples/s (rate%s%s), %s\n",
-      device.c_str(), g.protocol.c_str(), baud,
-      pty ? " (a pseudo-terminal: any baud rate works)" : "", 100.0 * g.decoded_share,
+      device.c_str(), g.protocol.c_str(), baud, how, 100.0 * g.decoded_share,
       static_cast<unsigned long long>(g.bytes), static_cast<unsigned long long>(g.frames),
-      g.rate_hz, g.has_accel ? ", specific force" : "", g.has_mag ? ", field" : "",
-      g.device_clock ? "with a device clock" : "no device clock (times from the bytes' arrivals)");
+      g.rate_hz, g.has_accel ? ", specific force" : "", g.has_mag ? ", field" : "", timing);
   std::printf("  imutrack run --device %s --protocol %s --baud %d\n", device.c_str(),
               g.protocol.c_str(), baud);
 }
 
 // Runs the command as its arguments say; the options above only fill them in.
 int run_probe(ProbeArguments& a) {
-  const bool pty = is_pseudo_terminal(a.device);
-  // A pseudo-terminal has no baud rate: one listen tells all.
-  const std::vector<int> bauds = pty ? std::vector<int>{a.bauds.front()} : a.bauds;
+  const std::string path = serial_port_path(a.device);
+  const PortKind kind = is_pseudo_terminal(path)     ? PortKind::pseudo_terminal
+                        : !bytes_paced_by_baud(path) ? PortKind::no_uart
+                                                     : PortKind::uart;
+  // A pseudo-terminal or a port without a UART has no baud rate: one listen tells all.
+  const std::vector<int> bauds =
+      kind == PortKind::uart ? a.bauds : std::vector<int>{a.bauds.front()};
   ProtocolGuess best;
   int best_baud = 0;
   std::uint64_t bytes = 0;
@@ -66,13 +78,13 @@ int run_probe(ProbeArguments& a) {
     const ProtocolGuess g = listen(a.device, baud, a.seconds);
     bytes += g.bytes;
     if (confident(g)) {
-      report(a.device, baud, pty, g);
+      report(a.device, baud, kind, g);
       return 0;
     }
     if (!g.protocol.empty() && g.samples > best.samples) best = g, best_baud = baud;
   }
   if (!best.protocol.empty()) {
-    report(a.device, best_baud, pty, best);
+    report(a.device, best_baud, kind, best);
     std::printf("  (only %.0f%% of the bytes decode: line noise, or a rate not tried)\n",
                 100.0 * best.decoded_share);
     return 0;

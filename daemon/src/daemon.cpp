@@ -22,9 +22,8 @@ Reply json_vector(const Eigen::Vector3d& v) {
 
 // The path a device spec names now: a usb:VID:PID identity resolved, if its adapter is there.
 std::string device_path(const std::string& spec) {
-  if (spec.rfind("usb:", 0) != 0) return spec;
   try {
-    return resolve_usb_identity(spec);
+    return serial_port_path(spec);
   } catch (const IoError&) {
     return spec;
   }

@@ -27,6 +27,9 @@ namespace {
 
 // Unix98 pty slaves have majors 136-143 (Documentation/admin-guide/devices.txt).
 constexpr unsigned kFirstPtyMajor = 136, kLastPtyMajor = 143;
+// USB vendor id of WCH (Nanjing Qinheng), whose USB-serial bridges include the CH340 (ch341
+// driver) and the CDC-ACM CH9102 and CH34x.
+constexpr const char* kWchVendorId = "1a86";
 
 speed_t termios_speed(int baud) {
   switch (baud) {
@@ -268,9 +271,15 @@ bool bytes_paced_by_baud(const std::string& path, const std::string& sysfs) {
   const std::filesystem::path device = std::filesystem::weakly_canonical(path, e);
   const std::string name = (e ? std::filesystem::path(path) : device).filename().string();
   if (name.rfind("rfcomm", 0) == 0) return false;
-  const auto driver = std::filesystem::read_symlink(
-      std::filesystem::path(sysfs) / "class/tty" / name / "device/driver", e);
-  return e || driver.filename() != "cdc_acm";
+  const std::filesystem::path interface =
+      std::filesystem::path(sysfs) / "class/tty" / name / "device";
+  const auto driver = std::filesystem::read_symlink(interface / "driver", e);
+  if (e || driver.filename() != "cdc_acm") return true;
+  // WCH's CH9102, CH342/3/4 and CH347 are USB-serial bridges (a UART) that enumerate as CDC-ACM;
+  // WitMotion boards use them. The vendor is in the USB device's directory, the interface's parent.
+  std::ifstream vendor(interface / ".." / "idVendor");
+  std::string id;
+  return vendor >> id && id == kWchVendorId;
 }
 
 std::vector<SerialPortInfo> list_serial_ports() {
@@ -324,9 +333,13 @@ std::string resolve_usb_identity(const std::string& spec) {
   return matches[0];
 }
 
+std::string serial_port_path(const std::string& spec) {
+  return spec.rfind("usb:", 0) == 0 ? resolve_usb_identity(spec) : spec;
+}
+
 std::unique_ptr<ByteSource> open_serial_port(const std::string& spec, int baud,
                                              SerialBackend backend) {
-  const std::string path = spec.rfind("usb:", 0) == 0 ? resolve_usb_identity(spec) : spec;
+  const std::string path = serial_port_path(spec);
   if (backend == SerialBackend::automatic) {
     backend = is_pseudo_terminal(path) ? SerialBackend::termios : SerialBackend::libserialport;
   }

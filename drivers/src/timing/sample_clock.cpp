@@ -294,11 +294,11 @@ void SampleClock::watch_for_loss(double arrival_s, double lateness_s) {
   block_start_s_ = arrival_s;
 }
 
-void SampleClock::fit(double arrival_s, double index, double now_s) {
+void SampleClock::fit(double bound_s, double index, double now_s) {
   if (weight_ == 0.0) {
     weight_ = 1.0;
     mean_index_ = index;
-    mean_arrival_s_ = arrival_s;
+    mean_arrival_s_ = bound_s;
     fit_start_s_ = fit_last_s_ = block_start_s_ = now_s;
     return;
   }
@@ -306,12 +306,12 @@ void SampleClock::fit(double arrival_s, double index, double now_s) {
   fit_last_s_ = now_s;
   weight_ = forget * weight_ + 1.0;
   const double d_index = index - mean_index_;
-  const double d_arrival_s = arrival_s - mean_arrival_s_;
+  const double d_arrival_s = bound_s - mean_arrival_s_;
   mean_index_ += d_index / weight_;
   mean_arrival_s_ += d_arrival_s / weight_;
   index_var_ = forget * index_var_ + d_index * (index - mean_index_);
-  covariance_ = forget * covariance_ + d_index * (arrival_s - mean_arrival_s_);
-  arrival_var_ = forget * arrival_var_ + d_arrival_s * (arrival_s - mean_arrival_s_);
+  covariance_ = forget * covariance_ + d_index * (bound_s - mean_arrival_s_);
+  arrival_var_ = forget * arrival_var_ + d_arrival_s * (bound_s - mean_arrival_s_);
   if (weight_ >= 3.0 && index_var_ > 0.0 && covariance_ > 0.0) {
     const double period_s = arrival_period_s_ = covariance_ / index_var_;
     if (!(envelope_period_s_ > 0.0)) set_period(period_s);

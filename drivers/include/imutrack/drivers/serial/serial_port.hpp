@@ -43,8 +43,9 @@ bool is_pseudo_terminal(const std::string& path);
 /// device (the cdc_acm driver: /dev/ttyACMn, a microcontroller's own USB) and a Bluetooth RFCOMM
 /// link (/dev/rfcommN): both ignore the baud rate and hand over a frame as fast as their link
 /// goes, so a frame's bytes say nothing of when it began. True otherwise: USB-serial bridges
-/// (FTDI, CH340, CP210x), native UARTs, pseudo-terminals (whose writer is trusted to pace them,
-/// as the emulator does) and ports sysfs does not know. `sysfs` is the sysfs mount, for tests.
+/// (FTDI, CH340, CP210x, and WCH's CH9102 and CH34x, which use cdc_acm), native UARTs,
+/// pseudo-terminals (whose writer is trusted to pace them, as the emulator does) and ports sysfs
+/// does not know. `sysfs` is the sysfs mount, for tests.
 bool bytes_paced_by_baud(const std::string& path, const std::string& sysfs = "/sys");
 
 struct SerialPortInfo {
@@ -60,5 +61,9 @@ std::vector<SerialPortInfo> list_serial_ports();
 /// Resolves usb:VID:PID[:SERIAL] to the path of the one matching port. Throws IoError if no port,
 /// or more than one, matches.
 std::string resolve_usb_identity(const std::string& spec);
+
+/// The path a port spec names: a path as it is, usb:VID:PID[:SERIAL] resolved (which throws as
+/// resolve_usb_identity does).
+std::string serial_port_path(const std::string& spec);
 
 }  // namespace imutrack

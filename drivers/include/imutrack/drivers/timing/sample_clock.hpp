@@ -147,9 +147,10 @@ class SampleClock {
   const SampleClockCounters& counters() const { return counters_; }
 
  private:
-  /// Adds the point (index, arrival_s): sample `index` was taken by arrival_s at the latest; the
-  /// fit forgets with the chunks' arrivals (now_s).
-  void fit(double arrival_s, double index, double now_s);
+  /// Adds the point (index, bound_s): sample `index` was taken by bound_s at the latest (its
+  /// chunk's arrival, or the tighter bound its bytes give); the fit forgets with the chunks'
+  /// arrivals (now_s).
+  void fit(double bound_s, double index, double now_s);
   void watch_for_loss(double arrival_s, double lateness_s);
   std::size_t time_with_period(const ChunkBounds& bounds, std::size_t n, double* out);
   void remember_least_delay(double arrival_s, double index, double now_s);
