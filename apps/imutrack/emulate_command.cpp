@@ -46,13 +46,13 @@ int run_emulate(EmulateArguments& a) {
   const EmulatorCounters c = imu->run(g_stop);
   std::fprintf(stderr,
                "emulated %llu samples, %llu bytes sent, %llu corrupted, %llu dropped, %llu "
-               "unread, %llu disconnects\n",
+               "unread, %llu disconnects; writes up to %.1f ms late (the host woke it late)\n",
                static_cast<unsigned long long>(c.samples_sent),
                static_cast<unsigned long long>(c.bytes_sent),
                static_cast<unsigned long long>(c.bytes_corrupted),
                static_cast<unsigned long long>(c.bytes_dropped),
                static_cast<unsigned long long>(c.bytes_unread),
-               static_cast<unsigned long long>(c.disconnects));
+               static_cast<unsigned long long>(c.disconnects), c.most_late_s * 1e3);
   return 0;
 }
 
