@@ -642,10 +642,10 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
     }
   }
   // The bytes around each sample bound its time (the daemon knows the line's baud rate): 0.03-0.10
-  // ms worst measured in 4 s runs, 0.05-0.29 ms in 10-minute ones two at a time. With all eight
-  // 10-minute runs on two cores at once the 100 Hz streams had 1.6-4.0 ms excursions (the
-  // host as loaded as that), so a test beside others allows 2 ms; issue 14's 1 ms
-  // is asserted on the same code path without a scheduler in tests/clockless_timing_test.cpp.
+  // ms worst measured in 4 s runs, 0.08-0.33 ms in 10-minute ones all eight at once. An earlier
+  // set of those had 2.5 and 4.0 ms excursions at 100 Hz, cause unknown (the excursion count
+  // below now says whether the emulator was woken late), so a test beside others allows 2 ms;
+  // issue 14's 1 ms is asserted on the same code without a scheduler in clockless_timing_test.
   const double rms_ms = std::sqrt(error2 / static_cast<double>(truth.size() - first)) * 1e3;
   EXPECT_LT(worst, 2e-3) << name;
   EXPECT_LT(rms_ms, 0.5) << name;
