@@ -93,17 +93,20 @@ TEST(RawCapture, ReplayDecodesItWithTheReceiveTimes) {
   EXPECT_NEAR(s3::rotation_angle(report.final_orientation), quantised * 2.0, 1e-9);
 }
 
+// Opening the capture at `path` fails with an error that contains `message`.
+void expect_refused(const std::string& path, const std::string& message) {
+  try {
+    FileByteSource s(path);
+    ADD_FAILURE() << path << " was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
 TEST(RawCapture, MalformedHeadersAreRefusedWithTheirLine) {
   TempDir dir;
   const auto path = dir.write("bad.imucap", std::string(kCaptureMagic) + "device /dev/x\n\n");
-  try {
-    FileByteSource s(path);
-    FAIL();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ":2: expected a \"# key: value\""),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(path, path + ":2: expected a \"# key: value\"");
 }
 
 TEST(RawCapture, TheBaudRateIsReadAndAMalformedOneRefusedWithItsLine) {
@@ -123,25 +126,11 @@ TEST(RawCapture, TheBaudRateIsReadAndAMalformedOneRefusedWithItsLine) {
   EXPECT_EQ(FileByteSource(cdc).line_rate_baud(), 0.0);
   const auto unclear = dir.write(
       "unclear.imucap", std::string(kCaptureMagic) + "# baud: 9600\n# bytes_paced: maybe\n\n");
-  try {
-    FileByteSource s(unclear);
-    FAIL();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(unclear + ":3: bytes_paced: expected yes or no, got "),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(unclear, unclear + ":3: bytes_paced: expected yes or no, got ");
   for (const char* value : {"fast", "-9600", "115200.5", ""}) {
     const auto bad = dir.write(
         "bad.imucap", std::string(kCaptureMagic) + "# device: /dev/x\n# baud: " + value + "\n\n");
-    try {
-      FileByteSource s(bad);
-      FAIL() << value;
-    } catch (const IoError& e) {
-      EXPECT_NE(std::string(e.what()).find(bad + ":3: baud: expected a whole number of bits/s"),
-                std::string::npos)
-          << e.what();
-    }
+    expect_refused(bad, bad + ":3: baud: expected a whole number of bits/s");
   }
 }
 
