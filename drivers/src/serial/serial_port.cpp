@@ -134,6 +134,13 @@ void hold_exclusively(int fd, const std::string& path) {
   ::ioctl(fd, TIOCEXCL);
 }
 
+// The end of describe()'s parenthesis: what kind of port, where that changes what the baud
+// rate means.
+std::string kind_of(const std::string& path, bool paced) {
+  if (is_pseudo_terminal(path)) return ", pseudo-terminal)";
+  return paced ? ")" : "; USB CDC-ACM or Bluetooth, bytes not paced by the baud rate)";
+}
+
 // Pseudo-terminals and tty devices through termios: raw, 8N1, no flow control.
 class TermiosPort final : public ByteSource {
  public:
@@ -174,7 +181,7 @@ class TermiosPort final : public ByteSource {
   }
   int poll_fd() const override { return fd_; }
   std::string describe() const override {
-    return path_ + " at " + std::to_string(baud_) + " baud (termios, pseudo-terminal)";
+    return path_ + " at " + std::to_string(baud_) + " baud (termios" + kind_of(path_, paced_);
   }
   double line_rate_baud() const override { return paced_ ? baud_ : 0.0; }
 
@@ -244,8 +251,7 @@ class LibSerialPort final : public ByteSource {
   }
   int poll_fd() const override { return fd_; }
   std::string describe() const override {
-    return path_ + " at " + std::to_string(baud_) + " baud (libserialport" +
-           (paced_ ? ")" : "; USB CDC-ACM or Bluetooth, bytes not paced by the baud rate)");
+    return path_ + " at " + std::to_string(baud_) + " baud (libserialport" + kind_of(path_, paced_);
   }
   double line_rate_baud() const override { return paced_ ? baud_ : 0.0; }
 
