@@ -128,7 +128,10 @@ std::function<int()> add_run_command(CLI::App& app) {
   std::string* socket_mode = &a->socket_mode;
   cmd->add_option("--device", c.device, "Serial port path or usb:VID:PID[:SERIAL]");
   cli::add_protocol_option(*cmd, c.protocol, "Protocol the device speaks");
-  cmd->add_option("--baud", c.baud, "Baud rate")->default_val(115200)->check(cli::positive_integer);
+  cmd->add_option("--baud", c.baud,
+                  "Baud rate; on a UART it also times the samples of a device without a clock")
+      ->default_val(115200)
+      ->check(cli::positive_integer);
   cmd->add_option("--columns", c.protocol_options.ascii_columns, "ascii line layout");
   cmd->add_option("--listen", c.listen,
                   "Address for clients: HOST:PORT (default 127.0.0.1:2948), [IPV6]:PORT or "
