@@ -205,17 +205,7 @@ void BM_ClocklessTiming(benchmark::State& state) {
   const auto scored = [&](std::size_t k) {
     return sent.true_times_s[k] - sent.true_times_s.front() >= 1.0;
   };
-  std::vector<double> errors;
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    if (scored(k)) errors.push_back(times[k] - sent.true_times_s[k]);
-  }
-  std::vector<double> sorted = errors;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
-                   sorted.end());
-  const double late = sorted[sorted.size() / 2];
-  double sum2 = 0, worst = 0;
-  for (const double e : errors)
-    sum2 += (e - late) * (e - late), worst = std::max(worst, std::abs(e - late));
+  const auto error = imutrack::testing::time_error_figures(times, sent.true_times_s, 1.0);
   imutrack::TrackerParams gyro_only;
   gyro_only.mode = imutrack::TrackingMode::gyro;
   imutrack::Tracker estimated(gyro_only), ideal(gyro_only);
@@ -232,9 +222,9 @@ void BM_ClocklessTiming(benchmark::State& state) {
   }
   state.counters["Hz"] = p.rate_hz;
   state.counters["lost"] = static_cast<double>(sent.true_times_s.size() - times.size());
-  state.counters["late_ms"] = late * 1e3;
-  state.counters["rms_ms"] = std::sqrt(sum2 / static_cast<double>(errors.size())) * 1e3;
-  state.counters["worst_ms"] = worst * 1e3;
+  state.counters["late_ms"] = error.median_s * 1e3;
+  state.counters["rms_ms"] = error.rms_s * 1e3;
+  state.counters["worst_ms"] = error.worst_s * 1e3;
   state.counters["orient_deg"] =
       std::sqrt(angle2 / static_cast<double>(counted)) * 180.0 / std::numbers::pi;
   // items_per_second: reads decoded and timed a second

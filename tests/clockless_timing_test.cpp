@@ -19,34 +19,21 @@ namespace {
 
 using testing::ClocklessStream;
 
-struct Figures {
+struct Figures : testing::TimeErrorFigures {
   std::size_t timed = 0;
   bool increasing = true;
-  double median_s = 0;            ///< of the times' error, from from_s on
-  double rms_s = 0, worst_s = 0;  ///< of the times less that median
 };
 
-// The times' error against the true ones less its median: the delay from a sample to its first
-// byte, which no receiver can see, is a constant of the sensor.
+// The times' error against the true ones less its median (the delay from a sample to its first
+// byte, which no receiver can see, is a constant of the sensor), and whether they increase.
 Figures figures(const testing::TimedClocklessStream& s, double from_s) {
   Figures f;
+  static_cast<testing::TimeErrorFigures&>(f) =
+      testing::time_error_figures(s.times_s, s.true_times_s, from_s);
   f.timed = s.times_s.size();
-  std::vector<double> errors;
-  for (std::size_t k = 0; k < s.times_s.size() && k < s.true_times_s.size(); ++k) {
-    if (k > 0 && !(s.times_s[k] > s.times_s[k - 1])) f.increasing = false;
-    const double since_s = s.true_times_s[k] - s.true_times_s.front();
-    if (since_s >= from_s) errors.push_back(s.times_s[k] - s.true_times_s[k]);
+  for (std::size_t k = 1; k < s.times_s.size(); ++k) {
+    if (!(s.times_s[k] > s.times_s[k - 1])) f.increasing = false;
   }
-  std::vector<double> sorted = errors;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
-                   sorted.end());
-  const double median = f.median_s = sorted[sorted.size() / 2];
-  double sum2 = 0;
-  for (const double e : errors) {
-    sum2 += (e - median) * (e - median);
-    f.worst_s = std::max(f.worst_s, std::abs(e - median));
-  }
-  f.rms_s = std::sqrt(sum2 / static_cast<double>(errors.size()));
   return f;
 }
 

@@ -1,6 +1,7 @@
 #include "support/clockless_stream.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "imutrack/drivers/protocols/decoder.hpp"
@@ -97,6 +98,28 @@ ClocklessTimes time_clockless_bytes(const ClocklessStream& stream, const Clockle
   out.times_by_bytes = timing.times_by_bytes();
   out.missing_periods = timing.clock().counters().missing_periods;
   return out;
+}
+
+TimeErrorFigures time_error_figures(const std::vector<double>& times_s,
+                                    const std::vector<double>& true_times_s, double from_s) {
+  std::vector<double> errors;
+  for (std::size_t k = 0; k < times_s.size() && k < true_times_s.size(); ++k) {
+    if (true_times_s[k] - true_times_s.front() >= from_s)
+      errors.push_back(times_s[k] - true_times_s[k]);
+  }
+  TimeErrorFigures f;
+  if (errors.empty()) return f;
+  std::vector<double> sorted = errors;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  f.median_s = sorted[sorted.size() / 2];
+  double sum2 = 0;
+  for (const double e : errors) {
+    sum2 += (e - f.median_s) * (e - f.median_s);
+    f.worst_s = std::max(f.worst_s, std::abs(e - f.median_s));
+  }
+  f.rms_s = std::sqrt(sum2 / static_cast<double>(errors.size()));
+  return f;
 }
 
 TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double seconds,

@@ -57,6 +57,15 @@ ClocklessStreamBytes clockless_stream_bytes(const ClocklessStream& stream, doubl
 ClocklessTimes time_clockless_bytes(const ClocklessStream& stream, const ClocklessStreamBytes& sent,
                                     double line_rate_baud);
 
+/// Times against the true ones, for the samples taken from_s after the first on: the error's
+/// median (how late the times are of when the samples were taken: a constant no receiver can
+/// see), and the RMS and worst of the error less that median.
+struct TimeErrorFigures {
+  double median_s = 0, rms_s = 0, worst_s = 0;
+};
+TimeErrorFigures time_error_figures(const std::vector<double>& times_s,
+                                    const std::vector<double>& true_times_s, double from_s);
+
 /// Both: `seconds` of the stream, sent and timed.
 TimedClocklessStream time_clockless_stream(const ClocklessStream& stream, double seconds,
                                            double line_rate_baud, unsigned seed = 1);

@@ -158,7 +158,7 @@ void SampleClock::watch_from(double arrival_s, bool after_held_read) {
   block_start_s_ = arrival_s;
 }
 
-void SampleClock::remember_least_delay(double arrival_s, double index, double now_s) {
+void SampleClock::remember_least_delay(double bound_s, double index, double now_s) {
   const double block_s = params_.envelope_s / static_cast<double>(kEnvelopeBlocks);
   if (!envelope_block_empty_ && now_s - envelope_block_start_s_ >= block_s) {
     envelope_[envelope_next_] = envelope_block_;
@@ -169,11 +169,11 @@ void SampleClock::remember_least_delay(double arrival_s, double index, double no
   }
   // Within a block the period is as good as constant: the least of arrival − T·index is its
   // least-delayed chunk.
-  const double delay = arrival_s - period_s_ * index;
+  const double delay = bound_s - period_s_ * index;
   if (envelope_block_empty_ ||
       delay < envelope_block_.arrival_s - period_s_ * envelope_block_.index) {
     if (envelope_block_empty_) envelope_block_start_s_ = now_s;
-    envelope_block_ = {index, arrival_s};
+    envelope_block_ = {index, bound_s};
     envelope_block_empty_ = false;
   }
 }

@@ -135,14 +135,10 @@ class FrameDecoder final : public Decoder {
       switch (protocol_.decode(data + pos, frame, host_time_s, sample_)) {
         case FrameResult::sample:
           if constexpr (!kGathers) sample_.frame_offset = buffer_offset_ + pos;
-          ++counters_.samples;
-          sink.on_sample(sample_);
-          if constexpr (requires(Protocol & p, DeviceSample & s) { p.take_completed(s); }) {
-            if (protocol_.take_completed(sample_)) {
-              ++counters_.samples;
-              sink.on_sample(sample_);
-            }
-          }
+          do {
+            ++counters_.samples;
+            sink.on_sample(sample_);
+          } while (take_completed());
           break;
         case FrameResult::unknown:
           ++counters_.unknown_messages;
@@ -159,6 +155,15 @@ class FrameDecoder final : public Decoder {
     std::memmove(buffer_.data(), buffer_.data() + pos, end_ - pos);
     end_ -= pos;
     buffer_offset_ += pos;
+  }
+
+  // A second sample the frame just decoded completed, into sample_ (the optional hook).
+  bool take_completed() {
+    if constexpr (requires(Protocol & p, DeviceSample & s) { p.take_completed(s); }) {
+      return protocol_.take_completed(sample_);
+    } else {
+      return false;
+    }
   }
 
   Protocol protocol_;

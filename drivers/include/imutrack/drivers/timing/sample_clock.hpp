@@ -153,7 +153,7 @@ class SampleClock {
   void fit(double bound_s, double index, double now_s);
   void watch_for_loss(double arrival_s, double lateness_s);
   std::size_t time_with_period(const ChunkBounds& bounds, std::size_t n, double* out);
-  void remember_least_delay(double arrival_s, double index, double now_s);
+  void remember_least_delay(double bound_s, double index, double now_s);  ///< as fit()
   void fit_envelope();  ///< the least-delayed chunks' slope, when the delays changed
   void watch_from(double arrival_s, bool after_held_read);  ///< a loss is suspected
   void set_period(double period_s);                         ///< rate-limited once the fit is mature
