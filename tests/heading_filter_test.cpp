@@ -1,6 +1,6 @@
-// 9D's heading: the Kalman gain that rises with the angle turned, and the magnetometer's
-// disturbance handling (a magnet carried along, readings that pass by chance inside a
-// disturbance, the variance a rejection leaves). Synthetic streams on a turntable, with exact
+// 9D's heading: the Kalman filter that learns the gyro's scale error as the sensor turns, and the
+// magnetometer's disturbance handling (a magnet carried along, readings that pass by chance inside
+// a disturbance, the variance a rejection leaves). Synthetic streams on a turntable, with exact
 // truth and ideal readings but for what each test puts in.
 #include <gtest/gtest.h>
 
@@ -42,6 +42,7 @@ struct TurntableRun {
   double final_heading_deg = 0;
   double rejected_s = 0;  ///< time flagged kStatusMagRejected
   bool reference_reset = false;
+  double heading_scale_error = 0;  ///< learned, at the end
 };
 
 // Runs a 9D tracker over `seconds` on the turntable. field(t, q, body_field) may change the
@@ -69,6 +70,7 @@ TurntableRun run_turntable(
     if (t > 10) run.worst_heading_deg = std::max(run.worst_heading_deg, heading);
     run.final_heading_deg = heading;
   }
+  run.heading_scale_error = tracker.drift_correction().state().heading_scale_error;
   return run;
 }
 
@@ -124,7 +126,7 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
   params.drift.gyro_scale_uncertainty = 0.005;
   Tracker tracker(params);
   const Turntable table;
-  double settled = 0, after_rejection = 0;
+  DriftCorrectionState settled, after_rejection;
   for (std::size_t k = 0; k < static_cast<std::size_t>(150 * kRateHz); ++k) {
     const double t = static_cast<double>(k) / kRateHz;
     const Quaterniond q = table.orientation(t);
@@ -135,38 +137,69 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
     const double scale = t >= 60 && t < 90 ? 2.0 : 1.0;  // a magnet nearby, 30 s
     x.mag_uT = scale * s3::rotate(q.conjugate(), kFieldWorld);
     tracker.update(x);
-    const double variance = tracker.drift_correction().state().heading_variance_rad2;
-    if (k + 1 == static_cast<std::size_t>(60 * kRateHz)) settled = variance;
-    if (k + 1 == static_cast<std::size_t>(90 * kRateHz)) after_rejection = variance;
+    const DriftCorrectionState& state = tracker.drift_correction().state();
+    if (k + 1 == static_cast<std::size_t>(60 * kRateHz)) settled = state;
+    if (k + 1 == static_cast<std::size_t>(90 * kRateHz)) after_rejection = state;
     if (k + 1 == static_cast<std::size_t>(150 * kRateHz)) {
-      // 30 s at 0.5 rad/s is 15 rad turned, each adding 2π s² (1.6e-4 rad²/rad) ...
+      // 30 s at 0.5 rad/s is Θ = 15 rad turned about the vertical with nothing measured: the
+      // prediction F P Fᵀ + Q, summed, adds −2Θ c + Θ² σ_ŝ² (c the covariance) and the walk.
       const DriftCorrectionCoefficients c(params.drift);
-      EXPECT_NEAR(after_rejection - settled, c.heading_walk(30, 15),
-                  0.05 * (after_rejection - settled));
+      const double turned = 15;
+      EXPECT_NEAR(after_rejection.heading_variance_rad2 - settled.heading_variance_rad2,
+                  -2 * turned * settled.heading_scale_covariance +
+                      turned * turned * settled.heading_scale_variance + c.heading_walk(30),
+                  0.02 * (after_rejection.heading_variance_rad2 - settled.heading_variance_rad2));
+      EXPECT_GT(after_rejection.heading_variance_rad2, 2 * settled.heading_variance_rad2);
       // ... and the field, back, brings it down to where it had settled.
-      EXPECT_NEAR(variance, settled, 0.05 * settled);
+      // (a little below it: ŝ has been learned from more turns since)
+      EXPECT_LT(state.heading_variance_rad2, 1.05 * settled.heading_variance_rad2);
+      EXPECT_GT(state.heading_variance_rad2, 0.5 * settled.heading_variance_rad2);
     }
   }
 }
 
-TEST(HeadingFilter, ATurningSensorWithAScaleErrorLeansOnTheField) {
-  // 2 rad/s with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a complementary
-  // filter answers with a lag of drift × τ_mag (0.4 rad at 20 s). With the scale uncertainty
-  // declared, the heading's variance grows with every turn, and the gain with it.
+TEST(HeadingFilter, ATurningSensorLearnsItsGyrosScaleError) {
+  // 2 rad/s one way with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a
+  // complementary filter answers with a lag of drift × τ_mag (0.4 rad at 20 s). The heading's
+  // second state learns the scale error from the field and turns it back at every block.
   Turntable table;
   table.rate_rad_s = 2.0;
   TrackerParams fixed = nine_d();
   fixed.initial_orientation = table.orientation(0);
   fixed.drift.gyro_scale_uncertainty = 0;
-  TrackerParams declared = fixed;
-  declared.drift.gyro_scale_uncertainty = 0.01;
+  TrackerParams learning = fixed;
+  learning.drift.gyro_scale_uncertainty = DriftCorrectionParams{}.gyro_scale_uncertainty;
   const auto ideal = [](double, const Quaterniond&, const Vector3d& f) { return f; };
-  const TurntableRun lagging = run_turntable(table, 120, fixed, ideal, 1.01);
-  const TurntableRun leaning = run_turntable(table, 120, declared, ideal, 1.01);
-  // Measured: 22° and 2.3° (τ_eff = √(r / (2π s² ω)) ≈ 2 s).
+  const TurntableRun lagging = run_turntable(table, 300, fixed, ideal, 1.01);
+  const TurntableRun learned = run_turntable(table, 300, learning, ideal, 1.01);
+  // 1% is twenty times the prior's σ (a good calibration's residual), so the learning takes
+  // its time: measured 0.0095 after 300 s (600 rad turned), a heading 1.0° off against 22°.
+  EXPECT_NEAR(learned.heading_scale_error, 0.01, 0.001);
+  EXPECT_EQ(lagging.heading_scale_error, 0.0);
   EXPECT_GT(lagging.final_heading_deg, 15.0);
-  EXPECT_LT(leaning.final_heading_deg, 3.0);
-  EXPECT_LT(leaning.final_heading_deg, 0.15 * lagging.final_heading_deg);
+  EXPECT_LT(learned.final_heading_deg, 0.1 * lagging.final_heading_deg);
+}
+
+TEST(HeadingFilter, ALearnedScaleErrorKeepsTheHeadingWhileTheFieldIsRejected) {
+  // The same turntable; from 270 s to 300 s a magnet nearby doubles the field, which is rejected.
+  // The gyro alone drifts by 0.02 rad/s × 30 s = 34° over it; with the learned scale error turned
+  // back at every block the heading holds.
+  Turntable table;
+  table.rate_rad_s = 2.0;
+  TrackerParams params = nine_d();
+  params.initial_orientation = table.orientation(0);
+  const auto magnet = [](double t, const Quaterniond&, const Vector3d& f) {
+    return Vector3d(t >= 270 && t < 300 ? 2.0 * f : f);
+  };
+  const TurntableRun run = run_turntable(table, 300, params, magnet, 1.01);
+  EXPECT_GT(run.rejected_s, 29.0);
+  TrackerParams fixed = params;
+  fixed.drift.gyro_scale_uncertainty = 0;
+  const TurntableRun drifting = run_turntable(table, 300, fixed, magnet, 1.01);
+  // Measured: 2.9° (what was not yet learned, 0.05%, over 60 rad, on the 1.0° of before) and
+  // 57° (the lag of 22° and 34° of drift while rejected).
+  EXPECT_GT(drifting.final_heading_deg, 40.0);
+  EXPECT_LT(run.final_heading_deg, 4.0);
 }
 
 }  // namespace

@@ -48,9 +48,7 @@ DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionPa
       // σ² over one second of readings: rad² × 1 s.
       heading_noise_density(std::pow(p.mag_heading_noise_deg * kDegToRad, 2)),
       heading_walk_per_s(p.tau_mag_s > 0 ? heading_noise_density / (p.tau_mag_s * p.tau_mag_s)
-                                         : 0.0),
-      heading_walk_per_rad(2 * std::numbers::pi * p.gyro_scale_uncertainty *
-                           p.gyro_scale_uncertainty) {}
+                                         : 0.0) {}
 
 void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
   dt_s = interval_s;
@@ -70,6 +68,7 @@ DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
       rest_accel_deviation2_(params.rest_accel_deviation_m_s2 * params.rest_accel_deviation_m_s2) {
   state_.bias_variance = params.bias_sigma_init_rad_s * params.bias_sigma_init_rad_s;
   state_.gyro_noise_variance = params.gyro_noise_floor_rad_s * params.gyro_noise_floor_rad_s;
+  state_.heading_scale_variance = params.gyro_scale_uncertainty * params.gyro_scale_uncertainty;
 }
 
 Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
@@ -176,9 +175,19 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     // readings so far until it settles at r / τ_m.
     s.heading_variance_rad2 = c.heading_noise_density;
   }
-  // The angle turned matters only with a scale uncertainty (off by default: spare the sqrt).
-  const double turned_rad = c.heading_walk_per_rad > 0 ? gyro_mean.norm() * dt : 0.0;
-  s.heading_variance_rad2 += c.heading_walk(dt, turned_rad);
+  // Prediction. A gyro reading (1 + ŝ) times the true rate has turned the estimate by ŝ θ too
+  // far about the vertical over a block that turned it by θ, which moves the field's heading ψ
+  // by h ŝ, h = −θ (ψ is measured from +y towards +x, against the turn): that is what ψ should
+  // show now, and the correction turns it back whatever the field does. The heading's error e
+  // and ŝ evolve as e ← e + h ŝ, ŝ ← ŝ: P ← F P Fᵀ + Q with F = [1 h; 0 1].
+  const double h = -(body_to_world(2, 0) * gyro_mean.x() + body_to_world(2, 1) * gyro_mean.y() +
+                     body_to_world(2, 2) * gyro_mean.z()) *
+                   dt;  // rad: −θ, θ = (R ω)_z dt the angle turned about the vertical (eq. 2.4)
+  const double expected_psi = h * s.heading_scale_error;
+  s.heading_variance_rad2 +=
+      h * (2 * s.heading_scale_covariance + h * s.heading_scale_variance) + c.heading_walk(dt);
+  s.heading_scale_covariance += h * s.heading_scale_variance;
+  const Eigen::Vector3d held(0, 0, expected_psi);  // what a rejected block is corrected by
   // The tests see the norm and dip low-passed over tau_mag_test_s: the noise of single
   // readings (and the scatter a lagging magnetometer shows while turning fast) averages out, a
   // disturbance lasts.
@@ -210,7 +219,7 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     if (s.mag_candidate_s < params_.mag_reject_max_s) {
       s.mag_rejected_s += dt;
       s.flags |= kStatusMagRejected;
-      return Eigen::Vector3d::Zero();
+      return held;
     }
     s.mag_norm_reference = s.mag_candidate_norm;
     s.mag_sin_dip_reference = s.mag_candidate_sin_dip;
@@ -222,16 +231,26 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     s.mag_undisturbed_s += dt;
     s.mag_rejected_s += dt;
     s.flags |= kStatusMagRejected;
-    return Eigen::Vector3d::Zero();
+    return held;
   }
   s.mag_rejected_s = 0;
   s.mag_candidate_s = 0;
   const double k_ref = c.mag_reference_gain;
   s.mag_norm_reference += k_ref * (norm - s.mag_norm_reference);
   s.mag_sin_dip_reference += k_ref * (sin_dip - s.mag_sin_dip_reference);
+  // Update, with the field's disagreement beyond what the scale error explains.
+  const double innovation = psi - expected_psi;
   const double k = c.heading_gain(s.heading_variance_rad2, dt);
+  // (0 / 0 only with tau_mag_s = 0, a heading taken whole from every reading, not turning)
+  const double k_scale =
+      s.heading_variance_rad2 > 0 ? k * s.heading_scale_covariance / s.heading_variance_rad2 : 0.0;
+  s.heading_scale_error = std::clamp(s.heading_scale_error + k_scale * innovation,
+                                     -DriftCorrectionCoefficients::kMaxHeadingScaleError,
+                                     DriftCorrectionCoefficients::kMaxHeadingScaleError);
+  s.heading_scale_variance -= k_scale * s.heading_scale_covariance;
+  s.heading_scale_covariance *= 1 - k;
   s.heading_variance_rad2 *= 1 - k;
-  return Eigen::Vector3d(0, 0, k * psi);
+  return Eigen::Vector3d(0, 0, expected_psi + k * innovation);
 }
 
 bool DriftCorrection::agrees_with(double norm_reference, double sin_dip_reference, double norm,

@@ -14,10 +14,13 @@
 //   heading      δ_m = k ψ ẑ,  ψ the angle of the field's horizontal part from +y (the world
 //                frame is x east, y magnetic north, z up). About the vertical only, so the
 //                magnetometer cannot tilt the estimate. k is a scalar Kalman filter's gain: the
-//                heading's variance grows by r/τ_m² per second and by 2π s² per radian turned
-//                (s the gyro's scale uncertainty), a block of T seconds measures it with variance
-//                r/T. Still, k settles at T/τ_m, the complementary filter's; turning fast, or
-//                after rejected readings, the field is trusted as much as the gyro has earned.
+//                heading's variance grows by r/τ_m² per second, a block of T seconds measures it
+//                with variance r/T. Still, k settles at T/τ_m, the complementary filter's; after
+//                rejected readings the field is trusted as much as the gyro has earned. A second
+//                state is the gyro's scale error about the vertical, ŝ (prior σ s): each block
+//                turned by θ about the vertical adds ŝ θ to the heading error, which is turned
+//                back at once, and the variances grow by θ² σ_ŝ² (with the covariance between
+//                the two); the field's disagreement teaches both.
 //   gyro bias    at rest (gyro and accelerometer steady for rest_min_s) a scalar Kalman filter
 //                takes the block's mean rate as a measurement of the remaining bias; while
 //                moving, the correction seen in the body frame, −R⁻¹ δ, is what the remaining
@@ -73,6 +76,12 @@ struct DriftCorrectionState {
   /// The heading's variance, rad² (the heading correction's Kalman filter): it grows while the
   /// sensor turns and while the field is rejected, and shrinks with every reading used.
   double heading_variance_rad2 = 0;
+  /// The gyro's scale error about the world vertical, learned (the filter's second state): a
+  /// fraction of the angle turned, positive when the gyro reads high. The estimate is turned
+  /// back by it after every block.
+  double heading_scale_error = 0;
+  double heading_scale_variance = 0;    ///< its variance (gyro_scale_uncertainty² at first)
+  double heading_scale_covariance = 0;  ///< between the heading and it, rad
   /// The last inclination correction δ_a = θ û, rad (world frame, horizontal): the angle from the
   /// filtered measured up to the estimated one, which the correction closes.
   Eigen::Vector3d inclination_correction_rad = Eigen::Vector3d::Zero();
@@ -108,9 +117,9 @@ struct DriftCorrectionCoefficients {
   /// The heading's random walk while still, rad²/s: r / τ_mag², so that the Kalman gain settles
   /// at T / τ_mag, the complementary filter's (tau_mag_s ≤ 0: every reading taken whole).
   double heading_walk_per_s = 0;
-  /// ... and per radian turned, rad²/rad: 2π s², s = gyro_scale_uncertainty (a random walk that
-  /// reaches s · 2π over one full turn).
-  double heading_walk_per_rad = 0;
+  /// The learned vertical scale error stays within this, a fraction: three times the tolerance of
+  /// an uncalibrated consumer gyro (1–3%), so that no long disturbance can run it away.
+  static constexpr double kMaxHeadingScaleError = 0.1;
 
   double dt_s = 0;                ///< the interval the gains below are for, s (0: none yet)
   double rest_filter_gain = 0;    ///< first-order gain over tau_rest_filter_s
@@ -124,11 +133,9 @@ struct DriftCorrectionCoefficients {
     const double n2 = f.squaredNorm();
     return n2 > accel_norm2_max || n2 < accel_norm2_min;
   }
-  /// What the heading's variance grows by, rad², over `seconds` in which the sensor turned by
-  /// turned_rad.
-  double heading_walk(double seconds, double turned_rad) const {
-    return heading_walk_per_s * seconds + heading_walk_per_rad * turned_rad;
-  }
+  /// What the heading's variance grows by, rad², over `seconds`, besides what the scale state
+  /// adds while turning.
+  double heading_walk(double seconds) const { return heading_walk_per_s * seconds; }
   /// The Kalman gain for a heading of variance `variance` (rad²) measured by `seconds` of field
   /// readings (variance heading_noise_density / seconds). 1 when tau_mag_s is 0.
   double heading_gain(double variance, double seconds) const {

@@ -77,13 +77,19 @@ struct DriftCorrectionParams {
   /// rises with the uncertainty that turning (gyro_scale_uncertainty) and rejected readings add.
   /// Default 4°.
   double mag_heading_noise_deg = 4.0;
-  /// The gyro's scale and cross-axis error, as a fraction of the angle turned: a consumer MEMS
-  /// gyro's sensitivity tolerance is 1–3% uncalibrated, a factory-calibrated module's 0.1–0.5%.
-  /// The heading's uncertainty grows by this fraction of every turn (as a random walk matching
-  /// it over one full turn), so a fast-turning sensor leans on the field sooner. Default 0 (off):
-  /// on BROAD, 0.001 brings 08 (fast turns) from 4.9° to 3.6° but costs 07, 15 and 24 0.1–0.4°
-  /// each (docs/replay.md): set it from the gyro's datasheet or a scale calibration.
-  double gyro_scale_uncertainty = 0.0;
+  /// The gyro's scale error about the world vertical, as a fraction of the angle turned: the
+  /// prior 1σ of the second state of the heading's Kalman filter, which learns that error from
+  /// how the field's heading moves as the sensor turns, and turns the estimate back by it after
+  /// every turn, also while the field is rejected. A scale error is systematic: a sensor that
+  /// keeps turning one way (a wheel, a turntable, a robot spinning on the spot) drifts in
+  /// heading by it on every turn (BROAD 08's gyro reads 0.26% low), which a τ_mag of 20 s only
+  /// follows with a lag; turns back and forth cancel and teach nothing. The prior sets how much
+  /// evidence the learning needs before it moves: it is the residual of a good factory
+  /// calibration (0.05%), since a wider one takes the field disturbances met while turning for
+  /// a scale error sooner (0.1% costs BROAD's magnet trials 0.03–0.06°; docs/replay.md). The
+  /// learned error still grows past it where turns show it. 0 turns the learning off. Default
+  /// 0.0005.
+  double gyro_scale_uncertainty = 0.0005;
   /// The norm and dip are tested low-passed over this, s. Default 0.3 s.
   double tau_mag_test_s = 0.3;
   /// Once rejected, the field must agree with the reference for this long, s, before it is used
