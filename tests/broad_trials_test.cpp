@@ -83,7 +83,10 @@ TEST_P(BroadTrial, ScoresStayWithinTheirBoundsInEveryMode) {
   expect_within(offline, t.offline, std::string(t.name) + " 9d offline");
   // No runaway: on every kind of motion the horizon holds to 2°.
   for (const Score& s : {six, nine, offline}) EXPECT_LT(s.inclination, 2.0) << t.name;
-  // The smoother, which sees the whole log, is never far behind VQF's live filter.
+  // Neither the live 9D filter nor the smoother, which sees the whole log, is ever far behind
+  // VQF's live filter (08, fast turns one way, was 1.5° behind before the heading filter learned
+  // the gyro's scale error).
+  EXPECT_LT(nine.total, t.vqf_nine_d.total + 0.5) << t.name;
   EXPECT_LT(offline.total, t.vqf_nine_d.total + 0.5) << t.name;
 }
 
