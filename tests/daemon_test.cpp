@@ -108,6 +108,7 @@ TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameRecording) {
     EXPECT_NEAR(a["bias_sigma"].get<double>(), o.bias_sigma_rad_s, 1e-7) << "sample " << k;
     EXPECT_NEAR(a["inclination_error"].get<double>(), o.inclination_error_deg, 1e-4);
     EXPECT_NEAR(a["heading_error"].get<double>(), o.heading_error_deg, 1e-4);
+    EXPECT_NEAR(a["scale_error"].get<double>(), o.gyro_scale_error, 1e-6);
   }
 }
 

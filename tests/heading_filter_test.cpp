@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/replay/orientation_error.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
@@ -200,6 +201,46 @@ TEST(HeadingFilter, ALearnedScaleErrorKeepsTheHeadingWhileTheFieldIsRejected) {
   // 57° (the lag of 22° and 34° of drift while rejected).
   EXPECT_GT(drifting.final_heading_deg, 40.0);
   EXPECT_LT(run.final_heading_deg, 4.0);
+}
+
+TEST(HeadingFilter, AnUncalibratedMagnetometerTeachesNoScaleError) {
+  // A hard-iron offset of 3 µT in the body frame (a magnetometer never calibrated): the field's
+  // heading is off by up to 7° and back once per turn, and its norm moves by 7%, within the
+  // tests. On a turntable turning one way with an exact gyro, that error is periodic in the
+  // angle turned, not growing with it: the scale state must not take it for one.
+  const Turntable table;
+  const auto offset = [](double, const Quaterniond&, const Vector3d& f) {
+    return Vector3d(f + Vector3d(3, 0, 0));
+  };
+  TrackerParams fixed = nine_d();
+  fixed.drift.gyro_scale_uncertainty = 0;
+  const TurntableRun without = run_turntable(table, 300, fixed, offset);
+  const TurntableRun with = run_turntable(table, 300, nine_d(), offset);
+  // Measured: 5e-5 learned (against a prior σ of 5e-4), and a worst heading error of 1.743°
+  // against 1.736° (τ_mag averages the offset's error over each 12.6 s turn).
+  EXPECT_LT(std::abs(with.heading_scale_error), 2e-4);
+  EXPECT_GT(without.worst_heading_deg, 1.0);
+  EXPECT_LT(with.worst_heading_deg, without.worst_heading_deg + 0.05);
+}
+
+// The scale error a real 9D stream teaches, with all defaults: the one it turns back by at the
+// end of the log.
+double learned_scale_error(const std::string& trial) {
+  Tracker tracker{TrackerParams{}};
+  double scale_error = 0;
+  for (const ImuSample& x :
+       read_sample_log(std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/" + trial + ".csv.gz"))
+    scale_error = tracker.update(x).gyro_scale_error;
+  return scale_error;
+}
+
+TEST(HeadingFilter, FastTurnsOneWayTeachTheScaleErrorAndTurnsBackAndForthDoNot) {
+  // BROAD 08 spins fast (400°/s) mostly one way: measured −0.0026, the gyro reading low.
+  const double spun = learned_scale_error("08_undisturbed_fast_rotation_with_breaks_A");
+  EXPECT_LT(spun, -0.0015);
+  EXPECT_GT(spun, -0.004);
+  // 07 turns as fast, by hand, back and forth: each turn undoes the last (measured 3e-5).
+  EXPECT_LT(std::abs(learned_scale_error("07_undisturbed_fast_rotation_B")), 0.0003);
 }
 
 }  // namespace

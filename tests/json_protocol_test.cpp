@@ -61,6 +61,7 @@ TEST(JsonProtocol, NonFiniteEstimateFieldsAreNullAndHugeOnesStayNumbers) {
   e.bias_sigma_rad_s = kNan;
   e.inclination_error_deg = kInf;
   e.heading_error_deg = -kInf;
+  e.gyro_scale_error = kNan;
   const json j = parse_line(estimate_line(e));
   EXPECT_TRUE(j["time"].is_null());
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(j["q"][i].is_null()) << i;
@@ -71,6 +72,7 @@ TEST(JsonProtocol, NonFiniteEstimateFieldsAreNullAndHugeOnesStayNumbers) {
   EXPECT_TRUE(j["bias_sigma"].is_null());
   EXPECT_TRUE(j["inclination_error"].is_null());
   EXPECT_TRUE(j["heading_error"].is_null());
+  EXPECT_TRUE(j["scale_error"].is_null());
 
   Estimate huge;
   huge.t_s = 1e300;  // a corrupt device clock: a number still, and the line still fits

@@ -146,6 +146,8 @@ std::size_t format_estimate(char* out, const char* klass, const Estimate& e) {
   w.number(e.inclination_error_deg, 4);
   w.text(",\"heading_error\":");
   w.number(e.heading_error_deg, 4);
+  w.text(",\"scale_error\":");
+  w.number(e.gyro_scale_error, 6);
   w.text(",\"status\":");
   w.integer(e.status);
   w.text(",\"seq\":");

@@ -193,6 +193,7 @@ void bind_tracker(py::module_& m) {
       .def_readonly("bias_sigma_rad_s", &Estimate::bias_sigma_rad_s)
       .def_readonly("inclination_error_deg", &Estimate::inclination_error_deg)
       .def_readonly("heading_error_deg", &Estimate::heading_error_deg)
+      .def_readonly("gyro_scale_error", &Estimate::gyro_scale_error)
       .def_readonly("status", &Estimate::status)
       .def_readonly("sequence", &Estimate::sequence);
   py::class_<Tracker>(m, "Tracker", "The tracker, one sample at a time (see also track())")

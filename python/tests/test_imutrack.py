@@ -58,6 +58,8 @@ def test_the_batch_call_equals_the_tracker_sample_by_sample():
             np.testing.assert_array_equal(batch["bias"][k], e.bias_rad_s)
             assert batch["status"][k] == e.status
     assert tracker.mode == batch["mode"] == "9d"
+    # the heading filter's second state, learned on 02's slow turns: small, and there
+    assert 0 < abs(tracker.estimate.gyro_scale_error) < 0.001
 
 
 @pytest.mark.parametrize("trial", TRIALS)

@@ -368,6 +368,7 @@ void ForwardBackwardSmoother::run(const std::function<void(const Estimate&)>& em
     e.bias_sigma_rad_s = sigma_[i];
     e.inclination_error_deg = 0;
     e.heading_error_deg = 0;
+    e.gyro_scale_error = 0;
     e.status = status_[i] & ~kMagRejectedByBoth;
     e.sequence = i;
     emit(e);

@@ -52,6 +52,10 @@ struct Estimate {
   /// The same for heading: the angle of the magnetometer's horizontal part from magnetic north,
   /// degrees, signed (9D; 0 otherwise).
   double heading_error_deg = 0;
+  /// The gyro's scale error about the world vertical that the heading filter has learned, a
+  /// fraction of the angle turned, positive when the gyro reads high (9D; 0 otherwise): what it
+  /// turns the estimate back by on every turn (DriftCorrectionParams::gyro_scale_uncertainty).
+  double gyro_scale_error = 0;
   std::uint32_t status = 0;    ///< StatusFlag bits
   std::uint64_t sequence = 0;  ///< 0-based index of the sample among all fed, refused ones included
 };

@@ -58,8 +58,8 @@ class ForwardBackwardSmoother {
   /// forward pass is handed out as it is (there is nothing to smooth against). bias_rad_s and
   /// bias_sigma_rad_s are the fused ones; kStatusAtRest is set where either pass found a rest,
   /// kStatusAccelRejected and kStatusMagRejected where the smoother held off. A refused sample
-  /// gets its refusal flag and the estimate before it; inclination_error_deg and
-  /// heading_error_deg, which describe the live filter, are 0.
+  /// gets its refusal flag and the estimate before it; inclination_error_deg,
+  /// heading_error_deg and gyro_scale_error, which describe the live filter, are 0.
   void run(const std::function<void(const Estimate&)>& emit);
 
   const TrackerCounters& counters() const { return counters_; }  ///< of the forward pass
