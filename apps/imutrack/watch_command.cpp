@@ -73,6 +73,7 @@ std::string render(const std::string& address, const nlohmann::json& att,
        element(att, "bias", 1), element(att, "bias", 2), number(att, "bias_sigma"));
   line("accel and field disagree by   inclination %6.2f deg   heading %7.2f deg",
        number(att, "inclination_error"), number(att, "heading_error"));
+  line("gyro scale error learned about the vertical   %+7.3f %%", 100 * number(att, "scale_error"));
   const auto status = static_cast<std::uint32_t>(att.value("status", 0));
   line("status  %u: %s", status, status_names(status).c_str());
   if (device.is_object()) {
