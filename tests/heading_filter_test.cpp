@@ -159,48 +159,50 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
   }
 }
 
-TEST(HeadingFilter, ATurningSensorLearnsItsGyrosScaleError) {
-  // 2 rad/s one way with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a
-  // complementary filter answers with a lag of drift × τ_mag (0.4 rad at 20 s). The heading's
-  // second state learns the scale error from the field and turns it back at every block.
+// 300 s at 2 rad/s one way with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a
+// complementary filter answers with a lag of drift × τ_mag (0.4 rad at 20 s). Run with the
+// default scale prior (learning) and with none (fixed).
+struct ScaleErrorRuns {
+  TurntableRun learning, fixed;
+};
+ScaleErrorRuns turn_with_a_scale_error(
+    const std::function<Vector3d(double, const Quaterniond&, const Vector3d&)>& field) {
   Turntable table;
   table.rate_rad_s = 2.0;
-  TrackerParams fixed = nine_d();
-  fixed.initial_orientation = table.orientation(0);
+  TrackerParams learning = nine_d();
+  learning.initial_orientation = table.orientation(0);
+  TrackerParams fixed = learning;
   fixed.drift.gyro_scale_uncertainty = 0;
-  TrackerParams learning = fixed;
-  learning.drift.gyro_scale_uncertainty = DriftCorrectionParams{}.gyro_scale_uncertainty;
-  const auto ideal = [](double, const Quaterniond&, const Vector3d& f) { return f; };
-  const TurntableRun lagging = run_turntable(table, 300, fixed, ideal, 1.01);
-  const TurntableRun learned = run_turntable(table, 300, learning, ideal, 1.01);
+  return {run_turntable(table, 300, learning, field, 1.01),
+          run_turntable(table, 300, fixed, field, 1.01)};
+}
+
+TEST(HeadingFilter, ATurningSensorLearnsItsGyrosScaleError) {
+  // The heading's second state learns the scale error from the field and turns it back at every
+  // block.
+  const ScaleErrorRuns runs =
+      turn_with_a_scale_error([](double, const Quaterniond&, const Vector3d& f) { return f; });
   // 1% is twenty times the prior's σ (a good calibration's residual), so the learning takes
   // its time: measured 0.0095 after 300 s (600 rad turned), a heading 1.0° off against 22°.
-  EXPECT_NEAR(learned.heading_scale_error, 0.01, 0.001);
-  EXPECT_EQ(lagging.heading_scale_error, 0.0);
-  EXPECT_GT(lagging.final_heading_deg, 15.0);
-  EXPECT_LT(learned.final_heading_deg, 0.1 * lagging.final_heading_deg);
+  EXPECT_NEAR(runs.learning.heading_scale_error, 0.01, 0.001);
+  EXPECT_EQ(runs.fixed.heading_scale_error, 0.0);
+  EXPECT_GT(runs.fixed.final_heading_deg, 15.0);
+  EXPECT_LT(runs.learning.final_heading_deg, 0.1 * runs.fixed.final_heading_deg);
 }
 
 TEST(HeadingFilter, ALearnedScaleErrorKeepsTheHeadingWhileTheFieldIsRejected) {
-  // The same turntable; from 270 s to 300 s a magnet nearby doubles the field, which is rejected.
-  // The gyro alone drifts by 0.02 rad/s × 30 s = 34° over it; with the learned scale error turned
+  // The same, and from 270 s to 300 s a magnet nearby doubles the field, which is rejected. The
+  // gyro alone drifts by 0.02 rad/s × 30 s = 34° over it; with the learned scale error turned
   // back at every block the heading holds.
-  Turntable table;
-  table.rate_rad_s = 2.0;
-  TrackerParams params = nine_d();
-  params.initial_orientation = table.orientation(0);
-  const auto magnet = [](double t, const Quaterniond&, const Vector3d& f) {
-    return Vector3d(t >= 270 && t < 300 ? 2.0 * f : f);
-  };
-  const TurntableRun run = run_turntable(table, 300, params, magnet, 1.01);
-  EXPECT_GT(run.rejected_s, 29.0);
-  TrackerParams fixed = params;
-  fixed.drift.gyro_scale_uncertainty = 0;
-  const TurntableRun drifting = run_turntable(table, 300, fixed, magnet, 1.01);
+  const ScaleErrorRuns runs =
+      turn_with_a_scale_error([](double t, const Quaterniond&, const Vector3d& f) {
+        return Vector3d(t >= 270 && t < 300 ? 2.0 * f : f);
+      });
+  EXPECT_GT(runs.learning.rejected_s, 29.0);
   // Measured: 2.9° (what was not yet learned, 0.05%, over 60 rad, on the 1.0° of before) and
   // 57° (the lag of 22° and 34° of drift while rejected).
-  EXPECT_GT(drifting.final_heading_deg, 40.0);
-  EXPECT_LT(run.final_heading_deg, 4.0);
+  EXPECT_GT(runs.fixed.final_heading_deg, 40.0);
+  EXPECT_LT(runs.learning.final_heading_deg, 4.0);
 }
 
 TEST(HeadingFilter, AnUncalibratedMagnetometerTeachesNoScaleError) {
