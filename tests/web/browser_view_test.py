@@ -124,6 +124,7 @@ return {seq: v.latest.seq, body: [q.w, q.x, q.y, q.z], connected: v.connected,
         roll: Number(document.getElementById('roll').textContent),
         pitch: Number(document.getElementById('pitch').textContent),
         yaw: Number(document.getElementById('yaw').textContent),
+        scale: Number(document.getElementById('scale').textContent),
         status: document.getElementById('status').textContent,
         device: document.getElementById('device-state').textContent};
 """
@@ -147,7 +148,7 @@ THREE_TO_WORLD = (WORLD_TO_THREE[0], -WORLD_TO_THREE[1], 0.0, 0.0)
 
 
 def check_page_against_stream(driver, stream, rounds):
-    worst_body = worst_euler = 0.0
+    worst_body = worst_euler = worst_scale = 0.0
     for _ in range(rounds):
         page = wait_for("the page to show an estimate", lambda: driver.execute_script(READ_PAGE))
         truth = wait_for(f"estimate {page['seq']} in the stream", lambda: stream.get(page["seq"]), 5)
@@ -157,9 +158,17 @@ def check_page_against_stream(driver, stream, rounds):
             worst_euler = max(worst_euler, abs(page[axis] - truth[axis]))
         yaw_difference = (page["yaw"] - truth["yaw"] + 180.0) % 360.0 - 180.0
         worst_euler = max(worst_euler, abs(yaw_difference))
+        # the learned gyro scale error, a fraction in the stream, shown in % to 3 decimals
+        # (a page showing no number gives NaN, which the script returns as None)
+        shown_scale = page["scale"] if page["scale"] is not None else math.nan
+        scale_difference = abs(shown_scale - 100 * truth["scale_error"])
+        if not scale_difference <= 0.0006:
+            fail(f"the scale error shown is {page['scale']}%, the stream's "
+                 f"{100 * truth['scale_error']:.4f}%")
+        worst_scale = max(worst_scale, scale_difference)
         time.sleep(0.3)
     print(f"page against stream over {rounds} estimates: body within {worst_body:.4f} deg, "
-          f"roll/pitch/yaw within {worst_euler:.4f} deg")
+          f"roll/pitch/yaw within {worst_euler:.4f} deg, scale error within {worst_scale:.4f}%")
     if worst_body > 1.0:
         fail(f"the 3D body is {worst_body:.3f} deg from the stream's estimate")
     if worst_euler > 1.0:

@@ -104,6 +104,8 @@ function showEstimate(att) {
   $("bias").textContent = triple(att.bias, DEG_PER_RAD, 3);
   $("status").textContent = statusWords(att.status);
   $("errors").textContent = fixed(att.inclination_error, 2) + " / " + fixed(att.heading_error, 2);
+  const scale = att.scale_error;  // a fraction; absent before protocol 1.2
+  $("scale").textContent = fixed(scale === null || scale === undefined ? scale : 100 * scale, 3);
 }
 
 function showDevice(d) {
