@@ -17,6 +17,7 @@ imutrack_library(drivers
   src/timing/sample_clock.cpp
   src/timing/clockless_timing.cpp
   src/timing/two_sided_times.cpp
-  src/timing/decoded_sample_source.cpp)
+  src/timing/decoded_sample_source.cpp
+  src/timing/device_timeline.cpp)
 target_link_libraries(imutrack_drivers PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE PkgConfig::libserialport)

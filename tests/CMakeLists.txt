@@ -37,6 +37,8 @@ add_executable(imutrack_tests
   sample_clock_test.cpp
   clockless_timing_test.cpp
   stream_health_test.cpp
+  device_timeline_test.cpp
+  client_connection_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp
   json_protocol_test.cpp

@@ -68,6 +68,20 @@ std::vector<ImuSample> xio_start() {
   return out;
 }
 
+// The samples as a decoder gives them back after encoding them in `protocol`.
+testing::CollectingSink through_the_wire(const std::vector<ImuSample>& samples,
+                                         const std::string& protocol) {
+  auto encoder = make_encoder(protocol);
+  auto decoder = make_decoder(protocol);
+  testing::CollectingSink sink;
+  for (const auto& s : samples) {
+    std::vector<std::uint8_t> bytes;
+    encoder->encode(s, bytes);
+    decoder->feed(bytes, 0.0, sink);
+  }
+  return sink;
+}
+
 TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameRecording) {
   const auto samples = xio_start();
   EmulatorOptions e;
@@ -88,14 +102,7 @@ TEST(Daemon, StreamedOrientationEqualsAnOfflineReplayOfTheSameRecording) {
   ASSERT_EQ(att.size(), samples.size());
 
   // Offline: the same samples through the same encoding (float32) and the tracker.
-  auto encoder = make_encoder("mip");
-  auto decoder = make_decoder("mip");
-  testing::CollectingSink sink;
-  for (const auto& s : samples) {
-    std::vector<std::uint8_t> bytes;
-    encoder->encode(s, bytes);
-    decoder->feed(bytes, 0.0, sink);
-  }
+  const testing::CollectingSink sink = through_the_wire(samples, "mip");
   Tracker offline;
   for (std::size_t k = 0; k < sink.samples.size(); ++k) {
     const Estimate& o = offline.update(sink.samples[k].imu);
@@ -150,6 +157,51 @@ TEST(Daemon, SurvivesCorruptionAndAReplugWithCountersThatMatch) {
   EXPECT_EQ(device["tracker"]["mode"], "6d");  // auto, resolved by MIP's gyro and accel
 }
 
+// A device clock that restarts at 0 (a brown-out) or leaps a day ahead once: every sample is
+// still integrated, the times go on increasing, the jump is flagged once and counted in ?DEVICE,
+// and the orientation is the one of the clock that never jumped (in gyro mode: the drift
+// correction's period would fall a sample earlier or later on the last bit of a time).
+TEST(Daemon, ADeviceClockThatJumpsIsRebasedAndTheEstimateKeepsMoving) {
+  const auto samples = coning(200.0, 3.0);
+  daemon::DaemonConfig gyro_only;
+  gyro_only.tracker.mode = TrackingMode::gyro;
+  for (const double jump_s : {-2.0, 86400.0}) {
+    EmulatorOptions e;
+    e.protocol = "mip";
+    e.speed = 3.0;
+    e.clock_jump_at_s = 2.0;
+    e.clock_jump_s = jump_s;
+    Rig rig(e, samples, gyro_only);
+    ProtocolClient client(rig.address());
+    client.send("?WATCH={\"enable\":true};\n");
+    ASSERT_FALSE(wait_for(client, "WATCH").is_null());
+    rig.play();
+    std::vector<json> att;
+    while (att.size() < samples.size()) {
+      const std::string line = client.line(2.0);
+      if (line.empty()) break;
+      const json j = json::parse(line);
+      if (j["class"] == "ATT") att.push_back(j);
+    }
+    ASSERT_EQ(att.size(), samples.size()) << "jump " << jump_s;
+    int rebased = 0;
+    for (std::size_t k = 1; k < att.size(); ++k) {
+      ASSERT_GT(att[k]["time"].get<double>(), att[k - 1]["time"].get<double>()) << k;
+      if (att[k]["status"].get<unsigned>() & kStatusTimeRebased) ++rebased;
+    }
+    EXPECT_EQ(rebased, 1) << "jump " << jump_s;
+    Tracker unjumped(gyro_only.tracker);
+    for (const auto& s : through_the_wire(samples, "mip").samples) unjumped.update(s.imu);
+    EXPECT_LT(s3::rotation_angle(q_of(att.back()).normalized(), unjumped.estimate().q), 1e-6)
+        << "jump " << jump_s;
+    client.send("?DEVICE;\n");
+    const json device = wait_for(client, "DEVICE");
+    EXPECT_EQ(device["timing"]["discontinuities"], 1) << device.dump();
+    EXPECT_NEAR(device["timing"]["last_discontinuity_s"].get<double>(), jump_s + 0.005, 1e-3);
+    EXPECT_EQ(device["samples"].get<std::size_t>(), samples.size());
+  }
+}
+
 TEST(Daemon, AClientThatNeverReadsDoesNotDelayAnother) {
   const auto samples = coning(1000.0, 20.0);  // 20,001 samples, some 4.6 MB of ATT lines
   EmulatorOptions e;
@@ -174,6 +226,32 @@ TEST(Daemon, AClientThatNeverReadsDoesNotDelayAnother) {
   EXPECT_GT(device["dropped_lines"].get<std::uint64_t>(),
             0u);  // the stalled client's, oldest first
   EXPECT_EQ(device["clients"], 2);
+}
+
+TEST(Daemon, AClientThatReadsNothingForTheStallLimitIsClosed) {
+  const auto samples = coning(1000.0, 30.0);
+  EmulatorOptions e;
+  e.protocol = "mip";
+  e.speed = 10.0;
+  daemon::DaemonConfig config;
+  config.client_stall_s = 0.5;
+  Rig rig(e, samples, config);
+  ProtocolClient stalled(rig.address(), 4096);
+  stalled.send("?WATCH={\"enable\":true};\n");
+  ProtocolClient reader(rig.address());
+  reader.send("?WATCH={\"enable\":true};\n");
+  ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
+  rig.play();
+  json device;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < deadline) {
+    reader.send("?DEVICE;\n");
+    device = wait_for(reader, "DEVICE");
+    if (device.value("stalled_clients", 0) == 1) break;
+  }
+  EXPECT_EQ(device["stalled_clients"], 1) << device.dump();
+  EXPECT_EQ(device["clients"], 1);  // the reader, which kept up, is still served
+  EXPECT_FALSE(wait_for(reader, "ATT").is_null());
 }
 
 TEST(Daemon, MalformedRequestsAndFloodsAreAnsweredAndContained) {

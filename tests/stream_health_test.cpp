@@ -34,8 +34,8 @@ TEST(StreamHealth, SkippedBytesAndDroppedSamplesAreReportedPastOnePercent) {
   c.decoder.frames = 3000;
   c.decoder.bytes_skipped = 900;
   c.samples = 3000;
-  c.out_of_order = 20;
   c.tracker = at_start;
+  c.tracker.rejected_non_finite = 20;
   EXPECT_EQ(h.check(1.0, c, "xsens"), "");  // 0.9% of the bytes, 0.7% of the samples
   c.decoder.bytes_skipped = 1500;
   c.decoder.checksum_errors = 12;
@@ -45,10 +45,7 @@ TEST(StreamHealth, SkippedBytesAndDroppedSamplesAreReportedPastOnePercent) {
       << w;
   c.tracker.rejected_implausible = 15;
   w = h.check(3.0, c, "xsens");
-  EXPECT_NE(w.find("1.2% of the samples were dropped: 20 whose device time did not advance, 15 "
-                   "refused by the tracker"),
-            std::string::npos)
-      << w;
+  EXPECT_NE(w.find("1.2% of the samples were refused by the tracker"), std::string::npos) << w;
   EXPECT_EQ(h.check(4.0, c, "xsens"), "");
 }
 

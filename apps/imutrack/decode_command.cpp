@@ -45,7 +45,7 @@ int run_decode(DecodeArguments& a) {
   std::fprintf(stderr,
                "decoded %llu samples from %s: %llu frames, %llu checksum errors, %llu bytes "
                "skipped, %llu unknown messages, %llu truncated frames, %llu without a rate, %llu "
-               "out of order\n",
+               "out of order, %llu device clock jumps re-based\n",
                static_cast<unsigned long long>(written), decoded.bytes().describe().c_str(),
                static_cast<unsigned long long>(c.frames),
                static_cast<unsigned long long>(c.checksum_errors),
@@ -53,7 +53,8 @@ int run_decode(DecodeArguments& a) {
                static_cast<unsigned long long>(c.unknown_messages),
                static_cast<unsigned long long>(c.truncated_frames),
                static_cast<unsigned long long>(decoded.without_gyro()),
-               static_cast<unsigned long long>(decoded.out_of_order()));
+               static_cast<unsigned long long>(decoded.out_of_order()),
+               static_cast<unsigned long long>(decoded.time_discontinuities()));
   return written > 0 ? 0 : 1;
 }
 

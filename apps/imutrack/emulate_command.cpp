@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "cli_values.hpp"
 #include "imutrack/drivers/serial/emulated_imu.hpp"
@@ -20,13 +21,18 @@ void request_stop(int) {
 
 struct EmulateArguments {
   EmulatorOptions emulator;
-  std::string log;                ///< sample log to play
-  double disconnect_after_s = 0;  ///< 0: never unplug
+  std::string log;                 ///< sample log to play
+  double disconnect_after_s = 0;   ///< 0: never unplug
+  std::vector<double> clock_jump;  ///< AT,BY: the device's clock jumps by BY s at AT s
 };
 
 // Runs the command as its arguments say; the options above only fill them in.
 int run_emulate(EmulateArguments& a) {
   if (a.disconnect_after_s > 0) a.emulator.disconnect_after_s = a.disconnect_after_s;
+  if (a.clock_jump.size() == 2) {
+    a.emulator.clock_jump_at_s = a.clock_jump[0];
+    a.emulator.clock_jump_s = a.clock_jump[1];
+  }
   std::string cut_row;
   std::vector<ImuSample> samples = read_sample_log(a.log, &cut_row);
   cli::warn(cut_row);
@@ -86,6 +92,11 @@ std::function<int()> add_emulate_command(CLI::App& app) {
       ->check(cli::positive_number);
   cmd->add_option("--reconnect-after", o->reconnect_after_s, "Seconds unplugged (default 1)")
       ->check(cli::non_negative_number);
+  cmd->add_option("--clock-jump", a->clock_jump,
+                  "AT,BY: the device's clock jumps by BY seconds at AT seconds into the stream "
+                  "(a reset to 0: BY = -AT); the samples still come when due")
+      ->expected(2)
+      ->delimiter(',');
   cmd->add_option("--seed", o->seed, "Seed of the fault injection and the jitter");
   cmd->add_option("--crystal-ppm", o->crystal_ppm,
                   "The sensor's clock runs this many parts per million fast (default 0)");

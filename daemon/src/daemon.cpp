@@ -40,6 +40,7 @@ Daemon::Daemon(DaemonConfig config)
                 ? std::make_unique<StreamServer>(config_.listen_fd, config_.max_clients)
                 : std::make_unique<StreamServer>(config_.listen, config_.max_clients,
                                                  config_.socket_mode);
+  server_->set_stall_limit(config_.client_stall_s);
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   recorder_ =
       std::make_unique<Recorder>(config_.record_path, config_.capture_path, recording_metadata());
@@ -109,12 +110,12 @@ void Daemon::open_device() {
   timing_.set_line_rate(device_->line_rate_baud());
   health_.connected(now, tracker_.counters());
   sniffer_ = std::make_unique<ProtocolSniffer>();
-  connection_bytes_ = connection_samples_ = connection_out_of_order_ = 0;
+  connection_bytes_ = connection_samples_ = 0;
+  timeline_.restart();
   last_open_error_.clear();
   backoff_s_ = 0.1;
   if (ever_connected_) {
     ++reconnects_;
-    resume_pending_ = true;
     tracker_.resume();
   }
   ever_connected_ = true;
@@ -138,6 +139,7 @@ void Daemon::read_device() {
     connection_bytes_ += r.bytes;
     // Sniffing costs five decoders: the first 64 KiB of a stream that does not decode tell enough.
     if (sniffer_ && connection_bytes_ <= 65536) sniffer_->feed(bytes, r.host_time_s);
+    chunk_arrival_s_ = r.host_time_s;
     timing_.feed(*decoder_, bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
@@ -150,21 +152,27 @@ void Daemon::on_sample(const DeviceSample& s) {
   if (!s.has_gyro) return;
   last_time_source_ = s.imu.time_source;
   ++connection_samples_;
-  if (have_previous_sample_ && !resume_pending_ && !(s.imu.t_s > previous_sample_t_s_)) {
+  // Host-timed samples (ClocklessTiming) are their own arrivals.
+  const double arrival_s = s.imu.time_source == TimeSource::host ? s.imu.t_s : chunk_arrival_s_;
+  const DeviceTimeline::Placed placed = timeline_.place(s.imu.t_s, arrival_s);
+  if (placed.placement == DeviceTimeline::Placement::dropped) {
     ++out_of_order_;
-    ++connection_out_of_order_;
     return;
   }
-  previous_sample_t_s_ = s.imu.t_s;
-  have_previous_sample_ = true;
-  recorder_->record_sample(s.imu);
+  if (placed.placement == DeviceTimeline::Placement::restarted) tracker_.resume();
+  ImuSample sample = s.imu;
+  sample.t_s = placed.t_s;
+  recorder_->record_sample(sample);
 
-  const Estimate& e = tracker_.update(s.imu);
+  const Estimate& e = tracker_.update(sample);
   if (e.status & kStatusRejected) return;
-  resume_pending_ = false;
   ++samples_;
   latest_ = e;
   latest_.q = tare_inverse_ * e.q;
+  if (placed.placement == DeviceTimeline::Placement::rebased ||
+      placed.placement == DeviceTimeline::Placement::restarted) {
+    latest_.status |= kStatusTimeRebased;
+  }
   have_estimate_ = true;
 
   // Rate measured over the last second of host time.
@@ -178,10 +186,10 @@ void Daemon::on_sample(const DeviceSample& s) {
 
   if (bias_.pending_start) {
     bias_.pending_start = false;
-    bias_.rest.emplace(TimeWindow{s.imu.t_s, s.imu.t_s + config_.bias_rest_s});
+    bias_.rest.emplace(TimeWindow{sample.t_s, sample.t_s + config_.bias_rest_s});
   }
   if (bias_.rest) {
-    bias_.rest->add(s.imu);
+    bias_.rest->add(sample);
     if (bias_.rest->past_window()) finish_bias();
   }
   broadcast();
@@ -236,7 +244,9 @@ Reply Daemon::timing_report() const {
           {"by_bytes", timing_.times_by_bytes()},
           {"missing_periods", clock.counters().missing_periods},
           {"pauses", clock.counters().pauses},
-          {"late_reads", clock.counters().late_reads}};
+          {"late_reads", clock.counters().late_reads},
+          {"discontinuities", timeline_.discontinuities()},
+          {"last_discontinuity_s", timeline_.last_discontinuity_s()}};
 }
 
 std::string Daemon::device_report() const {
@@ -267,6 +277,7 @@ std::string Daemon::device_report() const {
             {"gaps", t.gaps}}},
           {"clients", server_->clients().size()},
           {"refused_clients", server_->refused_clients()},
+          {"stalled_clients", server_->stalled_clients()},
           {"dropped_lines", server_->dropped_lines()},
           {"recording", recorder_->report()},
           {"timing", timing_report()}};
@@ -318,11 +329,9 @@ void Daemon::handle_request(ClientConnection& client, std::string_view line) {
 }
 
 void Daemon::warn_about_stream(double now) {
-  const std::string warning =
-      health_.check(now,
-                    {connection_bytes_, decoder_->counters(), connection_samples_,
-                     connection_out_of_order_, tracker_.counters()},
-                    config_.protocol);
+  const std::string warning = health_.check(
+      now, {connection_bytes_, decoder_->counters(), connection_samples_, tracker_.counters()},
+      config_.protocol);
   const bool decoding = decoder_->counters().frames > 0;
   if (!warning.empty()) {
     std::string hint;
@@ -337,6 +346,14 @@ void Daemon::warn_about_stream(double now) {
     if (!decoding) sniffer_.reset();  // said: its decoders are no longer needed
   }
   if (decoding) sniffer_.reset();
+  if (timeline_.discontinuities() != discontinuities_logged_) {
+    spdlog::warn(
+        "{}: the device's time jumped {} times since the last report (the last by {} s): "
+        "re-based, the estimate goes on (?DEVICE timing)",
+        config_.device, timeline_.discontinuities() - discontinuities_logged_,
+        timeline_.last_discontinuity_s());
+    discontinuities_logged_ = timeline_.discontinuities();
+  }
 }
 
 int Daemon::run() {
@@ -380,7 +397,8 @@ int Daemon::run() {
       handle_request(c, line);
     });
     for (auto& c : server_->clients()) {
-      if (c->has_output()) c->flush();  // estimates queued by this round's samples, sent now
+      // Estimates queued by this round's samples, sent now (a blocked one when poll says so).
+      if (c->has_output() && !c->blocked()) c->flush();
     }
     now = host_monotonic_s();
     if (now - last_flush_s_ >= config_.flush_interval_s) {

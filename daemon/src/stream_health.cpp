@@ -40,15 +40,12 @@ std::string StreamHealth::check(double now_s, const StreamCounts& c, std::string
       (c.tracker.rejected_non_finite - tracker_at_connect_.rejected_non_finite) +
       (c.tracker.rejected_implausible - tracker_at_connect_.rejected_implausible) +
       (c.tracker.rejected_time - tracker_at_connect_.rejected_time);
-  const std::uint64_t dropped = c.out_of_order + refused;
   if (!warned_dropped_ && c.samples >= 100 &&
-      static_cast<double>(dropped) > kNotableShare * static_cast<double>(c.samples)) {
+      static_cast<double>(refused) > kNotableShare * static_cast<double>(c.samples)) {
     warned_dropped_ = true;
-    return percent(dropped, c.samples) +
-           " of the samples were dropped: " + std::to_string(c.out_of_order) +
-           " whose device time did not advance, " + std::to_string(refused) +
-           " refused by the tracker (not finite, beyond any IMU's range, or time not after the "
-           "previous); counted in ?DEVICE";
+    return percent(refused, c.samples) +
+           " of the samples were refused by the tracker (not finite, beyond any IMU's range, or "
+           "time not after the previous); counted in ?DEVICE";
   }
   return {};
 }

@@ -237,6 +237,7 @@ void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
   const std::size_t listed = fds.size() - first - 1;
   std::vector<char>& gone = gone_;  // reused: no allocation per round of the loop
   gone.assign(clients_.size(), 0);
+  const double now = steady_seconds();
   for (std::size_t i = 0; i < listed && i < clients_.size(); ++i) {
     const short ev = fds[first + 1 + i].revents;
     ClientConnection& c = *clients_[i];
@@ -245,7 +246,14 @@ void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
     } else if (ev & (POLLHUP | POLLERR | POLLNVAL)) {
       gone[i] = 1;
     }
-    if (!gone[i] && !c.flush()) gone[i] = 1;
+    if (ev & POLLOUT) c.unblock();
+    // A blocked socket is not tried again until poll says it takes bytes: with hundreds of
+    // clients that do not read, trying each on every round was most of the loop's time.
+    if (!gone[i] && !c.blocked() && !c.flush()) gone[i] = 1;
+    if (!gone[i] && c.stalled_for(now) > stall_limit_s_) {
+      ++stalled_clients_;
+      gone[i] = 1;
+    }
   }
   for (std::size_t i = clients_.size(); i-- > 0;) {
     if (gone[i]) {

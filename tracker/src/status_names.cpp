@@ -21,7 +21,8 @@ std::string status_names(std::uint32_t status) {
                 {kStatusMagRejected, "mag_rejected"},
                 {kStatusMagReferenceReset, "mag_reference_reset"},
                 {kStatusRejectedImplausible, "rejected_implausible"},
-                {kStatusStateRestored, "state_restored"}};
+                {kStatusStateRestored, "state_restored"},
+                {kStatusTimeRebased, "time_rebased"}};
   std::string words;
   std::uint32_t known = 0;
   for (const auto& n : kNames) {

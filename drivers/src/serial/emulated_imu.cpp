@@ -203,6 +203,9 @@ EmulatorCounters EmulatedImu::run(const std::atomic<bool>& stop) {
       }
       ImuSample shifted = sample;
       shifted.t_s = played_s + sample.t_s - t0;
+      if (options_.clock_jump_at_s && shifted.t_s >= *options_.clock_jump_at_s) {
+        shifted.t_s += options_.clock_jump_s;
+      }
       bytes.clear();
       encoder_->encode(shifted, bytes);
       if (options_.keep_true_times) true_times_s_.push_back(due);

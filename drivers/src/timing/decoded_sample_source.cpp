@@ -26,13 +26,14 @@ void DecodedSampleSource::on_sample(const DeviceSample& s) {
     untimed_ = true;  // reported by next(): the decoder's feed() must not be thrown through
     return;
   }
-  if (has_previous_ && !(s.imu.t_s > previous_t_s_)) {
-    ++out_of_order_;
-    return;
-  }
-  has_previous_ = true;
-  previous_t_s_ = s.imu.t_s;
+  // Host-timed samples are their own arrivals; without receive times only the order is checked.
+  const double arrival_s = s.imu.time_source == TimeSource::host ? s.imu.t_s
+                           : has_receive_times_                  ? chunk_arrival_s_
+                                                                 : HUGE_VAL;
+  const DeviceTimeline::Placed placed = timeline_.place(s.imu.t_s, arrival_s);
+  if (placed.placement == DeviceTimeline::Placement::dropped) return;
   fed_.push_back(s.imu);
+  fed_.back().t_s = placed.t_s;
 }
 
 bool DecodedSampleSource::next(ImuSample& sample) {
@@ -51,6 +52,7 @@ bool DecodedSampleSource::next(ImuSample& sample) {
     if (r.status == ReadResult::data) {
       const auto bytes = std::span(chunk_).first(r.bytes);
       fed_.clear();
+      chunk_arrival_s_ = r.host_time_s;
       if (has_receive_times_) {
         timing_.feed(*decoder_, bytes, r.host_time_s, *this);
       } else {

@@ -1,7 +1,9 @@
-// One client of the stream server. Its output buffer grows as needed up to a bound: when a client
-// does not read, the oldest whole lines are dropped (and counted) to make room, so a slow client
-// can never stall the loop or the other clients, and what it does read is always whole lines. Its
-// input buffer is bounded too: a line longer than that is refused with an ERROR.
+// One client of the stream server. Its output is a ring of bytes that grows as needed up to a
+// bound: when a client does not read, the oldest whole lines are dropped (and counted) to make
+// room, each drop costing the length of the line, not of the buffer, so a slow client can never
+// stall the loop or the other clients, and what it does read is always whole lines. A client
+// whose socket takes nothing for long (stalled_for) is for the server to close. Its input buffer is
+// bounded too: a line longer than that is refused with an ERROR.
 #pragma once
 
 #include <cstddef>
@@ -25,9 +27,15 @@ class ClientConnection {
   int fd() const { return fd_; }
   /// Queues a whole line (ending in '\n'), dropping the oldest unsent lines if it does not fit.
   void enqueue(std::string_view line);
-  bool has_output() const { return head_ < tail_; }
-  /// Writes what the socket takes now; false if the client is gone.
+  bool has_output() const { return size_ > 0 || !rest_of_line_.empty(); }
+  /// Writes what the socket takes now; false if the client is gone. When the socket took less
+  /// than all, the client is blocked until the socket is writable again (unblock()).
   bool flush();
+  bool blocked() const { return blocked_; }
+  void unblock() { blocked_ = false; }
+  /// How long output has waited without the socket taking a byte, s (0 with none waiting), at
+  /// now_s on the steady clock.
+  double stalled_for(double now_s) const { return has_output() ? now_s - progress_s_ : 0.0; }
   /// Reads what arrived; calls on_line for each complete line. false if the client closed.
   template <typename OnLine>
   bool receive(OnLine&& on_line);
@@ -44,11 +52,20 @@ class ClientConnection {
 
  private:
   bool read_some(char* buffer, std::size_t size, std::size_t& got);
+  /// The length of the unsent line that starts at the i-th unsent byte, its newline included.
+  std::size_t line_length(std::size_t i) const;
+  void copy_out(std::size_t n, char* to) const;  ///< the first n unsent bytes of the ring
+  void consume(std::size_t n);                   ///< the first n unsent bytes are gone
+  void grow(std::size_t needed);
+  void drop_oldest_line();
 
   int fd_;
-  std::vector<char> output_;
-  std::size_t head_ = 0, tail_ = 0;  ///< unsent bytes are output_[head_, tail_)
-  bool head_line_started_ = false;   ///< part of the first unsent line has been sent already
+  std::vector<char> ring_;
+  std::size_t head_ = 0, size_ = 0;  ///< the unsent bytes: size_ from ring_[head_] on, wrapping
+  bool head_line_started_ = false;   ///< part of the ring's first line has been sent already
+  std::string rest_of_line_;         ///< the unsent rest of a line being sent, before the ring
+  bool blocked_ = false;
+  double progress_s_ = 0.0;  ///< when output last started waiting or the socket last took some
   std::string input_;
   bool discarding_long_line_ = false;
   std::uint64_t dropped_lines_ = 0;

@@ -28,6 +28,7 @@
 #include "imutrack/drivers/protocols/protocol_guess.hpp"
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/drivers/timing/clockless_timing.hpp"
+#include "imutrack/drivers/timing/device_timeline.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
@@ -93,20 +94,20 @@ class Daemon final : private SampleSink {
   Estimate latest_;
   bool have_estimate_ = false;
   Eigen::Quaterniond tare_inverse_ = Eigen::Quaterniond::Identity();
-  double previous_sample_t_s_ = 0.0;
-  bool have_previous_sample_ = false;
-  bool resume_pending_ = false;  ///< the next sample follows a reconnect
+  /// The device's times made continuous (a clock reset or jump re-bases them, see there).
+  DeviceTimeline timeline_;
+  double chunk_arrival_s_ = 0.0;  ///< when the chunk being decoded arrived, host monotonic s
+  std::uint64_t discontinuities_logged_ = 0;  ///< the timeline's count at the last warning
   bool ever_connected_ = false;
 
   std::uint64_t reconnects_ = 0;
   std::uint64_t samples_ = 0;
-  std::uint64_t out_of_order_ = 0;
+  std::uint64_t out_of_order_ = 0;  ///< left out: a device time a little behind the previous
   StreamHealth health_;
   /// Until the first frame decodes: what the bytes look like, for the wrong-protocol warning.
   std::unique_ptr<ProtocolSniffer> sniffer_;
-  std::uint64_t connection_bytes_ = 0;         ///< received since the device was opened
-  std::uint64_t connection_samples_ = 0;       ///< with a rate, since then
-  std::uint64_t connection_out_of_order_ = 0;  ///< dropped as out of order, since then
+  std::uint64_t connection_bytes_ = 0;    ///< received since the device was opened
+  std::uint64_t connection_samples_ = 0;  ///< with a rate, since then
   double next_open_attempt_s_ = 0.0;
   double backoff_s_ = 0.1;
   std::string last_open_error_;

@@ -24,6 +24,9 @@ struct DaemonConfig {
   /// Most clients connected at once; one more is told so and closed. Each costs a few hundred
   /// bytes idle, at most 256 KiB when it does not read (ClientConnection::kOutputBytes).
   std::size_t max_clients = 256;
+  /// A client that has read nothing for this long while estimates waited for it is closed, s
+  /// (its ?DEVICE count: stalled_clients); until then it loses its oldest lines.
+  double client_stall_s = 10.0;
   /// Permission bits of a Unix socket, whatever the umask: owner and group may connect (and so
   /// ?TARE or ?BIAS for everyone); 0666 opens it to every local user.
   unsigned socket_mode = 0660;

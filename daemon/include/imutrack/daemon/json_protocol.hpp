@@ -29,7 +29,8 @@ namespace imutrack::daemon {
 
 inline constexpr int kProtocolMajor = 1;
 /// 1: ATT/POLL gained bias_sigma, inclination_error, heading_error. 2: ... and scale_error.
-inline constexpr int kProtocolMinor = 2;
+/// 3: DEVICE gained stalled_clients, timing.discontinuities and timing.last_discontinuity_s.
+inline constexpr int kProtocolMinor = 3;
 
 struct Request {
   enum Kind { watch, poll, device, tare, bias } kind = poll;

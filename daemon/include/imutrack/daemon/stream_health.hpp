@@ -3,8 +3,8 @@
 // drop, skip or refusal is silent:
 // - bytes arrive but no frame decodes for a few seconds: the wrong protocol, baud or layout;
 // - more than 1% of the bytes skipped by the decoder: line noise, or a baud rate off;
-// - more than 1% of the samples dropped: out of order (a device clock not advancing) or
-//   refused by the tracker (not finite, implausible, time not after the previous one).
+// - more than 1% of the samples refused by the tracker (not finite, implausible, time not after
+//   the previous one).
 #pragma once
 
 #include <cstdint>
@@ -17,11 +17,10 @@
 namespace imutrack::daemon {
 
 struct StreamCounts {
-  std::uint64_t bytes = 0;         ///< received on this connection
-  DecoderCounters decoder;         ///< this connection's decoder
-  std::uint64_t samples = 0;       ///< with a rate, delivered by the decoder
-  std::uint64_t out_of_order = 0;  ///< dropped: device time not after the previous sample's
-  TrackerCounters tracker;         ///< over the daemon's life
+  std::uint64_t bytes = 0;    ///< received on this connection
+  DecoderCounters decoder;    ///< this connection's decoder
+  std::uint64_t samples = 0;  ///< with a rate, delivered by the decoder
+  TrackerCounters tracker;    ///< over the daemon's life
 };
 
 class StreamHealth {

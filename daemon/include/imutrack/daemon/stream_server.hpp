@@ -46,6 +46,10 @@ class StreamServer {
   std::vector<std::unique_ptr<ClientConnection>>& clients() { return clients_; }
   std::uint64_t dropped_lines() const;  ///< over all clients, current and past
   std::uint64_t refused_clients() const { return refused_clients_; }  ///< over the limit
+  /// A client whose socket has taken nothing for longer than this, s, while output waited for
+  /// it, is closed (default 10 s: a reader that is alive takes something well within that).
+  void set_stall_limit(double seconds) { stall_limit_s_ = seconds; }
+  std::uint64_t stalled_clients() const { return stalled_clients_; }  ///< closed for it
 
  private:
   void accept_clients();
@@ -62,6 +66,8 @@ class StreamServer {
   std::size_t max_clients_;
   std::vector<std::unique_ptr<ClientConnection>> clients_;
   std::uint64_t refused_clients_ = 0;
+  double stall_limit_s_ = 10.0;
+  std::uint64_t stalled_clients_ = 0;
   /// Out of descriptors (EMFILE, ENFILE) or memory: the listening socket stays readable, so
   /// accepting pauses until then (steady-clock seconds) instead of spinning, and says so at most
   /// once every kResourceLogInterval_s.

@@ -33,6 +33,10 @@ enum StatusFlag : std::uint32_t {
   /// a last resort): the last good orientation and bias were restored, and the drift correction
   /// started anew from them
   kStatusStateRestored = 1u << 13,
+  /// the device's time jumped (a clock reset, a wrap, a glitch, a non-finite time): this sample
+  /// was placed one sample period after the previous one and the times after it follow from
+  /// there. Set by the stream's timeline (drivers' DeviceTimeline), not by the tracker.
+  kStatusTimeRebased = 1u << 14,
 };
 
 inline constexpr std::uint32_t kStatusRejected =

@@ -34,6 +34,11 @@ struct EmulatorOptions {
   std::optional<double> disconnect_after_s;  ///< unplug after this long (wall clock, seconds)
   double reconnect_after_s = 1.0;            ///< and replug after this pause (seconds)
   unsigned seed = 1;  ///< for the fault injection and the jitter, so runs repeat
+  /// The device's clock jumps once, by clock_jump_s, at this time of its stream, s (a brown-out
+  /// that restarts it: clock_jump_s = −clock_jump_at_s; a glitch forward: a day). Only the times
+  /// sent change: the samples still come when due.
+  std::optional<double> clock_jump_at_s;
+  double clock_jump_s = 0.0;
 
   // Delivery like real hardware (all off by default: each sample written when due).
   double crystal_ppm = 0.0;        ///< the sensor's clock runs this fast (parts per million)

@@ -1,9 +1,10 @@
 // Samples decoded from a byte source: a raw capture or plain dump offline, for `decode` and
 // `replay --protocol`. Only samples with a rate reach the caller. A device without a clock gets
 // its times from the capture's receive times as the daemon gives them (ClocklessTiming), then
-// refined with the arrivals after each sample too (TwoSidedTimes: offline, nothing waits). A sample
-// whose device time does not advance (real Xsens streams interleave messages slightly out of
-// order) is dropped and counted.
+// refined with the arrivals after each sample too (TwoSidedTimes: offline, nothing waits). Device
+// times go through the same DeviceTimeline as the daemon's: a sample slightly out of order (real
+// Xsens streams interleave messages so) is dropped and counted, a clock that jumps or restarts is
+// re-based and counted.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include "imutrack/drivers/protocols/decoder.hpp"
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/drivers/timing/clockless_timing.hpp"
+#include "imutrack/drivers/timing/device_timeline.hpp"
 #include "imutrack/drivers/timing/two_sided_times.hpp"
 #include "imutrack/logs/sample_source.hpp"
 
@@ -33,7 +35,9 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
 
   const DecoderCounters& decoder_counters() const { return decoder_->counters(); }
   std::string mag_unit() const { return std::string(decoder_->mag_unit()); }
-  std::uint64_t out_of_order() const { return out_of_order_; }
+  std::uint64_t out_of_order() const { return timeline_.dropped(); }
+  /// Jumps of the device's clock that re-based its times (DeviceTimeline).
+  std::uint64_t time_discontinuities() const { return timeline_.discontinuities(); }
   std::uint64_t without_gyro() const { return without_gyro_; }
   const SampleClock& clock() const { return timing_.clock(); }
   const ByteSource& bytes() const { return *bytes_; }
@@ -52,9 +56,8 @@ class DecodedSampleSource final : public SampleSource, private SampleSink {
   std::size_t next_ready_ = 0;
   bool ended_ = false;
   bool untimed_ = false;  ///< a host-timed sample came from a source without receive times
-  bool has_previous_ = false;
-  double previous_t_s_ = 0.0;
-  std::uint64_t out_of_order_ = 0;
+  DeviceTimeline timeline_;
+  double chunk_arrival_s_ = 0.0;  ///< the receive time of the chunk being decoded
   std::uint64_t without_gyro_ = 0;
 };
 
