@@ -1,5 +1,6 @@
 // imutrack: IMU orientation tracking. Each subcommand is added by its own file.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -14,6 +15,7 @@
 #include "demo_command.hpp"
 #include "emulate_command.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_file.hpp"
 #include "imutrack/version.hpp"
 #include "ports_command.hpp"
 #include "probe_command.hpp"
@@ -21,7 +23,21 @@
 #include "run_command.hpp"
 #include "watch_command.hpp"
 
+namespace {
+
+// A replay, decode or calibration stopped by ^C or a TERM leaves no temporary behind (the
+// commands that stop cleanly on these signals, run, capture, emulate and demo, set their own).
+void remove_temporaries_and_end(int signal_number) {
+  imutrack::remove_output_temporaries();
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::signal(SIGINT, remove_temporaries_and_end);
+  std::signal(SIGTERM, remove_temporaries_and_end);
   CLI::App app{"imutrack: IMU orientation tracking on S³"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("imutrack ") + imutrack::kVersion);

@@ -225,7 +225,8 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "between estimates, instead of at every sample");
   cmd->add_option("--rate", o.rate_hz,
                   "Write the orientation on a regular grid at this rate, Hz (the multiples of "
-                  "1/rate within the log), by slerp between estimates, instead of at every sample")
+                  "1/rate within the log), by slerp between estimates, instead of at every sample; "
+                  "at most 10 times the log's own rate")
       ->check(cli::positive_number);
   cmd->add_option("--format", args->format,
                   "Output format: csv (the columns above), jsonl (one JSON object per line), tum "

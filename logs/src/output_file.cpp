@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -30,7 +32,41 @@ mode_t mode_for(const std::string& path) {
   return 0666 & ~mask;
 }
 
+// The temporaries open now, for remove_output_temporaries() in a signal handler: fixed slots (a
+// handler may not allocate), each claimed by a compare-exchange and published once its path is in.
+constexpr int kTrackedTemporaries = 64;
+enum SlotState : int { kFree, kClaimed, kPublished };
+struct TrackedTemporary {
+  std::atomic<int> state{kFree};
+  char path[PATH_MAX];
+};
+TrackedTemporary g_temporaries[kTrackedTemporaries];
+
+int track_temporary(const std::string& path) {
+  if (path.size() >= PATH_MAX) return -1;
+  for (int i = 0; i < kTrackedTemporaries; ++i) {
+    int expected = kFree;
+    if (g_temporaries[i].state.compare_exchange_strong(expected, kClaimed)) {
+      std::memcpy(g_temporaries[i].path, path.c_str(), path.size() + 1);
+      g_temporaries[i].state.store(kPublished);
+      return i;
+    }
+  }
+  return -1;  // more open at once than slots: that one is only removed by its owner
+}
+
+void untrack_temporary(int& slot) {
+  if (slot >= 0) g_temporaries[slot].state.store(kFree);
+  slot = -1;
+}
+
 }  // namespace
+
+void remove_output_temporaries() noexcept {
+  for (TrackedTemporary& t : g_temporaries) {
+    if (t.state.load() == kPublished) ::unlink(t.path);
+  }
+}
 
 std::string numbered_path(const std::string& path, int n) {
   const std::size_t slash = path.rfind('/');
@@ -77,10 +113,12 @@ OutputFile::OutputFile(std::string path, OutputMode mode) : path_(std::move(path
   fd_ = ::mkostemp(pattern.data(), O_CLOEXEC);
   if (fd_ < 0) throw IoError::in_file(path_, errno_text("cannot write (a file in its folder)"));
   temporary_ = pattern;
+  tracked_ = track_temporary(temporary_);
   if (::fchmod(fd_, mode_for(path_)) != 0) {
     const std::string message = errno_text("cannot set the mode of its temporary file");
     ::close(std::exchange(fd_, -1));
     ::unlink(temporary_.c_str());
+    untrack_temporary(tracked_);
     throw IoError::in_file(path_, message);
   }
 }
@@ -88,12 +126,14 @@ OutputFile::OutputFile(std::string path, OutputMode mode) : path_(std::move(path
 OutputFile::OutputFile(OutputFile&& other) noexcept
     : path_(std::move(other.path_)),
       temporary_(std::move(other.temporary_)),
-      fd_(std::exchange(other.fd_, -1)) {}
+      fd_(std::exchange(other.fd_, -1)),
+      tracked_(std::exchange(other.tracked_, -1)) {}
 
 OutputFile::~OutputFile() {
   if (fd_ < 0 || fd_ == STDOUT_FILENO) return;
   ::close(fd_);
   if (!temporary_.empty()) ::unlink(temporary_.c_str());
+  untrack_temporary(tracked_);
 }
 
 void OutputFile::write_all(std::string_view data) {
@@ -114,14 +154,16 @@ void OutputFile::commit() {
   if (::close(fd) != 0) {
     const std::string message = errno_text("close failed");
     if (!temporary_.empty()) ::unlink(temporary_.c_str());
+    untrack_temporary(tracked_);
     throw IoError::in_file(path_, message);
   }
   if (temporary_.empty()) return;
-  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    const std::string message = errno_text("cannot replace");
-    ::unlink(temporary_.c_str());
-    throw IoError::in_file(path_, message);
-  }
+  // Untracked after the rename: a signal in between only unlinks a name that is gone.
+  const bool renamed = ::rename(temporary_.c_str(), path_.c_str()) == 0;
+  const std::string message = renamed ? "" : errno_text("cannot replace");
+  if (!renamed) ::unlink(temporary_.c_str());
+  untrack_temporary(tracked_);
+  if (!renamed) throw IoError::in_file(path_, message);
   temporary_.clear();
 }
 

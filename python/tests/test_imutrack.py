@@ -146,3 +146,15 @@ def test_replay_writes_the_formats_and_plots_of_the_command_line(tmp_path):
     assert len(rows) > 100 and {"t_s", "q", "yaw_deg"} <= set(rows[0])
     assert all(abs(b["t_s"] - a["t_s"] - 0.1) < 1e-9 for a, b in zip(rows, rows[1:]))
     assert svg.read_text().startswith("<?xml")
+
+
+def test_a_replay_with_no_answer_or_a_rate_too_fine_leaves_no_output(tmp_path):
+    one = tmp_path / "one.csv"
+    one.write_text("t_s,gx,gy,gz\n0,0,0,0\n")
+    out, svg = tmp_path / "out.csv", tmp_path / "out.svg"
+    with pytest.raises(OSError, match="nothing integrated"):
+        imutrack.replay(str(one), output=str(out), svg=str(svg))
+    trial = BROAD / f"{TRIALS[0]}.csv.gz"
+    with pytest.raises(ValueError, match="more than 10 times the log's own rate"):
+        imutrack.replay(str(trial), output=str(out), rate_hz=1e9)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv"]

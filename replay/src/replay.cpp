@@ -1,5 +1,6 @@
 #include "imutrack/replay/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -160,6 +161,23 @@ void check_mode_has_readings(const ReplayOptions& options, const ImuSample& firs
   }
 }
 
+// --rate: a grid finer than the log's own rate only interpolates, and one far finer fills a disk
+// (1 GHz over an hour of log is a petabyte): it may hold this many rows per sample of the log,
+// on average over what has been read, after the first kRowsBeforeTheRateBound rows.
+constexpr std::uint64_t kMostRowsPerSample = 10;
+constexpr std::uint64_t kRowsBeforeTheRateBound = 10000;
+
+std::string rate_beyond_bound(const ReplayOptions& options, const ReplayReport& report, double t_s,
+                              std::uint64_t samples) {
+  const double own_rate_hz =
+      static_cast<double>(samples - 1) / std::max(t_s - report.first_t_s, 1e-9);
+  return "--rate: " + format_shortest(options.rate_hz) + " Hz is more than " +
+         std::to_string(kMostRowsPerSample) + " times the log's own rate (about " +
+         format_shortest(std::round(own_rate_hz)) + " Hz so far): at most " +
+         format_shortest(static_cast<double>(kMostRowsPerSample) * std::round(own_rate_hz)) +
+         " Hz for this log";
+}
+
 }  // namespace
 
 std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
@@ -267,6 +285,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   std::int64_t grid_k = 0;
   const auto grid_time = [&](std::int64_t k) { return static_cast<double>(k) / options.rate_hz; };
   bool first = true;
+  std::uint64_t consumed = 0;  // estimates
   const auto consume = [&](const Estimate& e, TrackingMode mode) {
     if (e.status & kStatusRejected) return;
     if (first) {
@@ -292,8 +311,12 @@ ReplayReport run_replay(const ReplayOptions& options) {
                  e.bias_rad_s.y() * 1e3, e.bias_rad_s.z() * 1e3},
                 e.status);
     }
+    ++consumed;
     if (gridded) {
       while (query_pending && query_t <= resampler.newest_t()) {
+        if (report.rows_written >= kMostRowsPerSample * consumed + kRowsBeforeTheRateBound) {
+          throw std::invalid_argument(rate_beyond_bound(options, report, e.t_s, consumed));
+        }
         if (writer) writer->write(resampler.at(query_t));
         ++report.rows_written;
         query_t = grid_time(++grid_k);
@@ -340,12 +363,16 @@ ReplayReport run_replay(const ReplayOptions& options) {
     ++report.rows_written;
     query_pending = queries->next(query_t);
   }
-  if (writer) writer->close();
   report.cut_last_row = reader->cut_last_row();
   report.columns_note = reader->columns_note();
+  // A run that integrated nothing has no answer to write: its outputs are abandoned (what was
+  // at their paths stays), and the caller says why (why_nothing_integrated).
+  const bool answered = why_nothing_integrated(options, report).empty();
+  if (writer && answered) writer->close();
 
   if (scorer) report.score = scorer->take();
-  if (plot) write_file_replacing(options.svg_path, plot->svg(plot_title(options, report)));
+  if (plot && answered)
+    write_file_replacing(options.svg_path, plot->svg(plot_title(options, report)));
   return report;
 }
 

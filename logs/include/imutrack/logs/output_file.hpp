@@ -4,8 +4,10 @@
 // - replace: a command's output (replay -o, decode -o, calibrate -o, allan's files). The bytes go
 //   to a temporary file in the same folder, renamed over the path by commit() once complete. A
 //   run that fails before commit() leaves the path as it was (absent, or the previous file), and
-//   never a half file: the temporary is removed. (A kill -9 leaves the temporary, named
-//   .NAME.tmp-XXXXXX, beside it; the path is still untouched.)
+//   never a half file: the temporary is removed. A signal that ends the process removes it too,
+//   when the program's handler calls remove_output_temporaries() (imutrack's does, for SIGINT and
+//   SIGTERM). (A kill -9 leaves the temporary, named .NAME.tmp-XXXXXX, beside it; the path is
+//   still untouched.)
 // - new_file: a recording (run --record, --capture, capture -o). Rows must reach the disk as they
 //   come, so there is no temporary; instead an existing file is never opened: if the path is
 //   taken, the first free name of STEM.1.EXT, STEM.2.EXT, ... is used, so a restart or a SIGHUP
@@ -53,7 +55,12 @@ class OutputFile {
   std::string path_;
   std::string temporary_;  ///< replace mode: where the bytes go until commit()
   int fd_ = -1;
+  int tracked_ = -1;  ///< its slot among the temporaries remove_output_temporaries() knows
 };
+
+/// Removes every replace output's temporary file that is open now. Async-signal-safe: for a
+/// handler of SIGINT or SIGTERM, before the process ends. The first 64 open at once are known.
+void remove_output_temporaries() noexcept;
 
 /// Writes text to path in replace mode (temporary, then rename). Throws IoError.
 void write_file_replacing(const std::string& path, std::string_view text);
