@@ -10,6 +10,7 @@ imutrack_library(calibration
   src/accel_pose_fit.cpp
   src/gyro_pose_fit.cpp
   src/multi_position_calibration.cpp
-  src/mag_fit.cpp)
+  src/mag_fit.cpp
+  src/rest_check.cpp)
 target_link_libraries(imutrack_calibration PUBLIC imutrack::tracker imutrack::logs
                       PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

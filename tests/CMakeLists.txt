@@ -39,6 +39,7 @@ add_executable(imutrack_tests
   stream_health_test.cpp
   device_timeline_test.cpp
   client_connection_test.cpp
+  rest_check_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp
   json_protocol_test.cpp

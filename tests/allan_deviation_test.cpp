@@ -85,9 +85,19 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
     }
     w.close();
   }
-  const auto r = testing::run_imutrack("allan " + log + " -o " + dir.file("adev.csv") + " --svg " +
-                                       dir.file("adev.svg") + " --kalibr " + dir.file("imu.yaml"));
+  const std::string outputs = " -o " + dir.file("adev.csv") + " --svg " + dir.file("adev.svg") +
+                              " --kalibr " + dir.file("imu.yaml");
+  // White noise alone shows no random walk: Kalibr's file cannot be whole, and nothing is
+  // written unless --partial asks for it.
+  const auto whole = testing::run_imutrack("allan " + log + outputs);
+  EXPECT_EQ(whole.exit_code, 1);
+  EXPECT_NE(whole.err.find("--kalibr: gyroscope_random_walk: no axis's Allan deviation rises"),
+            std::string::npos)
+      << whole.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);  // the log
+  const auto r = testing::run_imutrack("allan " + log + outputs + " --partial");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("gyroscope_random_walk is .nan"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("100000 samples at 200 Hz"), std::string::npos) << r.out;
   const std::string csv = testing::read_file(dir.file("adev.csv"));
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "tau_s,gx,gy,gz,ax,ay,az");
@@ -102,6 +112,17 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  // Readings that never change have no noise to measure: every figure unfitted, and said so.
+  const auto constant = dir.write("constant.csv", [] {
+    std::string text = "t_s,gx,gy,gz,ax,ay,az\n";
+    for (int k = 0; k < 500; ++k) text += std::to_string(k * 0.01) + ",0,0,0,0,0,9.81\n";
+    return text;
+  }());
+  const auto c = testing::run_imutrack("allan " + constant + " --kalibr " + dir.file("c.yaml"));
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.err.find("az does not vary"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("accelerometer_noise_density"), std::string::npos) << c.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.yaml")));
   // Too short a log is refused with the reason.
   const auto short_log = dir.write("short.csv", "t_s,gx,gy,gz\n0,0,0,0\n1,0,0,0\n");
   const auto s = testing::run_imutrack("allan " + short_log);

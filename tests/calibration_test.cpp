@@ -1,6 +1,8 @@
 // Calibration: the gyro bias fit, static intervals, the calibration file, and their use by replay.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <random>
 
@@ -166,6 +168,36 @@ TEST(CalibrateCli, RefusesLogsWithoutARest) {
                                        " --window 100:200");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no rest found"), std::string::npos) << r.err;
+}
+
+// A steady turn fits as a bias to four decimals: 0.2 rad/s about the vertical was written as a
+// bias of 199.9995 mrad/s with exit 0. Refused with the reason and nothing written, whatever the
+// axis; --force writes it with a warning.
+TEST(CalibrateCli, ASteadyTurnIsNoRestAndWritesNothing) {
+  testing::TempDir dir;
+  for (const char* axis : {"z", "x"}) {
+    std::string text = "t_s,gx,gy,gz,ax,ay,az\n";
+    for (int k = 0; k < 3000; ++k) {
+      const double t = k * 0.01, turned = 0.2 * t, noise = 1e-3 * std::sin(k * 1.37);
+      const bool about_z = axis[0] == 'z';
+      text += std::to_string(t) + "," + std::to_string((about_z ? 0 : 0.2) + noise) + "," +
+              std::to_string(noise) + "," + std::to_string((about_z ? 0.2 : 0) - noise) + ",0," +
+              std::to_string(about_z ? 0 : 9.81 * std::sin(turned)) + "," +
+              std::to_string(about_z ? 9.81 : 9.81 * std::cos(turned)) + "\n";
+    }
+    const std::string log = dir.write(std::string("turn_") + axis + ".csv", text);
+    const std::string cal = dir.file("bias.json");
+    const auto r = testing::run_imutrack("calibrate bias " + log + " --window 0:30 -o " + cal);
+    EXPECT_EQ(r.exit_code, 1) << axis << ": " << r.out;
+    EXPECT_NE(r.err.find("not at rest in 0.000..29.990 s"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(cal)) << axis;
+    const auto forced =
+        testing::run_imutrack("calibrate bias " + log + " --window 0:30 --force -o " + cal);
+    EXPECT_EQ(forced.exit_code, 0) << forced.err;
+    EXPECT_NE(forced.err.find("(written: --force)"), std::string::npos) << forced.err;
+    EXPECT_TRUE(std::filesystem::exists(cal)) << axis;
+    std::filesystem::remove(cal);
+  }
 }
 
 TEST(CalibrateCli, ACorruptedSampleIsSkippedNotLearned) {

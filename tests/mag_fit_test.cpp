@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <random>
@@ -151,6 +153,35 @@ TEST(CalibrateMagCli, WritesTheMagSectionKeepingTheOthers) {
   const auto few = testing::run_imutrack("calibrate mag " + log + " --window 0:0.1");
   EXPECT_EQ(few.exit_code, 2);
   EXPECT_NE(few.err.find("the fit needs at least 20"), std::string::npos) << few.err;
+}
+
+// Readings that cannot determine a fit (all zero, constant, not finite) are refused with exit 1
+// and nothing written; so is x-io's sample, whose fit does not converge, unless --force.
+TEST(CalibrateMagCli, RefusesWhatCannotBeFittedAndWritesNothing) {
+  testing::TempDir dir;
+  const auto log_of = [&](const std::string& name, const std::string& field) {
+    std::string text = "t_s,gx,gy,gz,mx,my,mz\n";
+    for (int k = 0; k < 500; ++k) text += std::to_string(k * 0.01) + ",0,0,0," + field + "\n";
+    return dir.write(name, text);
+  };
+  const std::string cal = dir.file("mag.json");
+  for (const auto& [log, why] :
+       {std::pair{log_of("zero.csv", "0,0,0"), "every magnetometer reading is zero"},
+        std::pair{log_of("constant.csv", "20,5,-40"), "the magnetometer readings do not change"}}) {
+    const auto r = testing::run_imutrack("calibrate mag " + log + " -o " + cal);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("Residual"), std::string::npos) << "no solver dump: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(cal));
+  }
+  const std::string xio =
+      std::string(IMUTRACK_SOURCE_DIR) + "/recordings/xio_fusion/sensor_data.csv.gz";
+  const auto r = testing::run_imutrack("calibrate mag " + xio + " -o " + cal);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(cal));
+  EXPECT_EQ(testing::run_imutrack("calibrate mag " + xio + " --force -o " + cal).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(cal));
 }
 
 // The bundled recordings with a magnetometer: how much the field's norm spreads before and after.

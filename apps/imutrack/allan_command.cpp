@@ -9,6 +9,7 @@
 
 #include "cli_values.hpp"
 #include "imutrack/calibration/allan_report.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 
@@ -20,8 +21,31 @@ struct AllanArguments {
   std::string log, csv, svg, kalibr;
   std::string window;              ///< "T0:T1", seconds; empty: the whole log
   std::string rostopic = "/imu0";  ///< Kalibr's topic of the IMU
-  std::string columns;             ///< --columns: the log's layout; empty: by name
+  bool partial = false;  ///< write Kalibr's file even with figures the recording cannot give
+  std::string columns;   ///< --columns: the log's layout; empty: by name
 };
+
+// Kalibr takes every one of its four figures as measured: one this recording cannot give refuses
+// the run, unless --partial asks for the file with .nan in its place.
+void refuse_or_warn_unfitted(const AllanArguments& a, const KalibrNoiseModel& model,
+                             double longest_tau_s) {
+  std::string missing;
+  for (const std::string& key : model.unfitted) {
+    const bool walk = key.find("random_walk") != std::string::npos;
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "%s: no axis's Allan deviation %s within the %.3g s of cluster time this "
+                  "recording allows (record longer; or the readings do not vary)",
+                  key.c_str(), walk ? "rises at +1/2" : "falls at -1/2", longest_tau_s);
+    if (a.partial)
+      std::fprintf(stderr, "warning: %s: %s is .nan: %s\n", a.log.c_str(), key.c_str(), why);
+    missing += (missing.empty() ? "" : "; ") + std::string(why);
+  }
+  if (!missing.empty() && !a.partial) {
+    throw IoError::in_file(
+        a.log, "--kalibr: " + missing + "; nothing written (--partial writes the file with .nan)");
+  }
+}
 
 // Runs the command as its arguments say; the options above only fill them in.
 int run_allan(AllanArguments& a) {
@@ -63,20 +87,21 @@ int run_allan(AllanArguments& a) {
                 x.noise.angle_random_walk, x.noise.bias_instability, x.noise.tau_at_minimum_s,
                 x.noise.rate_random_walk);
   }
+  for (const auto& x : axes) {
+    if (x.noise.constant) {
+      std::fprintf(stderr, "warning: %s: %s does not vary: no noise to measure on it\n",
+                   a.log.c_str(), x.name.c_str());
+    }
+  }
+  // Kalibr's file first: one that cannot be complete refuses the run before anything is written.
+  std::optional<KalibrNoiseModel> model;
+  if (!a.kalibr.empty()) {
+    model = kalibr_imu_yaml(allan, a.log, a.rostopic);
+    refuse_or_warn_unfitted(a, *model, axes[0].curve.tau_s.back());
+  }
   if (!a.csv.empty()) write_file_replacing(a.csv, allan_curves_csv(allan));
   if (!a.svg.empty()) write_file_replacing(a.svg, allan_svg(axes, "Allan deviation of " + a.log));
-  if (!a.kalibr.empty()) {
-    const KalibrNoiseModel model = kalibr_imu_yaml(allan, a.log, a.rostopic);
-    for (const std::string& key : model.unfitted) {
-      std::fprintf(stderr,
-                   "warning: %s: %s is .nan: no axis's Allan deviation %s within the %.3g s of "
-                   "cluster time this recording allows (record longer)\n",
-                   a.log.c_str(), key.c_str(),
-                   key.find("random_walk") != std::string::npos ? "rises at +1/2" : "falls at -1/2",
-                   axes[0].curve.tau_s.back());
-    }
-    write_file_replacing(a.kalibr, model.yaml);
-  }
+  if (model) write_file_replacing(a.kalibr, model->yaml);
   return 0;
 }
 
@@ -93,6 +118,9 @@ std::function<int()> add_allan_command(CLI::App& app) {
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
   cmd->add_option("--rostopic", a->rostopic, "The IMU's topic in Kalibr's imu.yaml")
       ->default_val("/imu0");
+  cmd->add_flag("--partial", a->partial,
+                "--kalibr: write the file even when a figure cannot be measured from this "
+                "recording (as .nan); without it such a run writes nothing and exits 1");
   cmd->add_option("--window", a->window,
                   "Use only the samples in T0:T1 s (the rest within a longer log)");
 

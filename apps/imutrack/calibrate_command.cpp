@@ -11,7 +11,9 @@
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/gyro_bias_fit.hpp"
 #include "imutrack/calibration/median.hpp"
+#include "imutrack/calibration/rest_check.hpp"
 #include "imutrack/calibration/static_intervals.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/utc_time.hpp"
@@ -24,7 +26,25 @@ namespace {
 
 struct BiasArguments {
   std::string log, output, window, columns;
+  bool force = false;  ///< write the fit even where the samples were not a rest
 };
+
+// Each stretch of the rest must be one (rest_check.hpp): a steady turn fits as a bias.
+void check_rests(const BiasArguments& a, const std::vector<std::vector<ImuSample>>& stretches) {
+  for (const auto& stretch : stretches) {
+    const std::string why = why_not_at_rest(stretch);
+    if (why.empty()) continue;
+    char span[64];
+    std::snprintf(span, sizeof span, "%.3f..%.3f s", stretch.front().t_s, stretch.back().t_s);
+    if (a.force) {
+      std::fprintf(stderr, "warning: %s: not at rest in %s: %s (written: --force)\n", a.log.c_str(),
+                   span, why.c_str());
+      continue;
+    }
+    throw IoError::in_file(a.log, std::string("not at rest in ") + span + ": " + why +
+                                      "; nothing written (--force writes the fit all the same)");
+  }
+}
 
 // The sample period is measured, never assumed: the median interval of the log.
 double median_interval(const std::vector<ImuSample>& s) {
@@ -54,27 +74,31 @@ int calibrate_bias(const BiasArguments& a) {
   const std::vector<ImuSample> all =
       plausible_samples(cli::read_log_with_columns(a.log, a.columns).samples, a.log);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
-  std::vector<ImuSample> rest;
+  std::vector<std::vector<ImuSample>> stretches;
   std::string where;
   if (!a.window.empty()) {
     const TimeWindow w = cli::parse_time_window("--window", a.window);
+    stretches.emplace_back();
     for (const auto& s : all) {
-      if (w.contains(s.t_s)) rest.push_back(s);
+      if (w.contains(s.t_s)) stretches.back().push_back(s);
     }
     where = "in " + a.window + " s";
   } else {
     // The static intervals, with thresholds learned from the log's first 2 s (which must be still).
     const auto intervals = detect_static_intervals(all);
     for (const auto& iv : intervals) {
-      rest.insert(rest.end(), all.begin() + static_cast<std::ptrdiff_t>(iv.begin),
-                  all.begin() + static_cast<std::ptrdiff_t>(iv.end));
+      stretches.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(iv.begin),
+                             all.begin() + static_cast<std::ptrdiff_t>(iv.end));
     }
     where = "in " + std::to_string(intervals.size()) + " static intervals";
   }
+  std::vector<ImuSample> rest;
+  for (const auto& stretch : stretches) rest.insert(rest.end(), stretch.begin(), stretch.end());
   if (rest.size() < 20) {
     throw cli::UsageError(a.log + ": no rest found " + where +
                           ": record at least 10 s without moving, or give --window T0:T1");
   }
+  check_rests(a, stretches);
   const GyroBiasFit fit = fit_gyro_bias(rest, median_interval(all));
   if (!fit.bias_rad_s.allFinite() || !fit.noise_density_rad_s_sqrt_hz.allFinite()) {
     throw cli::UsageError(a.log + ": the bias fit gave no finite result; nothing written");
@@ -120,6 +144,9 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
                 "Use the samples in T0:T1 s (default: the static intervals found)");
   b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
   cli::add_columns_option(*b, bias->columns, false);
+  b->add_flag("--force", bias->force,
+              "Write the fit even when the samples do not look like a rest (a gyro whose "
+              "zero-rate offset is beyond 5 deg/s, with no magnetometer to tell it from a turn)");
   auto multipos = add_calibrate_multipos_command(*cmd);
   // (Not a structured binding: clang 14 cannot capture one.)
   const auto mag = add_calibrate_mag_command(*cmd);

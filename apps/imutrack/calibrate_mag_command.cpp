@@ -9,6 +9,7 @@
 #include "calibrate_command.hpp"
 #include "cli_values.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
+#include "imutrack/calibration/fit_refused.hpp"
 #include "imutrack/calibration/mag_fit.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/output_paths.hpp"
@@ -22,6 +23,7 @@ namespace {
 
 struct MagArguments {
   std::string log, output, window, columns;
+  bool force = false;  ///< write a fit that did not converge
 };
 
 int calibrate_mag(const MagArguments& a) {
@@ -49,9 +51,15 @@ int calibrate_mag(const MagArguments& a) {
     fit = fit_mag_calibration(readings);
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(a.log + ": " + e.what());
+  } catch (const FitRefused& e) {
+    throw IoError::in_file(a.log, std::string(e.what()) + "; nothing written");
   }
   if (!fit.bias.allFinite() || !fit.matrix.allFinite()) {
-    throw cli::UsageError(a.log + ": the magnetometer fit gave no finite result; nothing written");
+    throw IoError::in_file(a.log, "the magnetometer fit gave no finite result; nothing written");
+  }
+  if (!fit.converged && !a.force) {
+    throw IoError::in_file(a.log, "the magnetometer fit did not converge (" + fit.solver_message +
+                                      "); nothing written (--force writes it all the same)");
   }
   std::printf("hard iron (bias): %.4f, %.4f, %.4f (raw units)\n", fit.bias.x(), fit.bias.y(),
               fit.bias.z());
@@ -98,6 +106,7 @@ std::pair<CLI::App*, std::function<int()>> add_calibrate_mag_command(CLI::App& c
   cli::add_columns_option(*cmd, a->columns, false);
   cmd->add_option("-o,--output", a->output,
                   "Write the mag section into this calibration file (its other sections kept)");
+  cmd->add_flag("--force", a->force, "Write the fit even if the solver did not converge");
   return {cmd, [a]() { return calibrate_mag(*a); }};
 }
 

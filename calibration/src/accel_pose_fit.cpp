@@ -70,6 +70,7 @@ AccelPoseFit fit_accel_to_poses(const std::vector<Eigen::Vector3d>& pose_means_r
                              nullptr, p);
   }
   ceres::Solver::Options options;
+  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 200;
   options.function_tolerance = 1e-14;

@@ -62,6 +62,10 @@ NoiseParameters fit_noise_parameters(const AllanCurve& c) {
   NoiseParameters p{nan, nan, nan, nan};
   const std::size_t n = c.tau_s.size();
   if (n == 0) return p;
+  if (!(c.adev.front() >= kLeastAllanDeviation)) {
+    p.constant = true;
+    return p;
+  }
   // Local slope at point i, from its neighbours in log-log.
   const auto slope = [&](std::size_t i) {
     const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, n - 1);

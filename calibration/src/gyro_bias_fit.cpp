@@ -76,6 +76,7 @@ GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) 
                              new ceres::CauchyLoss(kCauchyScale), bias);
   }
   ceres::Solver::Options options;
+  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 50;
   ceres::Solver::Summary summary;

@@ -123,6 +123,7 @@ GyroPoseFit fit_gyro_to_poses(const std::vector<ImuSample>& samples,
     problem.AddResidualBlock(new TransitionCost(samples, tr, bias), nullptr, m.data());
   }
   ceres::Solver::Options options;
+  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 100;
   options.function_tolerance = 1e-14;

@@ -5,6 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "imutrack/calibration/fit_refused.hpp"
 
 namespace imutrack {
 
@@ -56,6 +59,29 @@ double spread_of_norms(const std::vector<Eigen::Vector3d>& readings, const Eigen
   return std::sqrt(std::max(0.0, sum2 / count - (sum / count) * (sum / count))) / radius;
 }
 
+// Readings that cannot be on an ellipsoid the fit could find: not finite, all zero, or all the
+// same (a sensor that did not turn, a magnetometer that reports a constant).
+void refuse_degenerate(const std::vector<Eigen::Vector3d>& readings) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& r : readings) {
+    if (!r.allFinite()) throw FitRefused("a magnetometer reading is not finite");
+    mean += r;
+  }
+  mean /= static_cast<double>(readings.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& r : readings) scatter += (r - mean) * (r - mean).transpose();
+  const double spread = std::sqrt(
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter / static_cast<double>(readings.size()))
+          .eigenvalues()[2]);
+  if (mean.norm() == 0 && spread == 0) throw FitRefused("every magnetometer reading is zero");
+  if (spread < kLeastMagSpread * mean.norm()) {
+    throw FitRefused("the magnetometer readings do not change (they spread by " +
+                     std::to_string(spread) + " about a mean of norm " +
+                     std::to_string(mean.norm()) +
+                     "): turn the sensor through many directions while recording");
+  }
+}
+
 }  // namespace
 
 MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
@@ -64,6 +90,7 @@ MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
                                 " magnetometer readings: the fit needs at least 20, turned "
                                 "through many directions");
   }
+  refuse_degenerate(readings);
   MagFit fit;
   fit.readings = readings.size();
   const Eigen::Vector3d centre = sphere_centre(readings);
@@ -82,14 +109,15 @@ MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
         new ceres::HuberLoss(kHuberShare * radius), bias, soft);
   }
   ceres::Solver::Options options;
+  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
   options.max_num_iterations = 100;
   options.function_tolerance = 1e-12;
   options.parameter_tolerance = 1e-12;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (summary.termination_type != ceres::CONVERGENCE) {
-    fit.warnings.push_back("the fit did not converge: " + summary.message);
-  }
+  fit.converged = summary.termination_type == ceres::CONVERGENCE;
+  fit.solver_message = summary.message;
+  if (!fit.converged) fit.warnings.push_back("the fit did not converge: " + summary.message);
   fit.bias = Eigen::Vector3d(bias[0], bias[1], bias[2]);
   fit.matrix = symmetric(soft);
 

@@ -32,10 +32,17 @@ struct NoiseParameters {
   double bias_instability;  ///< B, unit (gyro: rad/s)
   double rate_random_walk;  ///< K, unit/s/√Hz; NaN if the curve never rises at +½
   double tau_at_minimum_s;  ///< where the curve is lowest, seconds
+  /// The readings did not vary (the deviation at the shortest cluster time below
+  /// kLeastAllanDeviation): N, B and K are NaN, there being no noise to measure.
+  bool constant = false;
 };
 
+/// Below this, in the readings' SI unit, an Allan deviation is rounding, not noise: a sensor's
+/// quantisation alone is some 1e-6 rad/s or m/s² per sample.
+inline constexpr double kLeastAllanDeviation = 1e-12;
+
 /// Least-squares fits of the ±½ slopes over the points whose local slope is within 0.2 of them,
-/// and the minimum for B.
+/// and the minimum for B; all NaN (and `constant`) for readings that did not vary.
 NoiseParameters fit_noise_parameters(const AllanCurve& curve);
 
 }  // namespace imutrack

@@ -30,6 +30,8 @@ struct MagFit {
   /// readings u (1/3 for directions all round; near 0 when they lie in a plane).
   double coverage = 0.0;
   std::size_t readings = 0;
+  bool converged = false;             ///< the solver converged (else the fit is a guess)
+  std::string solver_message;         ///< what the solver said when it stopped
   std::vector<std::string> warnings;  ///< why the result might not be trusted
 };
 
@@ -37,7 +39,13 @@ struct MagFit {
 /// spread's): below it the fit warns that the turns missed a direction.
 inline constexpr double kMinMagCoverage = 1.0 / 9.0;
 
-/// Fits hard and soft iron to at least 20 finite readings. Throws std::invalid_argument for fewer.
+/// Readings whose spread (the largest standard deviation about their mean) is below this share
+/// of their mean's norm did not turn: a turn through 10° already spreads them by more.
+inline constexpr double kLeastMagSpread = 0.01;
+
+/// Fits hard and soft iron to at least 20 readings. Throws std::invalid_argument for fewer, and
+/// FitRefused for readings that cannot determine it (not finite, all zero, spread below
+/// kLeastMagSpread).
 MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings);
 
 }  // namespace imutrack
