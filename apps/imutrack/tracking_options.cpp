@@ -3,6 +3,7 @@
 #include <array>
 
 #include "cli_values.hpp"
+#include "imutrack/tracker/tracker_params_check.hpp"
 #include "number_validators.hpp"
 
 namespace imutrack::cli {
@@ -30,55 +31,8 @@ constexpr std::array<NumericOption, 6> kNumericOptions{{
      "... or whose dip angle departs this much from the learned one, degrees"},
 }};
 
-// Every number in DriftCorrectionParams, by its field name: `--drift NAME=VALUE` and the config
-// file's [drift] table reach the ones without a flag of their own.
-struct DriftField {
-  const char* name;
-  double DriftCorrectionParams::*field;
-};
-
-constexpr std::array<DriftField, 24> kDriftFields{{
-    {"tau_accel_s", &DriftCorrectionParams::tau_accel_s},
-    {"tau_mag_s", &DriftCorrectionParams::tau_mag_s},
-    {"correction_period_s", &DriftCorrectionParams::correction_period_s},
-    {"gravity_m_s2", &DriftCorrectionParams::gravity_m_s2},
-    {"accel_reject_m_s2", &DriftCorrectionParams::accel_reject_m_s2},
-    {"accel_reject_max_s", &DriftCorrectionParams::accel_reject_max_s},
-    {"tau_mag_reference_s", &DriftCorrectionParams::tau_mag_reference_s},
-    {"mag_norm_reject", &DriftCorrectionParams::mag_norm_reject},
-    {"mag_dip_reject_deg", &DriftCorrectionParams::mag_dip_reject_deg},
-    {"mag_heading_noise_deg", &DriftCorrectionParams::mag_heading_noise_deg},
-    {"gyro_scale_uncertainty", &DriftCorrectionParams::gyro_scale_uncertainty},
-    {"tau_mag_test_s", &DriftCorrectionParams::tau_mag_test_s},
-    {"mag_undisturbed_min_s", &DriftCorrectionParams::mag_undisturbed_min_s},
-    {"mag_reject_max_s", &DriftCorrectionParams::mag_reject_max_s},
-    {"rest_gyro_rad_s", &DriftCorrectionParams::rest_gyro_rad_s},
-    {"rest_gyro_deviation_rad_s", &DriftCorrectionParams::rest_gyro_deviation_rad_s},
-    {"rest_accel_deviation_m_s2", &DriftCorrectionParams::rest_accel_deviation_m_s2},
-    {"rest_min_s", &DriftCorrectionParams::rest_min_s},
-    {"tau_rest_filter_s", &DriftCorrectionParams::tau_rest_filter_s},
-    {"bias_sigma_init_rad_s", &DriftCorrectionParams::bias_sigma_init_rad_s},
-    {"bias_random_walk_rad_s_sqrt_s", &DriftCorrectionParams::bias_random_walk_rad_s_sqrt_s},
-    {"gyro_noise_floor_rad_s", &DriftCorrectionParams::gyro_noise_floor_rad_s},
-    {"tau_motion_bias_s", &DriftCorrectionParams::tau_motion_bias_s},
-    {"bias_limit_rad_s", &DriftCorrectionParams::bias_limit_rad_s},
-}};
-
-std::string drift_field_names() {
-  std::string names;
-  for (const auto& f : kDriftFields) names += std::string(names.empty() ? "" : ", ") + f.name;
-  return names;
-}
-
-const DriftField* find_drift_field(std::string_view name) {
-  for (const auto& f : kDriftFields) {
-    if (name == f.name) return &f;
-  }
-  return nullptr;
-}
-
 // The flag that already sets this field, if any.
-const NumericOption* flag_for(const DriftField& f) {
+const NumericOption* flag_for(const DriftNumber& f) {
   for (const auto& n : kNumericOptions) {
     if (n.field == f.field) return &n;
   }
@@ -147,10 +101,10 @@ bool apply_tracking_config_key(std::string_view key, const toml::node& value, co
     const toml::table* table = value.as_table();
     if (!table) throw bad("a table of drift-correction parameters");
     for (auto&& [name, v] : *table) {
-      const DriftField* f = find_drift_field(name.str());
+      const DriftNumber* f = find_drift_number(name.str());
       if (!f) {
         throw UsageError("--config: " + file + ": [drift] has no parameter \"" +
-                         std::string(name.str()) + "\" (expected one of " + drift_field_names() +
+                         std::string(name.str()) + "\" (expected one of " + drift_number_names() +
                          ")");
       }
       if (const NumericOption* n = flag_for(*f)) {
@@ -181,9 +135,9 @@ void finish_tracking_options(TrackingOptions& o) {
   for (const std::string& setting : o.drift_settings) {
     const auto eq = setting.find('=');
     const std::string name = setting.substr(0, eq);
-    const DriftField* f = eq == std::string::npos ? nullptr : find_drift_field(name);
+    const DriftNumber* f = eq == std::string::npos ? nullptr : find_drift_number(name);
     if (!f) {
-      throw UsageError("--drift: expected NAME=VALUE with NAME one of " + drift_field_names() +
+      throw UsageError("--drift: expected NAME=VALUE with NAME one of " + drift_number_names() +
                        ", got \"" + setting + "\"");
     }
     if (const NumericOption* n = flag_for(*f)) {

@@ -69,6 +69,7 @@ void write_calibration_file(const std::string& path, const Calibration& c) {
 }
 
 Calibration read_calibration_file(const std::string& path) {
+  refuse_impossible_path(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError::in_file(path, "cannot open the calibration file");
   std::stringstream text;

@@ -37,4 +37,12 @@ std::string quote_field(std::string_view field) {
   return out;
 }
 
+void refuse_impossible_path(std::string_view path) {
+  const std::size_t nul = path.find('\0');
+  if (nul == std::string_view::npos) return;
+  std::string shown(path.substr(0, nul));
+  throw IoError::in_file(shown + "\\0" + std::string(path.substr(nul + 1)),
+                         "the path holds a NUL byte: no file has such a name");
+}
+
 }  // namespace imutrack

@@ -23,6 +23,7 @@ struct LineSource::GzFile {
 };
 
 LineSource::LineSource(std::string path) : path_(std::move(path)), file_(new GzFile) {
+  refuse_impossible_path(path_);
   errno = 0;
   // gzopen reads plain files unchanged, so one path serves both; "-" is standard input.
   file_->handle = path_ == "-" ? gzdopen(dup(STDIN_FILENO), "rb") : gzopen(path_.c_str(), "rb");

@@ -78,6 +78,7 @@ std::string numbered_path(const std::string& path, int n) {
 }
 
 OutputFile::OutputFile(std::string path, OutputMode mode) : path_(std::move(path)) {
+  refuse_impossible_path(path_);
   if (path_ == "-") {
     fd_ = STDOUT_FILENO;
     return;

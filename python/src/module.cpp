@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,11 +18,13 @@
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/calibration/gyro_bias_fit.hpp"
+#include "imutrack/calibration/median.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/replay/replay.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "imutrack/tracker/tracker_params_check.hpp"
 #include "imutrack/version.hpp"
 
 namespace imutrack::python {
@@ -135,40 +138,50 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
   return d;
 }
 
+// A setter that refuses what the tracker cannot use, by the same check as the command line's
+// (tracker_params_check.hpp): ValueError naming the field.
+template <typename Params, typename Value>
+auto checked_setter(Value Params::*field) {
+  return [field](Params& p, const Value& v) {
+    Params changed = p;
+    changed.*field = v;
+    validate(changed);
+    p = changed;
+  };
+}
+
 void bind_params(py::module_& m) {
   py::class_<DriftCorrectionParams> drift(m, "DriftCorrectionParams",
                                           "The 6D/9D correction's parameters (see "
                                           "drift_correction_params.hpp for units and defaults)");
-  drift.def(py::init<>())
-      .def_readwrite("tau_accel_s", &DriftCorrectionParams::tau_accel_s)
-      .def_readwrite("tau_mag_s", &DriftCorrectionParams::tau_mag_s)
-      .def_readwrite("correction_period_s", &DriftCorrectionParams::correction_period_s)
-      .def_readwrite("gravity_m_s2", &DriftCorrectionParams::gravity_m_s2)
-      .def_readwrite("accel_reject_m_s2", &DriftCorrectionParams::accel_reject_m_s2)
-      .def_readwrite("accel_reject_max_s", &DriftCorrectionParams::accel_reject_max_s)
-      .def_readwrite("tau_mag_reference_s", &DriftCorrectionParams::tau_mag_reference_s)
-      .def_readwrite("mag_norm_reject", &DriftCorrectionParams::mag_norm_reject)
-      .def_readwrite("mag_dip_reject_deg", &DriftCorrectionParams::mag_dip_reject_deg)
-      .def_readwrite("mag_heading_noise_deg", &DriftCorrectionParams::mag_heading_noise_deg)
-      .def_readwrite("gyro_scale_uncertainty", &DriftCorrectionParams::gyro_scale_uncertainty)
-      .def_readwrite("tau_mag_test_s", &DriftCorrectionParams::tau_mag_test_s)
-      .def_readwrite("mag_undisturbed_min_s", &DriftCorrectionParams::mag_undisturbed_min_s)
-      .def_readwrite("mag_reject_max_s", &DriftCorrectionParams::mag_reject_max_s)
-      .def_readwrite("estimate_bias", &DriftCorrectionParams::estimate_bias)
-      .def_readwrite("rest_gyro_rad_s", &DriftCorrectionParams::rest_gyro_rad_s)
-      .def_readwrite("rest_min_s", &DriftCorrectionParams::rest_min_s)
-      .def_readwrite("tau_motion_bias_s", &DriftCorrectionParams::tau_motion_bias_s)
-      .def_readwrite("bias_limit_rad_s", &DriftCorrectionParams::bias_limit_rad_s);
+  drift.def(py::init<>());
+  for (const DriftNumber& n : kDriftNumbers) {
+    drift.def_property(
+        n.name, [field = n.field](const DriftCorrectionParams& p) { return p.*field; },
+        checked_setter(n.field));
+  }
+  drift.def_readwrite("estimate_bias", &DriftCorrectionParams::estimate_bias);
   py::class_<TrackerParams>(m, "TrackerParams", "The tracker's parameters (tracker_params.hpp)")
       .def(py::init<>())
       .def_property(
           "mode", [](const TrackerParams& p) { return std::string(tracking_mode_name(p.mode)); },
           [](TrackerParams& p, const std::string& name) { p.mode = mode_from_name(name); },
           "\"gyro\", \"6d\", \"9d\" or \"auto\" (default)")
-      .def_readwrite("drift", &TrackerParams::drift)
-      .def_readwrite("gyro_bias_rad_s", &TrackerParams::gyro_bias_rad_s)
-      .def_readwrite("gyro_matrix", &TrackerParams::gyro_matrix)
-      .def_readwrite("max_gap_s", &TrackerParams::max_gap_s)
+      .def_property(
+          "drift", [](TrackerParams& p) -> DriftCorrectionParams& { return p.drift; },
+          checked_setter(&TrackerParams::drift), py::return_value_policy::reference_internal)
+      .def_property(
+          "gyro_bias_rad_s", [](const TrackerParams& p) { return p.gyro_bias_rad_s; },
+          checked_setter(&TrackerParams::gyro_bias_rad_s))
+      .def_property(
+          "gyro_matrix", [](const TrackerParams& p) { return p.gyro_matrix; },
+          checked_setter(&TrackerParams::gyro_matrix))
+      .def_property(
+          "max_gap_s", [](const TrackerParams& p) { return p.max_gap_s; },
+          checked_setter(&TrackerParams::max_gap_s))
+      .def_property(
+          "max_rate_rad_s", [](const TrackerParams& p) { return p.max_rate_rad_s; },
+          checked_setter(&TrackerParams::max_rate_rad_s))
       .def_property(
           "initial_orientation",
           [](const TrackerParams& p) -> py::object {
@@ -178,9 +191,13 @@ void bind_params(py::module_& m) {
           [](TrackerParams& p, const Array& q) {
             if (q.ndim() != 1 || q.shape(0) != 4)
               throw std::invalid_argument("initial_orientation: expected w, x, y, z");
-            p.initial_orientation = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3));
+            TrackerParams changed = p;
+            changed.initial_orientation = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3));
+            validate(changed);
+            p = changed;
           },
-          "w, x, y, z body → world; None: from the first accelerometer reading");
+          "w, x, y, z body → world, a unit quaternion; None: from the first accelerometer "
+          "reading");
 }
 
 void bind_tracker(py::module_& m) {
@@ -219,6 +236,28 @@ void bind_tracker(py::module_& m) {
         "Returns q (N,4) w,x,y,z, omega (N,3), bias (N,3), status (N,) and the mode used.");
 }
 
+// The sample period as `calibrate bias` measures it: the median interval.
+double median_interval_s(const std::vector<ImuSample>& samples) {
+  std::vector<double> dt;
+  for (std::size_t k = 1; k < samples.size(); ++k)
+    dt.push_back(samples[k].t_s - samples[k - 1].t_s);
+  return dt.empty() ? 0.0 : median(std::move(dt));
+}
+
+// Times a sample log must have to be read back: finite and increasing (SampleLogReader's rule).
+void refuse_unreadable_times(const std::vector<ImuSample>& samples) {
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (!std::isfinite(samples[k].t_s)) {
+      throw py::value_error("t: row " + std::to_string(k) + " is not finite");
+    }
+    if (k > 0 && !(samples[k].t_s > samples[k - 1].t_s)) {
+      throw py::value_error("t: row " + std::to_string(k) +
+                            " is not after the previous one: "
+                            "times must increase");
+    }
+  }
+}
+
 void bind_logs_and_calibration(py::module_& m) {
   m.def(
       "read_sample_log",
@@ -234,6 +273,7 @@ void bind_logs_and_calibration(py::module_& m) {
       [](const std::string& path, const Array& t, const Array& gyro,
          const std::optional<Array>& accel, const std::optional<Array>& mag) {
         const auto samples = samples_from_arrays(t, gyro, accel, mag);
+        refuse_unreadable_times(samples);
         SampleLogWriter w(path, SampleLogLayout{accel.has_value(), mag.has_value()});
         for (const ImuSample& s : samples) w.write(s);
         w.close();
@@ -242,8 +282,19 @@ void bind_logs_and_calibration(py::module_& m) {
       py::arg("mag") = py::none(), "Writes a sample log (complete, or not at all)");
   m.def(
       "fit_gyro_bias",
-      [](const Array& t, const Array& gyro, double tau0_s) {
-        const GyroBiasFit f = fit_gyro_bias(samples_from_arrays(t, gyro, {}, {}), tau0_s);
+      [](const Array& t, const Array& gyro, std::optional<double> tau0) {
+        const auto samples = samples_from_arrays(t, gyro, {}, {});
+        refuse_unreadable_times(samples);
+        for (std::size_t k = 0; k < samples.size(); ++k) {
+          if (!samples[k].gyro_rad_s.allFinite()) {
+            throw py::value_error("gyro: row " + std::to_string(k) + " is not finite");
+          }
+        }
+        const double tau0_s = tau0 ? *tau0 : median_interval_s(samples);
+        if (!(tau0_s > 0) || !std::isfinite(tau0_s)) {
+          throw py::value_error("tau0_s: expected the sample period, s, above 0");
+        }
+        const GyroBiasFit f = fit_gyro_bias(samples, tau0_s);
         py::dict d;
         d["bias_rad_s"] = vector3(f.bias_rad_s);
         d["standard_error_rad_s"] = vector3(f.standard_error_rad_s);
@@ -252,8 +303,10 @@ void bind_logs_and_calibration(py::module_& m) {
         d["warnings"] = f.warnings;
         return d;
       },
-      py::arg("t"), py::arg("gyro"), py::arg("tau0_s"),
-      "The gyro bias from samples at rest (robust Ceres fit), as `imutrack calibrate bias`");
+      py::arg("t"), py::arg("gyro"), py::arg("tau0_s") = py::none(),
+      "The gyro bias from samples at rest (robust Ceres fit), as `imutrack calibrate bias`. "
+      "tau0_s: the sample period, s, which the noise density is computed with (default: the "
+      "median interval of t, as the command measures it; not the fit's 0.1 s window)");
   m.def(
       "allan",
       [](const std::string& path, const std::string& columns) {

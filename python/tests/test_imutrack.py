@@ -158,3 +158,55 @@ def test_a_replay_with_no_answer_or_a_rate_too_fine_leaves_no_output(tmp_path):
     with pytest.raises(ValueError, match="more than 10 times the log's own rate"):
         imutrack.replay(str(trial), output=str(out), rate_hz=1e9)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv"]
+
+
+def test_parameters_the_command_line_refuses_are_refused_by_name():
+    params = imutrack.TrackerParams()
+    with pytest.raises(ValueError, match="initial_orientation: expected a unit quaternion"):
+        params.initial_orientation = np.array([np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match="max_gap_s: expected a time above 0 s, got -1"):
+        params.max_gap_s = -1
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="drift.tau_accel_s: expected a finite number"):
+            params.drift.tau_accel_s = bad
+    with pytest.raises(ValueError, match="gyro_matrix: expected an invertible 3x3 matrix"):
+        params.gyro_matrix = np.zeros((3, 3))
+    # Nothing refused was kept, and every drift number of the command line is an attribute.
+    assert params.max_gap_s == 0.5 and params.drift.tau_accel_s == 3.0
+    assert params.initial_orientation is None
+    for name in ("rest_gyro_deviation_rad_s", "rest_accel_deviation_m_s2", "tau_rest_filter_s",
+                 "bias_sigma_init_rad_s", "bias_random_walk_rad_s_sqrt_s",
+                 "gyro_noise_floor_rad_s"):
+        value = getattr(params.drift, name)
+        setattr(params.drift, name, 2 * value)
+        assert getattr(params.drift, name) == 2 * value
+
+
+def test_logs_and_fits_refuse_what_they_could_not_give_back(tmp_path):
+    t = np.arange(100) * 0.01
+    gyro = np.zeros((100, 3))
+    with pytest.raises(ValueError, match="t: row 50 is not after the previous one"):
+        imutrack.write_sample_log(str(tmp_path / "x.csv"), np.concatenate([t[:50], t[:50]]), gyro)
+    t_nan = t.copy()
+    t_nan[3] = np.nan
+    with pytest.raises(ValueError, match="t: row 3 is not finite"):
+        imutrack.write_sample_log(str(tmp_path / "x.csv"), t_nan, gyro)
+    assert not (tmp_path / "x.csv").exists()
+    gyro_nan = gyro.copy()
+    gyro_nan[7, 1] = np.nan
+    with pytest.raises(ValueError, match="gyro: row 7 is not finite"):
+        imutrack.fit_gyro_bias(t, gyro_nan)
+    with pytest.raises(OSError, match="NUL byte"):
+        imutrack.read_sample_log(str(tmp_path / "a.csv") + "\0.gz")
+    with pytest.raises(OSError, match="NUL byte"):
+        imutrack.write_sample_log(str(tmp_path / "b.csv") + "\0x", t, gyro)
+
+
+def test_fit_gyro_bias_measures_the_sample_period_as_the_command_does():
+    rng = np.random.default_rng(4)
+    t = np.arange(20000) * 0.005
+    gyro = rng.normal(0.0, 0.002, (20000, 3)) + [0.01, -0.02, 0.003]
+    measured = imutrack.fit_gyro_bias(t, gyro)
+    given = imutrack.fit_gyro_bias(t, gyro, 0.005)
+    assert np.allclose(measured["noise_density_rad_s_sqrt_hz"], given["noise_density_rad_s_sqrt_hz"])
+    assert np.allclose(measured["noise_density_rad_s_sqrt_hz"], 0.002 * np.sqrt(0.005), rtol=0.05)

@@ -8,6 +8,7 @@
 #include "fixed_size_products.hpp"
 #include "imutrack/tracker/gravity_alignment.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
+#include "imutrack/tracker/tracker_params_check.hpp"
 
 namespace imutrack {
 
@@ -35,10 +36,16 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
   return within_range(*used, bound) ? used : nullptr;
 }
 
+// The parameters, once checked: a value the tracker cannot use is refused here, by its name.
+const TrackerParams& checked(const TrackerParams& params) {
+  validate(params);
+  return params;
+}
+
 }  // namespace
 
 Tracker::Tracker(const TrackerParams& params)
-    : params_(params),
+    : params_(checked(params)),
       mode_(params.mode),
       bias_seed_(params.gyro_bias_rad_s),
       integrator_(params.integrator,

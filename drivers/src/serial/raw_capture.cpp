@@ -59,6 +59,7 @@ void CaptureWriter::flush() {
 }
 
 bool is_raw_capture(const std::string& path) {
+  refuse_impossible_path(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
   char magic[32] = {};
@@ -69,6 +70,7 @@ bool is_raw_capture(const std::string& path) {
 
 FileByteSource::FileByteSource(std::string path) : path_(std::move(path)) {
   capture_ = is_raw_capture(path_);
+  refuse_impossible_path(path_);
   file_ = std::fopen(path_.c_str(), "rb");
   if (!file_) throw IoError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
   if (!capture_) return;

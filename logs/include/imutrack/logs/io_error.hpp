@@ -27,4 +27,8 @@ class IoError : public std::runtime_error {
 /// Quotes a field for a diagnostic, shortened to 40 characters, with control bytes escaped.
 std::string quote_field(std::string_view field);
 
+/// Throws IoError for a path no file can have: one with a NUL byte (a C string would end there,
+/// and another file be opened). Every reader and writer of imutrack's files calls it.
+void refuse_impossible_path(std::string_view path);
+
 }  // namespace imutrack

@@ -35,6 +35,7 @@ struct TrackerCounters {
 
 class Tracker {
  public:
+  /// Throws std::invalid_argument naming a parameter it cannot use (tracker_params_check.hpp).
   explicit Tracker(const TrackerParams& params = {});
 
   /// Feeds one sample; returns the estimate after it (valid until the next call).
