@@ -4,4 +4,5 @@ pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET GLOBAL libmosquitto)
 imutrack_library(mqtt
   src/broker_url.cpp
   src/mqtt_publisher.cpp)
-target_link_libraries(imutrack_mqtt PUBLIC imutrack::daemon PRIVATE imutrack::logs PkgConfig::libmosquitto)
+target_link_libraries(imutrack_mqtt PUBLIC imutrack::daemon PRIVATE imutrack::logs spdlog::spdlog
+                      PkgConfig::libmosquitto)

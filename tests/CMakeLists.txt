@@ -55,6 +55,7 @@ add_executable(imutrack_tests
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web imutrack::mqtt
                       imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib PkgConfig::libmosquitto
+                      spdlog::spdlog
                       imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -3,13 +3,19 @@
 // the broker is stopped and started again in the middle.
 #include <gtest/gtest.h>
 #include <mosquitto.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -250,6 +256,91 @@ TEST(MqttPublisher, ADaemonThatVanishesIsDeclaredOfflineByItsLastWill) {
   EXPECT_TRUE(offline);
 }
 
+// A broker that misbehaves on a loopback port: it answers each of the first connections' CONNECT
+// with the bytes given (one answer per connection), then closes.
+class MisbehavingBroker {
+ public:
+  MisbehavingBroker(int port, std::vector<std::string> answers) {
+    listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int one = 1;
+    ::setsockopt(listener_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::listen(listener_, 4) != 0) {
+      throw std::runtime_error("cannot listen on the broker's port");
+    }
+    thread_ = std::thread([this, answers = std::move(answers)] {
+      for (const std::string& answer : answers) {
+        const int c = ::accept(listener_, nullptr, nullptr);
+        if (c < 0) return;
+        char connect[512];
+        [[maybe_unused]] const ssize_t got = ::recv(c, connect, sizeof connect, 0);
+        [[maybe_unused]] const ssize_t sent = ::send(c, answer.data(), answer.size(), MSG_NOSIGNAL);
+        ++answered;
+        char rest[512];
+        while (::recv(c, rest, sizeof rest, 0) > 0) {
+        }  // until the client gives up on this connection
+        ::close(c);
+      }
+    });
+  }
+  ~MisbehavingBroker() {
+    ::shutdown(listener_, SHUT_RDWR);
+    thread_.join();
+    ::close(listener_);
+  }
+  std::atomic<int> answered{0};
+
+ private:
+  int listener_ = -1;
+  std::thread thread_;
+};
+
+// A malformed packet, and a broker refusing the CONNECT: each is logged, and the publisher comes
+// back with its back-off to a real broker on the same port (libmosquitto's own thread stopped for
+// good after the first).
+TEST(MqttPublisher, AMalformedPacketOrARefusalIsLoggedAndTheConnectionComesBack) {
+  auto log = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+  spdlog::default_logger()->sinks().push_back(log);
+  const spdlog::level::level_enum level_before = spdlog::get_level();
+  spdlog::set_level(spdlog::level::info);
+  Broker broker;
+  broker.stop();
+  MqttConfig config;
+  config.url = broker.url();
+  config.topic_prefix = "wild/test";
+  std::unique_ptr<MqttPublisher> publisher;
+  {
+    // A packet of the reserved type 15, then a CONNACK of 5: not authorised.
+    MisbehavingBroker wild(broker.port(),
+                           {std::string("\xf0\x00", 2), std::string("\x20\x02\x00\x05", 4)});
+    publisher = std::make_unique<MqttPublisher>(config);
+    const auto until = Clock::now() + std::chrono::seconds(10);
+    while (wild.answered.load() < 2 && Clock::now() < until) {
+      std::this_thread::yield();
+    }
+    EXPECT_EQ(wild.answered.load(), 2);
+  }
+  broker.start();
+  Subscriber subscriber(broker.port(), "wild/#");
+  const bool online =
+      subscriber.wait_for("wild/test/status", Clock::now() - std::chrono::hours(1), 15,
+                          [](const Subscriber::Message& m) { return m.text == "online"; });
+  EXPECT_TRUE(online);
+  EXPECT_TRUE(publisher->connected());
+  publisher.reset();
+  spdlog::default_logger()->sinks().pop_back();
+  spdlog::set_level(level_before);
+  std::string said;
+  for (const std::string& line : log->last_formatted()) said += line;
+  EXPECT_NE(said.find("connection lost: "), std::string::npos) << said;
+  EXPECT_NE(said.find("the broker refused the connection: "), std::string::npos) << said;
+  EXPECT_NE(said.find("connected again"), std::string::npos) << said;
+}
+
 TEST(MqttPublisher, WithNoBrokerTheQueueKeepsTheNewestAndStoppingDoesNotWait) {
   MqttConfig config;
   config.url = "mqtt://127.0.0.1:" + std::to_string(free_loopback_port());  // nobody there
@@ -297,6 +388,12 @@ TEST(MqttPublisher, BadUrlsAndTopicsAreRefusedWithTheirReason) {
   EXPECT_EQ(run.err,
             "imutrack run: error: --mqtt: mqtts://broker: mqtts:// (TLS) is not supported; use "
             "mqtt://HOST[:PORT]\n");
+  EXPECT_EQ(message_of("mqtt://127.0.0.1:1", "fleet/\xff\xfe"),
+            "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics are "
+            "UTF-8 text)");
+  EXPECT_EQ(message_of("mqtt://127.0.0.1:1", std::string("fleet/a\0b", 9)),
+            "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics are "
+            "UTF-8 text)");
   EXPECT_EQ(message_of("mqtt://127.0.0.1:1", "fleet/#"),
             "--topic: \"fleet/#\" is not a topic prefix (expected a/b/c: no wildcards + or #, "
             "no trailing /)");

@@ -26,6 +26,7 @@ namespace {
 
 constexpr double kAcceptPause_s = 0.1;           ///< after running out of descriptors
 constexpr double kResourceLogInterval_s = 10.0;  ///< at most one warning about it this often
+constexpr char kStalled = 2;  ///< in handle()'s gone_: closed for reading nothing (1: it left)
 
 double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -250,13 +251,11 @@ void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
     // A blocked socket is not tried again until poll says it takes bytes: with hundreds of
     // clients that do not read, trying each on every round was most of the loop's time.
     if (!gone[i] && !c.blocked() && !c.flush()) gone[i] = 1;
-    if (!gone[i] && c.stalled_for(now) > stall_limit_s_) {
-      ++stalled_clients_;
-      gone[i] = 1;
-    }
+    if (!gone[i] && c.stalled_for(now) > stall_limit_s_) gone[i] = kStalled;
   }
   for (std::size_t i = clients_.size(); i-- > 0;) {
     if (gone[i]) {
+      stalled_clients_ += gone[i] == kStalled;
       dropped_by_past_clients_ += clients_[i]->dropped_lines();
       clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));
     }

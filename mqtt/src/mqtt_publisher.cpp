@@ -1,10 +1,18 @@
 #include "imutrack/mqtt/mqtt_publisher.hpp"
 
 #include <mosquitto.h>
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/mqtt/broker_url.hpp"
@@ -39,8 +47,15 @@ MqttPublisher::MqttPublisher(MqttConfig config)
     throw IoError("--mqtt: " + config_.url + ": " + e.what());
   }
   const std::string& prefix = config_.topic_prefix;
+  // MQTT's rules for a topic (§4.7, §1.5.3): UTF-8 without U+0000, at most 65,535 bytes once
+  // "/attitude" is added, no wildcards; a broker closes a connection that breaks them.
+  if (prefix.size() > 65535 - 16 ||
+      mosquitto_validate_utf8(prefix.data(), static_cast<int>(prefix.size())) != MOSQ_ERR_SUCCESS) {
+    throw IoError("--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics "
+                  "are UTF-8 text)");
+  }
   if (prefix.empty() || prefix.back() == '/' ||
-      mosquitto_pub_topic_check(prefix.c_str()) != MOSQ_ERR_SUCCESS) {
+      mosquitto_pub_topic_check2(prefix.data(), prefix.size()) != MOSQ_ERR_SUCCESS) {
     throw IoError("--topic: \"" + prefix +
                   "\" is not a topic prefix (expected a/b/c: no wildcards + or #, no trailing /)");
   }
@@ -65,31 +80,24 @@ MqttPublisher::MqttPublisher(MqttConfig config)
   // The broker says "offline" for a daemon that vanished without saying it (its last will).
   static constexpr char kOffline[] = "offline";
   mosquitto_will_set(client_, topic_status_.c_str(), sizeof kOffline - 1, kOffline, 1, true);
-  mosquitto_reconnect_delay_set(client_, 1, 5, true);
   broker_ = url;
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0) throw IoError(std::string("--mqtt: eventfd: ") + std::strerror(errno));
   // A broker that is down now is not an error: run() tries again until one answers.
-  try_first_connection();
   thread_ = std::thread([this] { run(); });
 }
 
 MqttPublisher::~MqttPublisher() {
-  {
-    std::lock_guard lock(wake_mutex_);
-    stopping_.store(true);
-  }
-  wake_.notify_all();
-  thread_.join();
-  if (connected_.load()) {
-    publish_text(topic_status_, "offline", 1, true);
-    // Until the broker acknowledged it (QoS 1), a second at most.
-    const double until = steady_s() + 1.0;
-    while (in_flight_.load() > 0 && connected_.load() && steady_s() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-  }
-  mosquitto_disconnect(client_);
-  if (network_started_) mosquitto_loop_stop(client_, false);
+  stopping_.store(true);
+  wake();
+  thread_.join();  // run() says "offline" and disconnects on its way out
   mosquitto_destroy(client_);
+  ::close(wake_fd_);
+}
+
+void MqttPublisher::wake() noexcept {
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
 }
 
 void MqttPublisher::on_estimate(const Estimate& e, std::string_view att_line) noexcept {
@@ -102,12 +110,12 @@ void MqttPublisher::on_estimate(const Estimate& e, std::string_view att_line) no
     if (next_due_t_s_ <= e.t_s) next_due_t_s_ = e.t_s + period_s;
   }
   estimates_.push(att_line);
-  wake_.notify_one();
+  wake();
 }
 
 void MqttPublisher::on_device(std::string_view device_line) noexcept {
   devices_.push(device_line);
-  wake_.notify_one();
+  wake();
 }
 
 MqttPublisher::Counters MqttPublisher::counters() const {
@@ -137,15 +145,61 @@ std::string MqttPublisher::health_line() const {
          ",\"rate_hz\":" + std::to_string(config_.rate_hz) + "}";
 }
 
-// libmosquitto's network thread reconnects a connection that was up, but not one that never
-// was: until the first connection is made, it is tried here, once a second.
-void MqttPublisher::try_first_connection() {
-  next_first_try_s_ = steady_s() + 1.0;
-  if (mosquitto_connect_async(client_, broker_.host.c_str(), broker_.port, config_.keepalive_s) !=
-      MOSQ_ERR_SUCCESS) {
+// Every connection attempt and every loss ends the same way: logged, the socket closed, and the
+// next attempt after a back-off of 1 s doubling to 5 s. libmosquitto's own thread would stop for
+// good on a protocol error (a malformed packet) and never try a connection that was never up, so
+// this thread drives the connection itself.
+void MqttPublisher::lose_connection(const std::string& why) {
+  const double now = steady_s();
+  if (why != last_error_) {
+    spdlog::warn("MQTT {}:{}: {}; reconnecting in {} s", broker_.host, broker_.port, why,
+                 backoff_s_);
+  }
+  last_error_ = why;
+  mosquitto_disconnect(client_);
+  socket_open_ = false;
+  connected_.store(false);
+  next_try_s_ = now + backoff_s_;
+  backoff_s_ = std::min(2 * backoff_s_, kLongestBackoff_s);
+}
+
+void MqttPublisher::try_to_connect() {
+  const int rc =
+      mosquitto_connect_async(client_, broker_.host.c_str(), broker_.port, config_.keepalive_s);
+  if (rc != MOSQ_ERR_SUCCESS) {
+    lose_connection(std::string("cannot connect: ") +
+                    (rc == MOSQ_ERR_ERRNO ? std::strerror(errno) : mosquitto_strerror(rc)));
     return;
   }
-  network_started_ = mosquitto_loop_start(client_) == MOSQ_ERR_SUCCESS;
+  socket_open_ = true;
+}
+
+// One round of the connection: waits for the socket or a wake-up, then reads, writes and keeps
+// alive. Returns libmosquitto's error, or the broker's refusal.
+int MqttPublisher::service_connection(int timeout_ms) {
+  pollfd fds[2] = {{mosquitto_socket(client_), POLLIN, 0}, {wake_fd_, POLLIN, 0}};
+  if (mosquitto_want_write(client_)) fds[0].events |= POLLOUT;
+  if (::poll(fds, 2, timeout_ms) < 0 && errno != EINTR) return MOSQ_ERR_ERRNO;
+  if (fds[1].revents & POLLIN) {
+    std::uint64_t ignored;
+    [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &ignored, sizeof ignored);
+  }
+  int rc = MOSQ_ERR_SUCCESS;
+  if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) rc = mosquitto_loop_read(client_, 1);
+  if (rc == MOSQ_ERR_SUCCESS && mosquitto_want_write(client_))
+    rc = mosquitto_loop_write(client_, 1);
+  if (rc == MOSQ_ERR_SUCCESS) rc = mosquitto_loop_misc(client_);
+  if (rc == MOSQ_ERR_SUCCESS && refused_ != 0) rc = MOSQ_ERR_CONN_REFUSED;
+  return rc;
+}
+
+std::string MqttPublisher::error_text(int rc) {
+  if (rc == MOSQ_ERR_CONN_REFUSED) {
+    const int code = std::exchange(refused_, 0);
+    return std::string("the broker refused the connection: ") + mosquitto_connack_string(code);
+  }
+  if (rc == MOSQ_ERR_ERRNO) return std::string("connection lost: ") + std::strerror(errno);
+  return std::string("connection lost: ") + mosquitto_strerror(rc);
 }
 
 // Sends what the loop queued while the broker is connected and has taken what it was given;
@@ -159,14 +213,23 @@ void MqttPublisher::run() {
     return connected_.load() && in_flight_.load() < static_cast<std::int64_t>(config_.queue_lines);
   };
   while (!stopping_.load()) {
-    {
-      std::unique_lock lock(wake_mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return stopping_.load() || (can_send() && (estimates_.size() > 0 || devices_.size() > 0));
-      });
+    if (!socket_open_) {
+      const double wait_s = next_try_s_ - steady_s();
+      if (wait_s > 0) {
+        pollfd wake{wake_fd_, POLLIN, 0};
+        ::poll(&wake, 1, static_cast<int>(std::min(wait_s, 0.5) * 1000) + 1);
+        std::uint64_t ignored;
+        if (wake.revents & POLLIN) [[maybe_unused]]
+          ssize_t n = ::read(wake_fd_, &ignored, 8);
+        continue;
+      }
+      try_to_connect();
+      continue;
     }
-    if (stopping_.load()) break;
-    if (!network_started_ && steady_s() >= next_first_try_s_) try_first_connection();
+    if (const int rc = service_connection(500); rc != MOSQ_ERR_SUCCESS) {
+      lose_connection(error_text(rc));
+      continue;
+    }
     while (can_send() && estimates_.pop(attitude)) {
       publish_text(topic_attitude_, attitude, config_.qos, false);
     }
@@ -175,17 +238,35 @@ void MqttPublisher::run() {
       publish_text(topic_health_, health_line(), 0, false);
     }
   }
+  say_offline();
+}
+
+void MqttPublisher::say_offline() {
+  if (!connected_.load()) return;
+  publish_text(topic_status_, "offline", 1, true);
+  // Until the broker acknowledged it (QoS 1), a second at most.
+  const double until = steady_s() + 1.0;
+  while (in_flight_.load() > 0 && connected_.load() && steady_s() < until) {
+    if (service_connection(50) != MOSQ_ERR_SUCCESS) break;
+  }
+  mosquitto_disconnect(client_);
 }
 
 void MqttPublisher::on_connect(mosquitto*, void* self, int rc) {
   auto* p = static_cast<MqttPublisher*>(self);
-  if (rc != 0) return;     // refused (protocol, identifier, authorisation): libmosquitto retries
+  if (rc != 0) {  // refused (protocol, identifier, authorisation): the loop says so, and retries
+    p->refused_ = rc;
+    return;
+  }
   p->in_flight_.store(0);  // what was in flight went with the old connection
   p->connected_.store(true);
+  p->backoff_s_ = kFirstBackoff_s;
+  if (!p->last_error_.empty()) {
+    spdlog::info("MQTT {}:{}: connected again", p->broker_.host, p->broker_.port);
+  }
+  p->last_error_.clear();
   ++p->connects_;
   p->publish_text(p->topic_status_, "online", 1, true);
-  std::lock_guard lock(p->wake_mutex_);
-  p->wake_.notify_all();
 }
 
 void MqttPublisher::on_disconnect(mosquitto*, void* self, int) {
@@ -195,7 +276,6 @@ void MqttPublisher::on_disconnect(mosquitto*, void* self, int) {
 void MqttPublisher::on_publish(mosquitto*, void* self, int) {
   auto* p = static_cast<MqttPublisher*>(self);
   if (p->in_flight_.load() > 0) --p->in_flight_;
-  p->wake_.notify_one();
 }
 
 }  // namespace imutrack::mqtt

@@ -8,18 +8,19 @@
 //                    dropped estimates, queue
 //   PREFIX/status    "online", retained, on each connect; "offline", retained, when the daemon
 //                    stops or (the broker's last will) when it vanishes
-// The broker may be down at start, go away and come back: libmosquitto reconnects (1 s, backing
-// off to 5 s), and the publisher starts again with what it queued. The daemon's loop only pushes
+// The broker may be down at start, go away, refuse the connection, send a malformed packet and
+// come back: every failure is logged (once while it lasts) and the connection tried again after a
+// back-off of 1 s doubling to 5 s, and the publisher starts again with what it queued. Its own
+// thread drives libmosquitto's connection (libmosquitto's thread stops for good on a protocol
+// error). The daemon's loop only pushes
 // lines into a bounded LineQueue that drops its oldest, so a lost or slow broker never slows the
 // loop or its other clients; the estimates the broker has not taken yet are bounded too
 // (queue_lines), so libmosquitto's own buffers cannot grow without end.
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <thread>
 
@@ -65,7 +66,12 @@ class MqttPublisher final : public daemon::LiveSink {
 
  private:
   void run();  ///< the publishing thread
-  void try_first_connection();
+  void wake() noexcept;
+  void try_to_connect();
+  void lose_connection(const std::string& why);
+  int service_connection(int timeout_ms);
+  std::string error_text(int rc);
+  void say_offline();
   void publish_text(const std::string& topic, std::string_view text, int qos, bool retain);
   std::string health_line() const;
   static void on_connect(mosquitto*, void* self, int rc);
@@ -76,8 +82,14 @@ class MqttPublisher final : public daemon::LiveSink {
   std::string topic_attitude_, topic_device_, topic_health_, topic_status_;
   mosquitto* client_ = nullptr;
   BrokerUrl broker_;
-  bool network_started_ = false;  ///< libmosquitto's thread runs (publishing thread only)
-  double next_first_try_s_ = 0.0;
+  static constexpr double kFirstBackoff_s = 1.0;
+  static constexpr double kLongestBackoff_s = 5.0;
+  // The connection's state: the publishing thread's alone.
+  bool socket_open_ = false;  ///< connecting or connected
+  double next_try_s_ = 0.0;   ///< steady clock
+  double backoff_s_ = kFirstBackoff_s;
+  int refused_ = 0;         ///< the CONNACK code of a refusal, until the loop has said it
+  std::string last_error_;  ///< logged once while it repeats
   LineQueue estimates_;
   LineQueue devices_;             ///< the newest DEVICE line (one slot)
   double next_due_t_s_ = -1e300;  ///< sample time of the next estimate to publish (loop only)
@@ -86,8 +98,7 @@ class MqttPublisher final : public daemon::LiveSink {
   std::atomic<std::int64_t> in_flight_{0};  ///< handed to libmosquitto, not yet written
   std::atomic<std::uint64_t> connects_{0}, published_{0}, dropped_unsent_{0};
   std::atomic<bool> stopping_{false};
-  std::mutex wake_mutex_;
-  std::condition_variable wake_;
+  int wake_fd_ = -1;  ///< eventfd: queued lines or stopping wake the publishing thread
   std::thread thread_;
 };
 
