@@ -516,6 +516,9 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
       {"baud = 0", ":3: baud: --baud: expected a whole number above 0, got \"0\""},
       {"bias = [0.1, 0.2]", ":3: bias: --bias: expected three numbers bx,by,bz in rad/s"},
       {"socket_mode = \"0999\"", ":3: socket_mode: --socket-mode: expected permission bits"},
+      {"socket_mode = \"7777\"",
+       ":3: socket_mode: --socket-mode: expected permission bits in "
+       "octal from 0 to 0777 such as 0660, got \"7777\""},
       {"max_clients = 0", ":3: max_clients: --max-clients: expected a whole number above 0"},
   };
   for (const auto& [line, expected] : refused) {

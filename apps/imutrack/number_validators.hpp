@@ -50,12 +50,17 @@ inline const CLI::Validator positive_integer(
     },
     "POSITIVE");
 
-/// Permission bits in octal, such as 0660 (three or four octal digits).
+/// Permission bits in octal, such as 0660 (three or four octal digits, at most 0777).
 inline const CLI::Validator octal_mode(
     [](std::string& text) -> std::string {
       const bool digits = !text.empty() && text.size() <= 4 &&
                           text.find_first_not_of("01234567") == std::string::npos;
-      if (!digits) return "expected permission bits in octal such as 0660, got \"" + text + "\"";
+      // Read, write and execute for owner, group and others: setuid, setgid and sticky mean
+      // nothing on a socket, and a mode beyond 0777 is a typo.
+      if (!digits || std::stoul(text, nullptr, 8) > 0777) {
+        return "expected permission bits in octal from 0 to 0777 such as 0660, got \"" + text +
+               "\"";
+      }
       return {};
     },
     "OCTAL");
