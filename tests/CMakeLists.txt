@@ -40,6 +40,7 @@ add_executable(imutrack_tests
   device_timeline_test.cpp
   client_connection_test.cpp
   rest_check_test.cpp
+  web_view_hardening_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp
   json_protocol_test.cpp

@@ -136,7 +136,8 @@ TEST(LiveView, APageThatStopsReadingIsDroppedAndTheLoopNeverWaitsForIt) {
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = htons(static_cast<std::uint16_t>(port_of(view)));
   ASSERT_EQ(::connect(tab, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  const std::string request = "GET /events HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string request =
+      "GET /events HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_of(view)) + "\r\n\r\n";
   ASSERT_EQ(::send(tab, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
   while (view.pages_streaming() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
 

@@ -16,3 +16,7 @@ target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)
 add_executable(fuzz_daemon daemon_request_fuzzer.cpp)
 target_link_libraries(fuzz_daemon PRIVATE imutrack::daemon)
 target_link_options(fuzz_daemon PRIVATE -fsanitize=fuzzer)
+# The web view's request heads and Host check.
+add_executable(fuzz_web web_request_fuzzer.cpp)
+target_link_libraries(fuzz_web PRIVATE imutrack::web)
+target_link_options(fuzz_web PRIVATE -fsanitize=fuzzer)
