@@ -47,6 +47,17 @@ std::vector<std::size_t> numbers_of(const std::string& text) {
   return out;
 }
 
+// What the peer reads while the connection sends all it holds, as the server's loop would.
+std::string drain(ClientConnection& c, int peer) {
+  std::string got;
+  for (int round = 0; round < 1000 && c.has_output(); ++round) {
+    got += read_all(peer);
+    c.unblock();
+    EXPECT_TRUE(c.flush());
+  }
+  return got + read_all(peer);
+}
+
 struct SocketPair {
   int fds[2];
   SocketPair() {
@@ -69,13 +80,7 @@ TEST(ClientConnection, AClientThatDoesNotReadGetsTheNewestWholeLinesInOrder) {
     }
   }
   EXPECT_TRUE(c.blocked());
-  std::string got;
-  for (int round = 0; round < 1000 && c.has_output(); ++round) {
-    got += read_all(pair.fds[1]);
-    c.unblock();
-    ASSERT_TRUE(c.flush());
-  }
-  got += read_all(pair.fds[1]);
+  const std::string got = drain(c, pair.fds[1]);
   const auto k = numbers_of(got);
   ASSERT_FALSE(k.empty());
   for (std::size_t i = 1; i < k.size(); ++i) ASSERT_LT(k[i - 1], k[i]);
@@ -97,13 +102,7 @@ TEST(ClientConnection, ALineBegunIsFinishedBeforeAnyOther) {
   const std::uint64_t dropped_before = c.dropped_lines();
   for (std::size_t k = 400; k < 6000; ++k) c.enqueue(numbered_line(k));  // the ring overflows
   EXPECT_GT(c.dropped_lines(), dropped_before);
-  std::string got;
-  for (int round = 0; round < 1000 && c.has_output(); ++round) {
-    got += read_all(pair.fds[1]);
-    c.unblock();
-    ASSERT_TRUE(c.flush());
-  }
-  got += read_all(pair.fds[1]);
+  const std::string got = drain(c, pair.fds[1]);
   numbers_of(got);  // every line whole, the one cut by the first flush included
 }
 

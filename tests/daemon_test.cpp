@@ -202,16 +202,23 @@ TEST(Daemon, ADeviceClockThatJumpsIsRebasedAndTheEstimateKeepsMoving) {
   }
 }
 
+// Two watching clients: one that never reads (a 4 KiB receive buffer), and one that does.
+struct StalledAndReader {
+  ProtocolClient stalled, reader;
+  explicit StalledAndReader(const std::string& address) : stalled(address, 4096), reader(address) {
+    stalled.send("?WATCH={\"enable\":true};\n");
+    reader.send("?WATCH={\"enable\":true};\n");
+  }
+};
+
 TEST(Daemon, AClientThatNeverReadsDoesNotDelayAnother) {
   const auto samples = coning(1000.0, 20.0);  // 20,001 samples, some 4.6 MB of ATT lines
   EmulatorOptions e;
   e.protocol = "mip";
   e.speed = 20.0;
   Rig rig(e, samples);
-  ProtocolClient stalled(rig.address(), 4096);
-  stalled.send("?WATCH={\"enable\":true};\n");
-  ProtocolClient reader(rig.address());
-  reader.send("?WATCH={\"enable\":true};\n");
+  StalledAndReader clients(rig.address());
+  ProtocolClient& reader = clients.reader;
   ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
   rig.play();
   std::size_t received = 0;
@@ -236,10 +243,8 @@ TEST(Daemon, AClientThatReadsNothingForTheStallLimitIsClosed) {
   daemon::DaemonConfig config;
   config.client_stall_s = 0.5;
   Rig rig(e, samples, config);
-  ProtocolClient stalled(rig.address(), 4096);
-  stalled.send("?WATCH={\"enable\":true};\n");
-  ProtocolClient reader(rig.address());
-  reader.send("?WATCH={\"enable\":true};\n");
+  StalledAndReader clients(rig.address());
+  ProtocolClient& reader = clients.reader;
   ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
   rig.play();
   json device;

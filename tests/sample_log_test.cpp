@@ -177,6 +177,25 @@ TEST(SampleLog, MissingFileAndTruncatedGzipAreReported) {
   EXPECT_NE(message.find("read failed"), std::string::npos) << message;
 }
 
+// Bytes after the end of the gzip data that are not gzip (a damaged or appended file) were taken
+// for the end of the file, and the log replayed with exit 0; several members are one stream.
+TEST(SampleLog, BytesAfterTheGzipDataAreRefusedAndMembersFollowEachOther) {
+  TempDir dir;
+  std::string text = "t_s,gx,gy,gz\n";
+  for (int k = 0; k < 3000; ++k) text += std::to_string(k) + ",1,2,3\n";
+  const auto bytes = testing::read_file(dir.write_gz("log.csv.gz", text));
+  const auto junk = dir.write("junk.csv.gz", bytes + "appended junk");
+  const std::string message = error_of(junk);
+  EXPECT_NE(message.find("junk.csv.gz:3002: bytes follow the end of its gzip data that are not "
+                         "gzip"),
+            std::string::npos)
+      << message;
+  std::string rows;
+  for (int k = 3000; k < 3010; ++k) rows += std::to_string(k) + ",1,2,3\n";
+  const auto more = testing::read_file(dir.write_gz("more.gz", rows));
+  EXPECT_EQ(read_sample_log(dir.write("two.csv.gz", bytes + more)).size(), 3010u);
+}
+
 TEST(TruthLog, ReadsNanRowsAsInvalidAndRefusesNonUnitQuaternions) {
   TempDir dir;
   const auto path = dir.write("truth.csv",

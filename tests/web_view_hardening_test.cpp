@@ -15,6 +15,7 @@
 
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/web/live_view.hpp"
+#include "support/local_view.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack::web {
@@ -22,17 +23,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-LiveViewConfig local_view() {
-  LiveViewConfig c;
-  c.address = "127.0.0.1:0";
-  c.page_dir = std::string(IMUTRACK_SOURCE_DIR) + "/web/page";
-  c.three_js_path = IMUTRACK_THREE_JS;
-  return c;
-}
-
-int port_of(const LiveView& view) {
-  return std::stoi(view.url().substr(view.url().rfind(':') + 1));
-}
+using testing::local_view;
+using testing::port_of;
 
 int connect_to(int port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);

@@ -16,6 +16,7 @@
 
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/web/live_view.hpp"
+#include "support/local_view.hpp"
 // After Eigen (through live_view.hpp): httplib.h brings <resolv.h>, whose `_res` macro breaks
 // Eigen's headers included after it.
 #include <httplib.h>
@@ -23,18 +24,8 @@
 namespace imutrack::web {
 namespace {
 
-LiveViewConfig local_view() {
-  LiveViewConfig c;
-  c.address = "127.0.0.1:0";
-  c.page_dir = std::string(IMUTRACK_SOURCE_DIR) + "/web/page";
-  c.three_js_path = IMUTRACK_THREE_JS;
-  return c;
-}
-
-int port_of(const LiveView& view) {
-  const std::string& url = view.url();  // http://127.0.0.1:PORT/
-  return std::stoi(url.substr(url.rfind(':') + 1));
-}
+using testing::local_view;
+using testing::port_of;
 
 std::string att_line(int seq) {
   return "{\"class\":\"ATT\",\"time\":" + std::to_string(seq * 0.001) +

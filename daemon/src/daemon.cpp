@@ -162,7 +162,10 @@ void Daemon::on_sample(const DeviceSample& s) {
   if (placed.placement == DeviceTimeline::Placement::restarted) tracker_.resume();
   ImuSample sample = s.imu;
   sample.t_s = placed.t_s;
-  recorder_->record_sample(sample);
+  // A recording's times increase (a log that did not could not be read back): a sample with no
+  // time to place it at (the stream's first ones, before a finite one) is the tracker's to
+  // refuse, and not recorded.
+  if (placed.placement != DeviceTimeline::Placement::unplaced) recorder_->record_sample(sample);
 
   const Estimate& e = tracker_.update(sample);
   if (e.status & kStatusRejected) return;
@@ -396,10 +399,7 @@ int Daemon::run() {
     server_->handle(fds, server_first, [this](ClientConnection& c, std::string_view line) {
       handle_request(c, line);
     });
-    for (auto& c : server_->clients()) {
-      // Estimates queued by this round's samples, sent now (a blocked one when poll says so).
-      if (c->has_output() && !c->blocked()) c->flush();
-    }
+    server_->flush_clients();  // estimates queued by this round's samples, sent now
     now = host_monotonic_s();
     if (now - last_flush_s_ >= config_.flush_interval_s) {
       flush_recordings();

@@ -4,6 +4,7 @@
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <sys/epoll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -11,10 +12,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/listen_address.hpp"
@@ -26,6 +29,7 @@ namespace {
 
 constexpr double kAcceptPause_s = 0.1;           ///< after running out of descriptors
 constexpr double kResourceLogInterval_s = 10.0;  ///< at most one warning about it this often
+constexpr int kSendBufferBytes = 64 * 1024;
 constexpr char kStalled = 2;  ///< in handle()'s gone_: closed for reading nothing (1: it left)
 
 double steady_seconds() {
@@ -136,8 +140,15 @@ void StreamServer::describe_bound_socket() {
       (got.ss_family == AF_INET6 ? "[" + std::string(host) + "]" : std::string(host)) + ":" + port;
 }
 
+void StreamServer::open_epoll() {
+  epoll_fd_ = ::epoll_create1(EPOLL_CLOEXEC);
+  if (epoll_fd_ < 0) fail(bound_.empty() ? "the stream server" : bound_, "epoll_create1");
+  ready_.resize(std::max<std::size_t>(max_clients_, 1));
+}
+
 StreamServer::StreamServer(int listening_fd, std::size_t max_clients)
     : listen_fd_(listening_fd), max_clients_(max_clients) {
+  open_epoll();
   // Already bound and listening (systemd's socket unit owns its address and its file): only made
   // non-blocking here, and never unlinked.
   const int flags = ::fcntl(listen_fd_, F_GETFL);
@@ -151,6 +162,7 @@ StreamServer::StreamServer(int listening_fd, std::size_t max_clients)
 StreamServer::StreamServer(const std::string& address, std::size_t max_clients,
                            unsigned unix_socket_mode)
     : max_clients_(max_clients) {
+  open_epoll();
   ListenAddress where;
   try {
     where = parse_listen_address(address);
@@ -170,6 +182,7 @@ StreamServer::StreamServer(const std::string& address, std::size_t max_clients,
 StreamServer::~StreamServer() {
   clients_.clear();
   if (listen_fd_ >= 0) ::close(listen_fd_);
+  if (epoll_fd_ >= 0) ::close(epoll_fd_);
   // Removed only if it is still ours (not another daemon's that replaced it).
   struct stat st {};
   if (!unix_path_.empty() && ::lstat(unix_path_.c_str(), &st) == 0 && st.st_dev == unix_device_ &&
@@ -181,8 +194,33 @@ StreamServer::~StreamServer() {
 void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
   const bool accepting = steady_seconds() >= accept_paused_until_s_;
   fds.push_back({listen_fd_, static_cast<short>(accepting ? POLLIN : 0), 0});
-  for (const auto& c : clients_) {
-    fds.push_back({c->fd(), static_cast<short>(POLLIN | (c->has_output() ? POLLOUT : 0)), 0});
+  fds.push_back({epoll_fd_, POLLIN, 0});
+}
+
+void StreamServer::watch_output(ClientConnection& c) {
+  // Told when a blocked socket takes bytes again; level-triggered, so only while blocked.
+  const bool wanted = c.blocked();
+  if (wanted == c.polling_output) return;
+  epoll_event ev{};
+  ev.events = EPOLLIN | (wanted ? EPOLLOUT : 0u);
+  ev.data.ptr = &c;
+  ::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, c.fd(), &ev);
+  c.polling_output = wanted;
+}
+
+void StreamServer::flush_clients() {
+  for (auto& c : clients_) {
+    if (!c->has_output() || c->blocked()) continue;
+    c->flush();  // a client gone is noticed by the next handle()
+    watch_output(*c);
+  }
+}
+
+void StreamServer::collect_ready_clients() {
+  const int n = ::epoll_wait(epoll_fd_, ready_.data(), static_cast<int>(ready_.size()), 0);
+  for (int i = 0; i < n; ++i) {
+    static_cast<ClientConnection*>(ready_[static_cast<std::size_t>(i)].data.ptr)->ready_events =
+        ready_[static_cast<std::size_t>(i)].events;
   }
 }
 
@@ -210,9 +248,18 @@ void StreamServer::accept_clients() {
       const int one = 1;
       ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     }
+    // A fixed send buffer (no autotuning, which grows one to megabytes): a client that stops
+    // reading fills it within a fraction of a second and then costs no more copies into the
+    // kernel; the client's own ring holds 256 KiB more. 64 KiB is 0.2 s of ATT lines at 1 kHz.
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &kSendBufferBytes, sizeof kSendBufferBytes);
     auto client = std::make_unique<ClientConnection>(fd);
+    epoll_event ev{};
+    ev.events = EPOLLIN;
+    ev.data.ptr = client.get();
+    if (::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev) != 0) continue;  // closed with client
     client->enqueue(format_version());
     client->flush();
+    watch_output(*client);
     clients_.push_back(std::move(client));
   }
 }
@@ -234,30 +281,31 @@ void StreamServer::pause_accepting(int error) {
 void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
                           const std::function<void(ClientConnection&, std::string_view)>& on_line) {
   const bool listen_ready = fds[first].revents & POLLIN;
-  // Clients in the order add_pollfds listed them; closed ones are removed afterwards.
-  const std::size_t listed = fds.size() - first - 1;
+  // epoll's events (the same bits as poll's) for the clients it has any for: with hundreds of
+  // clients that do not read, polling each on every round was most of the loop's time.
+  if (fds[first + 1].revents & POLLIN) collect_ready_clients();
   std::vector<char>& gone = gone_;  // reused: no allocation per round of the loop
   gone.assign(clients_.size(), 0);
   const double now = steady_seconds();
-  for (std::size_t i = 0; i < listed && i < clients_.size(); ++i) {
-    const short ev = fds[first + 1 + i].revents;
+  for (std::size_t i = 0; i < clients_.size(); ++i) {
     ClientConnection& c = *clients_[i];
-    if (ev & POLLIN) {
+    const std::uint32_t ev = std::exchange(c.ready_events, 0u);
+    if (ev & EPOLLIN) {
       if (!c.receive([&](std::string_view line) { on_line(c, line); })) gone[i] = 1;
-    } else if (ev & (POLLHUP | POLLERR | POLLNVAL)) {
+    } else if (ev & (EPOLLHUP | EPOLLERR)) {
       gone[i] = 1;
     }
-    if (ev & POLLOUT) c.unblock();
-    // A blocked socket is not tried again until poll says it takes bytes: with hundreds of
-    // clients that do not read, trying each on every round was most of the loop's time.
+    if (ev & EPOLLOUT) c.unblock();
+    // A blocked socket is not tried again until epoll says it takes bytes.
     if (!gone[i] && !c.blocked() && !c.flush()) gone[i] = 1;
     if (!gone[i] && c.stalled_for(now) > stall_limit_s_) gone[i] = kStalled;
+    if (!gone[i]) watch_output(c);
   }
   for (std::size_t i = clients_.size(); i-- > 0;) {
     if (gone[i]) {
       stalled_clients_ += gone[i] == kStalled;
       dropped_by_past_clients_ += clients_[i]->dropped_lines();
-      clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));
+      clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));  // closing leaves epoll
     }
   }
   if (listen_ready) accept_clients();

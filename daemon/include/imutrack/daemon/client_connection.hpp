@@ -50,6 +50,10 @@ class ClientConnection {
   /// takes its wait with it and a later client on the same descriptor is not answered.
   bool waiting_for_bias = false;
 
+  // The stream server's bookkeeping (stream_server.hpp).
+  std::uint32_t ready_events = 0;  ///< epoll's events of this round
+  bool polling_output = false;     ///< epoll is asked for EPOLLOUT (it is blocked)
+
  private:
   bool read_some(char* buffer, std::size_t size, std::size_t& got);
   /// The length of the unsent line that starts at the i-th unsent byte, its newline included.

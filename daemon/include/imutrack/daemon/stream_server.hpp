@@ -5,6 +5,7 @@
 #pragma once
 
 #include <poll.h>
+#include <sys/epoll.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -36,12 +37,15 @@ class StreamServer {
   const std::string& bound_address() const { return bound_; }
   int port() const { return port_; }
 
-  /// Appends the descriptors to poll: the listening socket and every client.
+  /// Appends the descriptors to poll: the listening socket and the epoll set of the clients
+  /// (polled as one descriptor, so a round costs what is ready, not the number of clients).
   void add_pollfds(std::vector<pollfd>& fds) const;
   /// Handles poll's results for the descriptors add_pollfds listed (from fds[first] on).
   /// on_line(client, line) is called for each request line.
   void handle(const std::vector<pollfd>& fds, std::size_t first,
               const std::function<void(ClientConnection&, std::string_view)>& on_line);
+  /// Sends what the clients that are not blocked have queued (this round's estimates).
+  void flush_clients();
 
   std::vector<std::unique_ptr<ClientConnection>>& clients() { return clients_; }
   std::uint64_t dropped_lines() const;  ///< over all clients, current and past
@@ -57,6 +61,10 @@ class StreamServer {
   void listen_tcp(const std::string& address, const ListenAddress& where);
   void describe_bound_socket();  ///< bound_ and port_ from the socket itself
   void pause_accepting(int error);
+  void open_epoll();
+  /// epoll asks for EPOLLOUT exactly while the client is blocked.
+  void watch_output(ClientConnection& c);
+  void collect_ready_clients();  ///< epoll's events into each client's ready_events
 
   int listen_fd_ = -1;
   std::string bound_;
@@ -76,6 +84,8 @@ class StreamServer {
   std::uint64_t resource_failures_ = 0;
   std::uint64_t dropped_by_past_clients_ = 0;
   std::vector<char> gone_;  ///< per client, in handle(): closed this round
+  int epoll_fd_ = -1;       ///< the clients' sockets
+  std::vector<epoll_event> ready_;
 };
 
 }  // namespace imutrack::daemon
