@@ -51,8 +51,9 @@ MqttPublisher::MqttPublisher(MqttConfig config)
   // "/attitude" is added, no wildcards; a broker closes a connection that breaks them.
   if (prefix.size() > 65535 - 16 ||
       mosquitto_validate_utf8(prefix.data(), static_cast<int>(prefix.size())) != MOSQ_ERR_SUCCESS) {
-    throw IoError("--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics "
-                  "are UTF-8 text)");
+    throw IoError(
+        "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics "
+        "are UTF-8 text)");
   }
   if (prefix.empty() || prefix.back() == '/' ||
       mosquitto_pub_topic_check2(prefix.data(), prefix.size()) != MOSQ_ERR_SUCCESS) {
