@@ -4,6 +4,7 @@ imutrack_library(daemon
   src/json_protocol.cpp
   src/client_connection.cpp
   src/listen_address.cpp
+  src/tcp_listener.cpp
   src/stream_server.cpp
   src/recorder.cpp
   src/stream_health.cpp

@@ -46,13 +46,6 @@ void check_rests(const BiasArguments& a, const std::vector<std::vector<ImuSample
   }
 }
 
-// The sample period is measured, never assumed: the median interval of the log.
-double median_interval(const std::vector<ImuSample>& s) {
-  std::vector<double> dt;
-  for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s[i].t_s - s[i - 1].t_s);
-  return median(std::move(dt));
-}
-
 // The samples whose rate is finite and within what an IMU can report: one corrupted value would
 // otherwise become the bias (1e200 rad/s gave 3e304) or make it NaN.
 std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const std::string& log) {
@@ -99,7 +92,7 @@ int calibrate_bias(const BiasArguments& a) {
                           ": record at least 10 s without moving, or give --window T0:T1");
   }
   check_rests(a, stretches);
-  const GyroBiasFit fit = fit_gyro_bias(rest, median_interval(all));
+  const GyroBiasFit fit = fit_gyro_bias(rest, median_interval_s(all));
   if (!fit.bias_rad_s.allFinite() || !fit.noise_density_rad_s_sqrt_hz.allFinite()) {
     throw cli::UsageError(a.log + ": the bias fit gave no finite result; nothing written");
   }

@@ -16,12 +16,6 @@ Eigen::Vector3d mean_accel(const std::vector<ImuSample>& s, const StaticInterval
   return sum / static_cast<double>(iv.end - iv.begin);
 }
 
-double median_interval_s(const std::vector<ImuSample>& s) {
-  std::vector<double> dt;
-  for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s[i].t_s - s[i - 1].t_s);
-  return median(std::move(dt));
-}
-
 // How well the poses cover the sphere of directions: the smallest eigenvalue of the mean of
 // u uᵀ over the unit up vectors (1/3 for an even spread, 0 when all lie in a plane).
 double direction_coverage(const std::vector<Eigen::Vector3d>& ups) {

@@ -1,12 +1,13 @@
 #include "imutrack/daemon/client_connection.hpp"
 
+#include "imutrack/drivers/serial/byte_source.hpp"
+
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 
 namespace imutrack::daemon {
@@ -16,12 +17,6 @@ ClientConnection::ClientConnection(int fd) : fd_(fd) {}
 ClientConnection::~ClientConnection() {
   ::close(fd_);
 }
-
-namespace {
-double steady_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
 
 std::size_t ClientConnection::line_length(std::size_t i) const {
   const std::size_t from = (head_ + i) % ring_.size(), unsent = size_ - i;
@@ -73,7 +68,7 @@ void ClientConnection::enqueue(std::string_view line) {
   if (line.empty() || line.size() > kOutputBytes) return;
   if (ring_.size() - size_ < line.size() && ring_.size() < kOutputBytes) grow(size_ + line.size());
   while (ring_.size() - size_ < line.size()) drop_oldest_line();
-  if (!has_output()) progress_s_ = steady_seconds();
+  if (!has_output()) progress_s_ = host_monotonic_s();
   const std::size_t at = (head_ + size_) % ring_.size();
   const std::size_t first = std::min(line.size(), ring_.size() - at);
   std::memcpy(ring_.data() + at, line.data(), first);
@@ -101,7 +96,7 @@ bool ClientConnection::flush() {
         consume(n);
         head_line_started_ = size_ > 0 && ring_[(head_ + ring_.size() - 1) % ring_.size()] != '\n';
       }
-      progress_s_ = steady_seconds();
+      progress_s_ = host_monotonic_s();
       continue;
     }
     if (sent < 0 && (errno == EAGAIN || errno == EINTR)) {

@@ -14,13 +14,14 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
 
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/listen_address.hpp"
+#include "imutrack/daemon/tcp_listener.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/logs/io_error.hpp"
 
 namespace imutrack::daemon {
@@ -31,10 +32,6 @@ constexpr double kAcceptPause_s = 0.1;           ///< after running out of descr
 constexpr double kResourceLogInterval_s = 10.0;  ///< at most one warning about it this often
 constexpr int kSendBufferBytes = 64 * 1024;
 constexpr char kStalled = 2;  ///< in handle()'s gone_: closed for reading nothing (1: it left)
-
-double steady_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 [[noreturn]] void fail(const std::string& address, const std::string& what) {
   throw IoError(address + ": cannot listen: " + what + ": " + std::strerror(errno));
@@ -91,35 +88,12 @@ void StreamServer::listen_unix(const std::string& address, unsigned mode) {
 }
 
 void StreamServer::listen_tcp(const std::string& address, const ListenAddress& where) {
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-  addrinfo* found = nullptr;
-  const int resolved = ::getaddrinfo(where.host.c_str(), where.port.c_str(), &hints, &found);
-  if (resolved != 0) {
-    throw IoError(address + ": cannot listen: cannot resolve \"" + where.host +
-                  "\": " + ::gai_strerror(resolved));
+  try {
+    listen_fd_ = bind_tcp(where);
+  } catch (const std::invalid_argument& e) {
+    throw IoError(address + ": cannot listen: " + e.what());
   }
-  // The first of the host's addresses that binds, as a name like "localhost" may have two.
-  int bind_errno = 0;
-  for (const addrinfo* a = found; a && listen_fd_ < 0; a = a->ai_next) {
-    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (fd < 0) continue;
-    const int one = 1;
-    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (::bind(fd, a->ai_addr, a->ai_addrlen) == 0) {
-      listen_fd_ = fd;
-    } else {
-      bind_errno = errno;
-      ::close(fd);
-    }
-  }
-  ::freeaddrinfo(found);
-  if (listen_fd_ < 0) {
-    errno = bind_errno;
-    fail(address, "bind");
-  }
+  if (listen_fd_ < 0) fail(address, "bind");
   describe_bound_socket();
 }
 
@@ -134,8 +108,7 @@ void StreamServer::describe_bound_socket() {
   char host[NI_MAXHOST], port[NI_MAXSERV];
   ::getnameinfo(reinterpret_cast<sockaddr*>(&got), got_len, host, sizeof host, port, sizeof port,
                 NI_NUMERICHOST | NI_NUMERICSERV);
-  port_ = ntohs(got.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&got)->sin6_port
-                                          : reinterpret_cast<sockaddr_in*>(&got)->sin_port);
+  port_ = bound_port(listen_fd_);
   bound_ =
       (got.ss_family == AF_INET6 ? "[" + std::string(host) + "]" : std::string(host)) + ":" + port;
 }
@@ -192,7 +165,7 @@ StreamServer::~StreamServer() {
 }
 
 void StreamServer::add_pollfds(std::vector<pollfd>& fds) const {
-  const bool accepting = steady_seconds() >= accept_paused_until_s_;
+  const bool accepting = host_monotonic_s() >= accept_paused_until_s_;
   fds.push_back({listen_fd_, static_cast<short>(accepting ? POLLIN : 0), 0});
   fds.push_back({epoll_fd_, POLLIN, 0});
 }
@@ -265,7 +238,7 @@ void StreamServer::accept_clients() {
 }
 
 void StreamServer::pause_accepting(int error) {
-  const double now = steady_seconds();
+  const double now = host_monotonic_s();
   accept_paused_until_s_ = now + kAcceptPause_s;
   ++resource_failures_;
   if (now - resource_logged_at_s_ >= kResourceLogInterval_s) {
@@ -286,7 +259,7 @@ void StreamServer::handle(const std::vector<pollfd>& fds, std::size_t first,
   if (fds[first + 1].revents & POLLIN) collect_ready_clients();
   std::vector<char>& gone = gone_;  // reused: no allocation per round of the loop
   gone.assign(clients_.size(), 0);
-  const double now = steady_seconds();
+  const double now = host_monotonic_s();
   for (std::size_t i = 0; i < clients_.size(); ++i) {
     ClientConnection& c = *clients_[i];
     const std::uint32_t ev = std::exchange(c.ready_events, 0u);

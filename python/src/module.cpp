@@ -236,14 +236,6 @@ void bind_tracker(py::module_& m) {
         "Returns q (N,4) w,x,y,z, omega (N,3), bias (N,3), status (N,) and the mode used.");
 }
 
-// The sample period as `calibrate bias` measures it: the median interval.
-double median_interval_s(const std::vector<ImuSample>& samples) {
-  std::vector<double> dt;
-  for (std::size_t k = 1; k < samples.size(); ++k)
-    dt.push_back(samples[k].t_s - samples[k - 1].t_s);
-  return dt.empty() ? 0.0 : median(std::move(dt));
-}
-
 // Times a sample log must have to be read back: finite and increasing (SampleLogReader's rule).
 void refuse_unreadable_times(const std::vector<ImuSample>& samples) {
   for (std::size_t k = 0; k < samples.size(); ++k) {

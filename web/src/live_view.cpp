@@ -8,22 +8,19 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
 #include "http_connection.hpp"
 #include "imutrack/daemon/listen_address.hpp"
+#include "imutrack/daemon/tcp_listener.hpp"
+#include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "page_files.hpp"
 
 namespace imutrack::web {
 
 namespace {
-
-double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // The bytes of one Server-Sent Event: "event: NAME\ndata: LINE\n\n", the line without its
 // newline (a protocol line is one line of JSON, so it needs no further escaping).
@@ -65,44 +62,24 @@ LiveView::LiveView(LiveViewConfig config) : config_(std::move(config)) {
     throw IoError("--http: " + config_.address + ": expected HOST:PORT (a web page needs TCP)");
   }
   files_ = std::make_unique<PageFiles>(config_.page_dir, config_.three_js_path);
-  listen_on(where.host, where.port);
+  listen_on(where);
   const bool v6 = where.host.find(':') != std::string::npos;
   url_ = "http://" + (v6 ? "[" + where.host + "]" : where.host) + ":" + std::to_string(port_) + "/";
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   thread_ = std::thread([this] { run(); });
 }
 
-void LiveView::listen_on(const std::string& host, const std::string& port) {
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-  addrinfo* found = nullptr;
-  if (const int rc = ::getaddrinfo(host.c_str(), port.c_str(), &hints, &found); rc != 0) {
-    throw IoError("--http: " + config_.address + ": cannot resolve it: " + ::gai_strerror(rc));
+void LiveView::listen_on(const daemon::ListenAddress& where) {
+  try {
+    listen_fd_ = daemon::bind_tcp(where);
+  } catch (const std::invalid_argument& e) {
+    throw IoError("--http: " + config_.address + ": " + e.what());
   }
-  for (const addrinfo* a = found; a && listen_fd_ < 0; a = a->ai_next) {
-    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (fd < 0) continue;
-    // SO_REUSEADDR alone: with SO_REUSEPORT a second daemon on the port would share it silently.
-    const int yes = 1;
-    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    if (::bind(fd, a->ai_addr, a->ai_addrlen) == 0 && ::listen(fd, SOMAXCONN) == 0) {
-      listen_fd_ = fd;
-    } else {
-      ::close(fd);
-    }
-  }
-  ::freeaddrinfo(found);
-  if (listen_fd_ < 0) {
+  if (listen_fd_ < 0 || ::listen(listen_fd_, SOMAXCONN) != 0) {
     throw IoError("--http: cannot listen on " + config_.address +
                   " (in use, or not an address of this machine)");
   }
-  sockaddr_storage bound{};
-  socklen_t length = sizeof bound;
-  ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&bound), &length);
-  port_ = ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
-                                            : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+  port_ = daemon::bound_port(listen_fd_);
 }
 
 LiveView::~LiveView() {
@@ -128,7 +105,7 @@ void LiveView::on_device(std::string_view device_line) noexcept {
 void LiveView::run() {
   std::vector<pollfd> fds;
   const double period_s = 1.0 / config_.rate_hz;
-  double next_tick_s = steady_s();
+  double next_tick_s = host_monotonic_s();
   while (!stopping_.load()) {
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
@@ -139,9 +116,9 @@ void LiveView::run() {
                      static_cast<short>((wants_in ? POLLIN : 0) | (c->has_output() ? POLLOUT : 0)),
                      0});
     }
-    const double wait_s = std::clamp(next_tick_s - steady_s(), 0.0, 0.25);
+    const double wait_s = std::clamp(next_tick_s - host_monotonic_s(), 0.0, 0.25);
     ::poll(fds.data(), fds.size(), static_cast<int>(wait_s * 1000) + 1);
-    const double now = steady_s();
+    const double now = host_monotonic_s();
     const bool tick = now >= next_tick_s;
     if (tick) next_tick_s = std::max(next_tick_s + period_s, now);
     for (std::size_t i = connections_.size(); i-- > 0;) {

@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/daemon/live_sink.hpp"
 #include "imutrack/web/http_request.hpp"
 #include "imutrack/web/latest_line.hpp"
@@ -72,7 +73,7 @@ class LiveView final : public daemon::LiveSink {
   std::uint64_t skipped_estimates() const { return estimate_.skipped(); }
 
  private:
-  void listen_on(const std::string& host, const std::string& port);
+  void listen_on(const daemon::ListenAddress& where);
   void run();  ///< the view's thread
   void accept_connections(double now_s);
   /// One round for a connection; false when it is to be closed.
