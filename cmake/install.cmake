@@ -35,7 +35,10 @@ install(FILES ${PROJECT_BINARY_DIR}/imutrack-config.cmake
               ${PROJECT_BINARY_DIR}/imutrack-config-version.cmake
         DESTINATION ${IMUTRACK_CMAKE_DIR} COMPONENT development)
 
-# pkg-config for the tracker, for builds that do not use CMake.
+# pkg-config for the tracker, for builds that do not use CMake. The prefix is found from where the
+# .pc file lies (${pcfiledir}), so the file holds wherever the tree is installed or unpacked.
+file(RELATIVE_PATH IMUTRACK_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+string(REGEX REPLACE "/$" "" IMUTRACK_PC_TO_PREFIX "${IMUTRACK_PC_TO_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/imutrack-tracker.pc.in
                ${PROJECT_BINARY_DIR}/imutrack-tracker.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/imutrack-tracker.pc

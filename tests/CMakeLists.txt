@@ -43,6 +43,7 @@ add_executable(imutrack_tests
   web_view_hardening_test.cpp
   probe_cli_test.cpp
   mag_fit_test.cpp
+  calibration_handoff_test.cpp
   json_protocol_test.cpp
   service_manager_test.cpp
   correction_block_test.cpp

@@ -51,6 +51,11 @@ grep -q "playing $root/usr/share/imutrack/recordings/xio_fusion/sensor_data.csv.
 grep -q '^t .*roll .*pitch .*yaw' "$work/demo.txt"
 grep -qx "ExecStart=/usr/bin/imutrack run --config /etc/imutrack/imutrack.toml" \
   "$root/lib/systemd/system/imutrack.service"
+# The unpacked -dev package's pkg-config file names its own root, not /usr/local.
+pc=$root/usr/lib/pkgconfig
+c++ -O2 -o "$work/track_gyro" "$(dirname "$0")/../examples/track_gyro.cpp" \
+  $(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs imutrack-tracker)
+"$work/track_gyro" | grep -q "turned by 57.296 deg"
 zcat "$root/usr/share/man/man1/imutrack-replay.1.gz" | grep -qF -- '\-\-truth'
 if [ -d "$root/usr/lib/python3/dist-packages" ]; then
   (cd "$work" && PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 -c \

@@ -38,6 +38,11 @@ trial=$source/recordings/broad/02_undisturbed_slow_rotation_B
   --segments "${trial}_movement_segments.csv" | grep "^RMS error" >"$work/cli.txt"
 grep "^RMS error" "$work/replay.txt" | cmp - "$work/cli.txt"
 test -x "$work/examples/watch_daemon"
+# pkg-config, as docs/library.md shows it: the .pc file finds the prefix from where it lies.
+PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" "$cxx" -O2 -o "$work/track_gyro_pc" \
+  "$source/examples/track_gyro.cpp" $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" \
+  pkg-config --cflags --libs imutrack-tracker)
+"$work/track_gyro_pc" | grep -q "turned by 57.296 deg"
 "$work/prefix/bin/imutrack" --version | grep -q "^imutrack [0-9]"
 # The Python module, when it was built, imports from the install.
 if ls "$build"/python/imutrack*.so >/dev/null 2>&1; then

@@ -82,13 +82,40 @@ TEST(MagFit, ADisturbanceDoesNotPullTheFit) {
   EXPECT_LT(matrix_error(fit, d), 0.02) << fit.matrix;
 }
 
-TEST(MagFit, TurnsAboutOneAxisOnlyAreWarnedAbout) {
+// Turns about one axis leave the soft iron undetermined: the fit is a sphere (hard iron only), and
+// says so; a hard iron alone is recovered from them.
+TEST(MagFit, TurnsAboutOneAxisOnlyFitTheHardIronAlone) {
   const Distortion d;
   const MagFit fit = fit_mag_calibration(turned_readings(d, 1000, 0.3, 3, true));
   EXPECT_LT(fit.coverage, kMinMagCoverage);
+  EXPECT_EQ(fit.shape, MagFitShape::sphere);
+  EXPECT_EQ(fit.matrix, Eigen::Matrix3d::Identity());
   ASSERT_FALSE(fit.warnings.empty());
-  EXPECT_NE(fit.warnings.front().find("the readings span too few directions"), std::string::npos);
+  EXPECT_NE(fit.warnings.front().find("fitted the hard iron only (a sphere)"), std::string::npos);
+  Distortion hard_only;
+  hard_only.a.setIdentity();
+  const MagFit sphere = fit_mag_calibration(turned_readings(hard_only, 1000, 0.3, 3, true));
+  EXPECT_EQ(sphere.shape, MagFitShape::sphere);
+  EXPECT_LT((sphere.bias - hard_only.b).head<2>().norm() / kFieldUt, 0.01) << sphere.bias;
+  EXPECT_FALSE(why_not_applicable(sphere)) << *why_not_applicable(sphere);
   EXPECT_THROW(fit_mag_calibration(std::vector<Eigen::Vector3d>(10)), std::invalid_argument);
+}
+
+// Readings of a sensor already calibrated, in a field that varies by 2% where it was turned: the
+// fit removes little of that spread, and is not worth applying.
+TEST(MagFit, AFitThatExplainsLittleOfTheNormsSpreadIsNotApplicable) {
+  Distortion none;
+  none.a.setIdentity();
+  none.b = Eigen::Vector3d(0.3, -0.2, 0.1);
+  auto readings = turned_readings(none, 2000, 0.3, 6);
+  for (std::size_t k = 0; k < readings.size(); ++k)
+    readings[k] *= 1.0 + 0.03 * std::sin(0.01 * static_cast<double>(k));  // a gradient, walked
+  const MagFit fit = fit_mag_calibration(readings);
+  EXPECT_EQ(fit.shape, MagFitShape::ellipsoid);
+  const auto why = why_not_applicable(fit);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("the fit explains little of how the field's norm varies"), std::string::npos);
+  EXPECT_FALSE(why_not_applicable(fit_mag_calibration(turned_readings(Distortion{}, 2000, 0.3, 1))));
 }
 
 // The tracker corrects each reading with the fit: its heading from distorted readings is the one
@@ -156,7 +183,8 @@ TEST(CalibrateMagCli, WritesTheMagSectionKeepingTheOthers) {
 }
 
 // Readings that cannot determine a fit (all zero, constant, not finite) are refused with exit 1
-// and nothing written; so is x-io's sample, whose fit does not converge, unless --force.
+// and nothing written; so are x-io's sample (turned about one axis, in a field that varies by 5%)
+// and BROAD 07 (calibrated by the dataset), whose fits explain little, unless --force.
 TEST(CalibrateMagCli, RefusesWhatCannotBeFittedAndWritesNothing) {
   testing::TempDir dir;
   const auto log_of = [&](const std::string& name, const std::string& field) {
@@ -174,12 +202,17 @@ TEST(CalibrateMagCli, RefusesWhatCannotBeFittedAndWritesNothing) {
     EXPECT_EQ(r.err.find("Residual"), std::string::npos) << "no solver dump: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(cal));
   }
+  for (const std::string name :
+       {"xio_fusion/sensor_data", "broad/07_undisturbed_fast_rotation_B"}) {
+    const std::string log = std::string(IMUTRACK_SOURCE_DIR) + "/recordings/" + name + ".csv.gz";
+    const auto r = testing::run_imutrack("calibrate mag " + log + " -o " + cal);
+    EXPECT_EQ(r.exit_code, 1) << name;
+    EXPECT_NE(r.err.find("the fit explains little"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("fitted the hard iron only (a sphere)"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(cal));
+  }
   const std::string xio =
       std::string(IMUTRACK_SOURCE_DIR) + "/recordings/xio_fusion/sensor_data.csv.gz";
-  const auto r = testing::run_imutrack("calibrate mag " + xio + " -o " + cal);
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(cal));
   EXPECT_EQ(testing::run_imutrack("calibrate mag " + xio + " --force -o " + cal).exit_code, 0);
   EXPECT_TRUE(std::filesystem::exists(cal));
 }

@@ -57,22 +57,28 @@ int calibrate_mag(const MagArguments& a) {
   if (!fit.bias.allFinite() || !fit.matrix.allFinite()) {
     throw IoError::in_file(a.log, "the magnetometer fit gave no finite result; nothing written");
   }
-  if (!fit.converged && !a.force) {
-    throw IoError::in_file(a.log, "the magnetometer fit did not converge (" + fit.solver_message +
-                                      "); nothing written (--force writes it all the same)");
-  }
   std::printf("hard iron (bias): %.4f, %.4f, %.4f (raw units)\n", fit.bias.x(), fit.bias.y(),
               fit.bias.z());
-  std::printf("soft iron (symmetric matrix):\n");
-  for (int r = 0; r < 3; ++r) {
-    std::printf("  [%10.6f %10.6f %10.6f]\n", fit.matrix(r, 0), fit.matrix(r, 1), fit.matrix(r, 2));
+  if (fit.shape == MagFitShape::sphere) {
+    std::printf("soft iron: not fitted (the identity), the directions too few for it\n");
+  } else {
+    std::printf("soft iron (symmetric matrix):\n");
+    for (int r = 0; r < 3; ++r) {
+      std::printf("  [%10.6f %10.6f %10.6f]\n", fit.matrix(r, 0), fit.matrix(r, 1),
+                  fit.matrix(r, 2));
+    }
   }
   std::printf(
       "field norm %.4f; spread of the norm %.2f%% before, %.2f%% after; residual RMS %.4f\n",
       fit.field_norm, 100 * fit.raw_norm_spread, 100 * fit.fitted_norm_spread, fit.residual_rms);
   std::printf("%zu readings; coverage of directions %.3f (0.333: all round)\n", fit.readings,
               fit.coverage);
+  std::fflush(stdout);  // the figures before what they warn of, on a terminal and in a pipe
   for (const auto& w : fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (const auto why = why_not_applicable(fit); why && !a.force) {
+    throw IoError::in_file(a.log, "magnetometer: " + *why +
+                                      "; nothing written (--force writes it all the same)");
+  }
   if (!a.output.empty()) {
     // One calibration file collects what each method fits: an existing one keeps its other
     // sections, and its mag section is replaced.

@@ -102,9 +102,9 @@ int run_replay_command(ReplayArguments& args) {
   }
   if (!args.calibration.empty()) {
     const Calibration c = read_calibration_file(args.calibration);
-    if (!c.gyro && !c.accel) {
+    if (!corrects_a_sensor(c)) {
       throw cli::UsageError("--calibration: " + args.calibration +
-                            " has neither a gyro nor an accel section");
+                            " has no gyro, accel or mag section");
     }
     apply_calibration(c, opt.tracker);
   }

@@ -79,9 +79,9 @@ int run_daemon(RunArguments& a) {
   }
   if (!a.calibration.empty()) {
     const Calibration cal = read_calibration_file(a.calibration);
-    if (!cal.gyro && !cal.accel) {
+    if (!corrects_a_sensor(cal)) {
       throw cli::UsageError("--calibration: " + a.calibration +
-                            " has neither a gyro nor an accel section");
+                            " has no gyro, accel or mag section");
     }
     apply_calibration(cal, a.config.tracker);
     a.config.calibration_path = a.calibration;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -82,6 +83,64 @@ void refuse_degenerate(const std::vector<Eigen::Vector3d>& readings) {
   }
 }
 
+// The smallest eigenvalue of the mean of u uᵀ over the unit readings about a centre.
+double direction_coverage(const std::vector<Eigen::Vector3d>& readings, const Eigen::Matrix3d& m,
+                          const Eigen::Vector3d& b) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& r : readings) {
+    const Eigen::Vector3d u = (m * (r - b)).normalized();
+    scatter += u * u.transpose();
+  }
+  const double count = static_cast<double>(readings.size());
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter / count).eigenvalues()[0];
+}
+
+double mean_norm(const std::vector<Eigen::Vector3d>& readings, const Eigen::Vector3d& centre) {
+  double sum = 0;
+  for (const auto& r : readings) sum += (r - centre).norm();
+  return sum / static_cast<double>(readings.size());
+}
+
+// Minimises the Huber-weighted |M (m − b)| − R over the bias, and over the soft iron too unless
+// the fit is a sphere (M = I).
+void solve_iron(const std::vector<Eigen::Vector3d>& readings, MagFit& fit) {
+  double bias[3] = {fit.bias.x(), fit.bias.y(), fit.bias.z()};
+  double soft[6] = {1, 1, 1, 0, 0, 0};
+  ceres::Problem problem;
+  for (const auto& r : readings) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NormResidual, 1, 3, 6>(
+                                 new NormResidual{r, fit.field_norm}),
+                             new ceres::HuberLoss(kHuberShare * fit.field_norm), bias, soft);
+  }
+  if (fit.shape == MagFitShape::sphere) problem.SetParameterBlockConstant(soft);
+  ceres::Solver::Options options;
+  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  fit.converged = summary.termination_type == ceres::CONVERGENCE;
+  fit.solver_message = summary.message;
+  fit.bias = Eigen::Vector3d(bias[0], bias[1], bias[2]);
+  fit.matrix = symmetric(soft);
+}
+
+void add_warnings(MagFit& fit) {
+  if (!fit.converged) fit.warnings.push_back("the fit did not converge: " + fit.solver_message);
+  if (fit.shape == MagFitShape::sphere) {
+    fit.warnings.push_back("the readings span too few directions for the soft iron (coverage " +
+                           std::to_string(fit.coverage) + ", at least " +
+                           std::to_string(kMinMagCoverage) +
+                           " needed; 0.333 is all round): fitted the hard iron only (a sphere); "
+                           "turn the sensor about every axis, upside down included, for both");
+  }
+  if (fit.matrix.determinant() <= 0 || !fit.matrix.allFinite() || !fit.bias.allFinite()) {
+    fit.warnings.push_back(
+        "the fitted soft iron is not a proper matrix: the data do not fit an ellipsoid");
+  }
+}
+
 }  // namespace
 
 MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
@@ -93,59 +152,41 @@ MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings) {
   refuse_degenerate(readings);
   MagFit fit;
   fit.readings = readings.size();
-  const Eigen::Vector3d centre = sphere_centre(readings);
-  double radius = 0;
-  for (const auto& r : readings) radius += (r - centre).norm();
-  radius /= static_cast<double>(readings.size());
-  fit.field_norm = radius;
-  fit.raw_norm_spread = spread_of_norms(readings, Eigen::Matrix3d::Identity(), centre, radius);
-
-  double bias[3] = {centre.x(), centre.y(), centre.z()};
-  double soft[6] = {1, 1, 1, 0, 0, 0};
-  ceres::Problem problem;
-  for (const auto& r : readings) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NormResidual, 1, 3, 6>(new NormResidual{r, radius}),
-        new ceres::HuberLoss(kHuberShare * radius), bias, soft);
-  }
-  ceres::Solver::Options options;
-  options.logging_type = ceres::SILENT;  // what went wrong is the fit's to say
-  options.max_num_iterations = 100;
-  options.function_tolerance = 1e-12;
-  options.parameter_tolerance = 1e-12;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  fit.converged = summary.termination_type == ceres::CONVERGENCE;
-  fit.solver_message = summary.message;
-  if (!fit.converged) fit.warnings.push_back("the fit did not converge: " + summary.message);
-  fit.bias = Eigen::Vector3d(bias[0], bias[1], bias[2]);
-  fit.matrix = symmetric(soft);
+  const Eigen::Vector3d none = Eigen::Vector3d::Zero();
+  fit.raw_norm_spread =
+      spread_of_norms(readings, Eigen::Matrix3d::Identity(), none, mean_norm(readings, none));
+  // The sphere through the readings is the start; its radius the unit the fit keeps.
+  fit.bias = sphere_centre(readings);
+  fit.field_norm = mean_norm(readings, fit.bias);
+  fit.coverage = direction_coverage(readings, Eigen::Matrix3d::Identity(), fit.bias);
+  fit.shape = fit.coverage < kMinMagCoverage ? MagFitShape::sphere : MagFitShape::ellipsoid;
+  solve_iron(readings, fit);
 
   double sum2 = 0;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const auto& r : readings) {
-    const Eigen::Vector3d c = fit.matrix * (r - fit.bias);
-    const double e = c.norm() - radius;
+    const double e = (fit.matrix * (r - fit.bias)).norm() - fit.field_norm;
     sum2 += e * e;
-    const Eigen::Vector3d u = c.normalized();
-    scatter += u * u.transpose();
   }
-  const double count = static_cast<double>(readings.size());
-  fit.residual_rms = std::sqrt(sum2 / count);
-  fit.fitted_norm_spread = spread_of_norms(readings, fit.matrix, fit.bias, radius);
-  fit.coverage = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter / count).eigenvalues()[0];
-  if (fit.coverage < kMinMagCoverage) {
-    fit.warnings.push_back(
-        "the readings span too few directions (coverage " + std::to_string(fit.coverage) +
-        ", at least " + std::to_string(kMinMagCoverage) +
-        " needed; 0.333 is all round): turn the sensor about every axis, upside down included");
-  }
-  if (fit.matrix.determinant() <= 0 || !fit.matrix.allFinite() || !fit.bias.allFinite()) {
-    fit.warnings.push_back(
-        "the fitted soft iron is not a proper matrix: the data do not fit an "
-        "ellipsoid");
-  }
+  fit.residual_rms = std::sqrt(sum2 / static_cast<double>(readings.size()));
+  fit.fitted_norm_spread = spread_of_norms(readings, fit.matrix, fit.bias, fit.field_norm);
+  fit.coverage = direction_coverage(readings, fit.matrix, fit.bias);
+  add_warnings(fit);
   return fit;
+}
+
+std::optional<std::string> why_not_applicable(const MagFit& fit) {
+  if (!fit.bias.allFinite() || !fit.matrix.allFinite() || fit.matrix.determinant() <= 0)
+    return "the fit gave no proper correction (the data do not fit an ellipsoid)";
+  if (!fit.converged) return "the fit did not converge (" + fit.solver_message + ")";
+  if (fit.fitted_norm_spread > kMaxMagUnexplainedShare * fit.raw_norm_spread) {
+    char figures[160];
+    std::snprintf(figures, sizeof figures, "%.2f%% before, %.2f%% after; a fit must halve it",
+                  100 * fit.raw_norm_spread, 100 * fit.fitted_norm_spread);
+    return std::string("the fit explains little of how the field's norm varies (") + figures +
+           "): the magnetometer is calibrated already, or the field varies where the sensor "
+           "was turned (iron nearby, a gradient across the room)";
+  }
+  return std::nullopt;
 }
 
 }  // namespace imutrack

@@ -210,3 +210,33 @@ def test_fit_gyro_bias_measures_the_sample_period_as_the_command_does():
     given = imutrack.fit_gyro_bias(t, gyro, 0.005)
     assert np.allclose(measured["noise_density_rad_s_sqrt_hz"], given["noise_density_rad_s_sqrt_hz"])
     assert np.allclose(measured["noise_density_rad_s_sqrt_hz"], 0.002 * np.sqrt(0.005), rtol=0.05)
+
+
+def test_a_calibration_file_from_the_command_line_is_the_one_python_applies(tmp_path):
+    # calibrate bias -> Python's replay(calibration=...): the scores the command line prints.
+    trial = BROAD / "07_undisturbed_fast_rotation_B"
+    cal = tmp_path / "bias.json"
+    subprocess.run([BINARY, "calibrate", "bias", f"{trial}.csv.gz", "--window", "0:24.5",
+                    "-o", str(cal)], check=True, capture_output=True)
+    truth, segments = f"{trial}_truth.csv.gz", f"{trial}_movement_segments.csv"
+    out = subprocess.run([BINARY, "replay", f"{trial}.csv.gz", "--truth", truth, "--segments",
+                          segments, "--mode", "gyro", "--calibration", str(cal)],
+                         check=True, capture_output=True, text=True).stdout
+    total = float(re.search(r"RMS error: total ([0-9.]+) deg", out).group(1))
+    r = imutrack.replay(f"{trial}.csv.gz", truth=truth, segments=segments, mode="gyro",
+                        calibration=str(cal))
+    assert round(r["total_deg"], 3) == total
+    plain = imutrack.replay(f"{trial}.csv.gz", truth=truth, segments=segments, mode="gyro")
+    assert round(plain["total_deg"], 3) != total
+
+
+def test_a_mag_only_calibration_file_is_taken(tmp_path):
+    # calibrate mag --force on BROAD 02 writes a file with a mag section alone; replay takes it.
+    trial = BROAD / "02_undisturbed_slow_rotation_B"
+    cal = tmp_path / "mag.json"
+    subprocess.run([BINARY, "calibrate", "mag", f"{trial}.csv.gz", "--force", "-o", str(cal)],
+                   check=True, capture_output=True)
+    r = imutrack.replay(f"{trial}.csv.gz", calibration=str(cal))
+    plain = imutrack.replay(f"{trial}.csv.gz")
+    assert r["mode"] == "9d"
+    assert not np.allclose(r["final_orientation"], plain["final_orientation"])

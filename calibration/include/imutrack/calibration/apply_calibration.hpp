@@ -8,6 +8,11 @@
 
 namespace imutrack {
 
+/// Whether the file corrects any sensor (a file may hold only noise figures, from `allan`).
+inline bool corrects_a_sensor(const Calibration& calibration) {
+  return calibration.gyro || calibration.accel || calibration.mag;
+}
+
 /// Sets the tracker's gyro, accel and mag corrections from the sections the file has; the others
 /// are left as they are.
 inline void apply_calibration(const Calibration& calibration, TrackerParams& params) {

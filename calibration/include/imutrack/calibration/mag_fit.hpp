@@ -14,17 +14,23 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace imutrack {
 
+/// What the fit could determine: the hard iron alone (a sphere, when the turns missed a direction)
+/// or the hard and soft iron (an ellipsoid).
+enum class MagFitShape { sphere, ellipsoid };
+
 struct MagFit {
+  MagFitShape shape = MagFitShape::ellipsoid;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< hard iron, raw units
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< soft iron, symmetric, unitless
   double field_norm = 0.0;                               ///< |corrected|, raw units
   double residual_rms = 0.0;        ///< of |corrected| − field_norm, raw units
-  double raw_norm_spread = 0.0;     ///< standard deviation of |raw − first centre| / field_norm
+  double raw_norm_spread = 0.0;     ///< standard deviation of |raw| / mean |raw| (uncorrected)
   double fitted_norm_spread = 0.0;  ///< standard deviation of |corrected| / field_norm
   /// The directions' spread: the smallest eigenvalue of the mean of u uᵀ over the corrected unit
   /// readings u (1/3 for directions all round; near 0 when they lie in a plane).
@@ -36,16 +42,27 @@ struct MagFit {
 };
 
 /// The least coverage that determines the soft iron along every axis (a third of an even
-/// spread's): below it the fit warns that the turns missed a direction.
+/// spread's): below it the turns missed a direction, and the fit is a sphere (hard iron only).
 inline constexpr double kMinMagCoverage = 1.0 / 9.0;
 
 /// Readings whose spread (the largest standard deviation about their mean) is below this share
 /// of their mean's norm did not turn: a turn through 10° already spreads them by more.
 inline constexpr double kLeastMagSpread = 0.01;
 
+/// A fit is worth applying when it at least halves the spread of the field's norm. A hard iron b
+/// in a field of norm B spreads the norm by about |b| / (B √3); the field's own variation where
+/// the sensor was turned (iron nearby, a gradient across a room) spreads it by σ and stays after
+/// the fit. Halving the spread means |b| / B ≥ 3 σ: the correction stands clear of what it was
+/// estimated among. A weaker one moves the heading as much one way as the other.
+inline constexpr double kMaxMagUnexplainedShare = 0.5;
+
 /// Fits hard and soft iron to at least 20 readings. Throws std::invalid_argument for fewer, and
 /// FitRefused for readings that cannot determine it (not finite, all zero, spread below
 /// kLeastMagSpread).
 MagFit fit_mag_calibration(const std::vector<Eigen::Vector3d>& readings);
+
+/// Why the fit should not be applied (it did not converge, it is not a proper correction, or it
+/// explains too little of the norm's spread, kMaxMagUnexplainedShare); nothing when it should.
+std::optional<std::string> why_not_applicable(const MagFit& fit);
 
 }  // namespace imutrack
