@@ -112,6 +112,19 @@ TEST(AllanCli, WritesTheCurvesThePlotAndKalibrsFields) {
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  // Every left-anchored text ends inside the 820 px canvas (at most 7 px a character).
+  for (std::size_t at = svg.find("<text x=\""); at != std::string::npos;
+       at = svg.find("<text x=\"", at + 1)) {
+    const std::size_t open_end = svg.find('>', at), close = svg.find("</text>", at);
+    if (svg.substr(at, open_end - at).find("text-anchor") != std::string::npos) continue;
+    const double x = std::stod(svg.substr(at + 9));
+    const std::string text = svg.substr(open_end + 1, close - open_end - 1);
+    EXPECT_LE(x + 7.0 * static_cast<double>(text.size()), 820.0) << text;
+  }
+  // White noise falls all the way: the lowest point is the last, and B only a bound.
+  EXPECT_NE(r.out.find("is an upper bound: the curve still falls at the longest cluster time"),
+            std::string::npos)
+      << r.out;
   // Readings that never change have no noise to measure: every figure unfitted, and said so.
   const auto constant = dir.write("constant.csv", [] {
     std::string text = "t_s,gx,gy,gz,ax,ay,az\n";

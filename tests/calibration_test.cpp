@@ -144,7 +144,7 @@ TEST(CalibrateCli, BroadReplaysWithTheCalibratedBiasScoreAsWellOrBetter) {
     const auto r = testing::run_imutrack("calibrate bias " + base + ".csv.gz --window " + t.window +
                                          " -o " + cal);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find("gyro bias: 3.5"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("gyro bias: 0.20"), std::string::npos) << r.out;  // deg/s, 3.5 mrad/s
     ReplayOptions options;
     options.log_path = base + ".csv.gz";
     options.truth_path = base + "_truth.csv.gz";

@@ -205,8 +205,8 @@ TEST(ReplayCli, ModesAndOfflineOnABundledRecording) {
   EXPECT_NE(offline.out.find("RMS error: total 0.7"), std::string::npos) << offline.out;
   // Every other parameter by name: a zero bias limit keeps the bias where it started.
   const auto pinned = run_imutrack("replay --drift bias_limit_rad_s=0 " + base + ".csv.gz");
-  EXPECT_NE(nine.out.find("gyro bias: 3.4"), std::string::npos) << nine.out;
-  EXPECT_NE(pinned.out.find("gyro bias: 0.0000, 0.0000, 0.0000"), std::string::npos)
+  EXPECT_NE(nine.out.find("gyro bias: 0.198, 0.111, -0.226 deg/s"), std::string::npos) << nine.out;
+  EXPECT_NE(pinned.out.find("gyro bias: 0.000, 0.000, 0.000 deg/s"), std::string::npos)
       << pinned.out << pinned.err;
   // The correction period too: a correction at every sample moves the score by thousandths.
   const auto every_sample =

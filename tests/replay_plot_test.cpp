@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <sstream>
+
 #include <algorithm>
 #include <string>
 
@@ -57,6 +60,40 @@ TEST(ReplayPlot, TheTitleIsEscaped) {
   const std::string svg = plot.svg("a<b & \"c\"");
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);
   EXPECT_EQ(count(svg, "<polyline"), 6u);  // roll, pitch, yaw; bias x, y, z
+}
+
+// The y coordinates of a polyline, in order.
+std::vector<double> polyline_ys(const std::string& svg, const std::string& series) {
+  const std::size_t end = svg.find("<title>" + series + "</title>");
+  const std::size_t at = svg.rfind("<polyline points=\"", end) + 18;
+  std::vector<double> ys;
+  std::istringstream points(svg.substr(at, svg.find('"', at) - at));
+  for (std::string point; points >> point;) ys.push_back(std::stod(point.substr(point.find(',') + 1)));
+  return ys;
+}
+
+// A log with epoch times: the axis counts from its first row, and the title says when that was.
+// A yaw turning steadily through ±180° is drawn without a jump. A 6D run names no field flag.
+TEST(ReplayPlot, EpochTimesAWrappingYawAndA6dRunReadWell) {
+  ReplayPlot plot(ReplayPlot::Kind::attitude);
+  plot.set_possible_flags(kStatusAtRest | kStatusAccelRejected);
+  for (int i = 0; i <= 6000; ++i) {
+    const double t = 1703340000.0 + 0.01 * i, yaw = std::remainder(0.2 * i, 360.0);
+    plot.add(t, {0, 0, yaw, 0, 0, 0}, i > 3000 ? kStatusAccelRejected : 0u);
+  }
+  const std::string svg = plot.svg("turning");
+  EXPECT_NE(svg.find(">time from t = 1703340000.000 s, the first row<"), std::string::npos);
+  EXPECT_EQ(count(svg, "17033400"), 1u) << "no tick labelled with the epoch";
+  EXPECT_NE(svg.find(">60</text>"), std::string::npos) << "the last tick: 60 s after the first";
+  EXPECT_NE(svg.find("time since the first row (s)"), std::string::npos);
+  const std::vector<double> ys = polyline_ys(svg, "yaw");
+  ASSERT_GT(ys.size(), 100u);
+  double largest_step = 0;
+  for (std::size_t k = 1; k < ys.size(); ++k)
+    largest_step = std::max(largest_step, std::abs(ys[k] - ys[k - 1]));
+  EXPECT_LT(largest_step, 5.0) << "pixels between neighbouring points: no jump across the panel";
+  EXPECT_EQ(svg.find("mag rejected"), std::string::npos);
+  EXPECT_NE(svg.find("accel rejected"), std::string::npos);
 }
 
 // The document parsed by Python's XML parser: the root, its polylines and the title's text.

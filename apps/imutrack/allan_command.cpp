@@ -87,6 +87,19 @@ int run_allan(AllanArguments& a) {
                 x.noise.angle_random_walk, x.noise.bias_instability, x.noise.tau_at_minimum_s,
                 x.noise.rate_random_walk);
   }
+  // The curve's lowest point at the longest cluster time is no minimum: it would go on falling
+  // in a longer recording, so B there is an upper bound (IEEE 952, the flicker floor not reached).
+  std::string bounds;
+  for (const auto& x : axes) {
+    if (!x.noise.constant && x.noise.tau_at_minimum_s >= x.curve.tau_s.back())
+      bounds += (bounds.empty() ? "" : ", ") + x.name;
+  }
+  if (!bounds.empty()) {
+    std::printf(
+        "B of %s is an upper bound: the curve still falls at the longest cluster time (%.3g s); "
+        "a longer rest finds its minimum\n",
+        bounds.c_str(), axes[0].curve.tau_s.back());
+  }
   for (const auto& x : axes) {
     if (x.noise.constant) {
       std::fprintf(stderr, "warning: %s: %s does not vary: no noise to measure on it\n",

@@ -19,6 +19,7 @@
 #include "imutrack/logs/utc_time.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
+#include "shown_units.hpp"
 
 namespace imutrack {
 
@@ -96,8 +97,10 @@ int calibrate_bias(const BiasArguments& a) {
   if (!fit.bias_rad_s.allFinite() || !fit.noise_density_rad_s_sqrt_hz.allFinite()) {
     throw cli::UsageError(a.log + ": the bias fit gave no finite result; nothing written");
   }
-  const Eigen::Vector3d b = fit.bias_rad_s * 1e3, e = fit.standard_error_rad_s * 1e3;
-  std::printf("gyro bias: %.4f, %.4f, %.4f mrad/s (standard error %.4f, %.4f, %.4f)\n", b.x(),
+  // A fit's bias to 4 decimals of °/s: its standard error is about 0.001 °/s.
+  const Eigen::Vector3d b = fit.bias_rad_s * cli::kDegPerRad,
+                        e = fit.standard_error_rad_s * cli::kDegPerRad;
+  std::printf("gyro bias: %.4f, %.4f, %.4f deg/s (standard error %.4f, %.4f, %.4f)\n", b.x(),
               b.y(), b.z(), e.x(), e.y(), e.z());
   std::printf("noise: %.3e, %.3e, %.3e rad/s per sample; density %.3e, %.3e, %.3e rad/s/sqrt(Hz)\n",
               fit.noise_stddev_rad_s.x(), fit.noise_stddev_rad_s.y(), fit.noise_stddev_rad_s.z(),

@@ -17,8 +17,10 @@
 #include "imutrack/drivers/serial/emulated_imu.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
+#include "imutrack/tracker/status_names.hpp"
 #include "number_validators.hpp"
 #include "share_data.hpp"
+#include "shown_units.hpp"
 #include "web_options.hpp"
 
 namespace imutrack {
@@ -120,11 +122,12 @@ int run_demo(DemoArguments& a) {
         std::snprintf(rate, sizeof rate, "    --");
       }
       std::printf(
-          "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %.4f %.4f "
-          "%.4f rad/s  status %d\n",
+          "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %6.3f %6.3f "
+          "%6.3f deg/s  status %s\n",
           j["time"].get<double>(), rate, j["roll"].get<double>(), j["pitch"].get<double>(),
-          j["yaw"].get<double>(), b[0].get<double>(), b[1].get<double>(), b[2].get<double>(),
-          j["status"].get<int>());
+          j["yaw"].get<double>(), cli::shown_deg_s(b[0].get<double>()),
+          cli::shown_deg_s(b[1].get<double>()), cli::shown_deg_s(b[2].get<double>()),
+          status_names(j["status"].get<std::uint32_t>()).c_str());
       std::fflush(stdout);
       ++shown;
     }

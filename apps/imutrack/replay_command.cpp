@@ -12,6 +12,7 @@
 #include "imutrack/replay/replay.hpp"
 #include "number_validators.hpp"
 #include "replay_batch_command.hpp"
+#include "shown_units.hpp"
 #include "tracking_options.hpp"
 
 namespace imutrack {
@@ -54,8 +55,8 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
   std::fprintf(out, "\n");
   const bool learned = r.mode != TrackingMode::gyro && options.tracker.drift.estimate_bias;
   std::fprintf(out, "mode: %s\n", tracking_mode_name(r.mode));
-  const Eigen::Vector3d b = r.gyro_bias_rad_s * 1e3;
-  std::fprintf(out, "gyro bias: %.4f, %.4f, %.4f mrad/s", b.x(), b.y(), b.z());
+  const Eigen::Vector3d b = r.gyro_bias_rad_s * cli::kDegPerRad;
+  std::fprintf(out, "gyro bias: %.3f, %.3f, %.3f deg/s", b.x(), b.y(), b.z());
   if (learned)
     std::fprintf(out, " (learned, at the end%s", options.bias_window ? "; seeded with" : ")");
   if (options.bias_window) {

@@ -14,6 +14,7 @@
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/tracker/status_names.hpp"
+#include "shown_units.hpp"
 #include "number_validators.hpp"
 
 namespace imutrack {
@@ -67,10 +68,13 @@ std::string render(const std::string& address, const nlohmann::json& att,
        number(att, "pitch"), number(att, "yaw"));
   line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", element(att, "q", 0), element(att, "q", 1),
        element(att, "q", 2), element(att, "q", 3));
-  line("omega   x %9.5f  y %9.5f  z %9.5f rad/s", element(att, "omega", 0),
-       element(att, "omega", 1), element(att, "omega", 2));
-  line("bias    x %9.5f  y %9.5f  z %9.5f rad/s  (1 sigma %.5f)", element(att, "bias", 0),
-       element(att, "bias", 1), element(att, "bias", 2), number(att, "bias_sigma"));
+  const auto deg_s = [&](const char* key, int k) {
+    return cli::shown_deg_s(k < 0 ? number(att, key) : element(att, key, k));
+  };
+  line("omega   x %9.3f  y %9.3f  z %9.3f deg/s", deg_s("omega", 0), deg_s("omega", 1),
+       deg_s("omega", 2));
+  line("bias    x %9.3f  y %9.3f  z %9.3f deg/s  (1 sigma %.3f)", deg_s("bias", 0),
+       deg_s("bias", 1), deg_s("bias", 2), deg_s("bias_sigma", -1));
   line("accel and field disagree by   inclination %6.2f deg   heading %7.2f deg",
        number(att, "inclination_error"), number(att, "heading_error"));
   line("gyro scale error learned about the vertical   %+7.3f %%", 100 * number(att, "scale_error"));

@@ -133,6 +133,18 @@ class TruthScorer {
 };
 
 // "walk.csv (9d): RMS error total 1.696°, heading 1.344°, inclination 1.034° over 33617 rows".
+// The drift correction's flags a mode can raise: none with the gyro alone, no field's in 6D.
+std::uint32_t drift_flags_of(TrackingMode mode) {
+  switch (mode) {
+    case TrackingMode::gyro:
+      return 0;
+    case TrackingMode::six_d:
+      return kStatusAtRest | kStatusAccelRejected;
+    default:
+      return kStatusAtRest | kStatusAccelRejected | kStatusMagRejected;
+  }
+}
+
 std::string plot_title(const ReplayOptions& options, const ReplayReport& report) {
   const std::size_t slash = options.log_path.find_last_of('/');
   std::string title =
@@ -293,6 +305,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
       report.initial_orientation = e.q;
       report.mode = mode;
       if (scorer) report.alignment = scorer->resolve_alignment(mode);
+      if (plot) plot->set_possible_flags(drift_flags_of(mode));
       first = false;
       if (gridded) {
         grid_k = static_cast<std::int64_t>(std::ceil(e.t_s * options.rate_hz));
@@ -307,8 +320,8 @@ ReplayReport run_replay(const ReplayOptions& options) {
       constexpr double deg = 180.0 / std::numbers::pi;
       const EulerAngles<double> a = euler_angles_zyx(e.q);
       plot->add(e.t_s,
-                {a.roll_rad * deg, a.pitch_rad * deg, a.yaw_rad * deg, e.bias_rad_s.x() * 1e3,
-                 e.bias_rad_s.y() * 1e3, e.bias_rad_s.z() * 1e3},
+                {a.roll_rad * deg, a.pitch_rad * deg, a.yaw_rad * deg, e.bias_rad_s.x() * deg,
+                 e.bias_rad_s.y() * deg, e.bias_rad_s.z() * deg},
                 e.status);
     }
     ++consumed;

@@ -11,17 +11,7 @@ namespace imutrack {
 namespace {
 
 constexpr double kWidth = 900, kLeft = 70, kRight = 20, kTop = 64, kPanelHeight = 260,
-                 kPanelGap = 50, kBottom = 60;
-
-struct Series {
-  int index;  ///< into the bucket's values
-  const char* name;
-  const char* color;
-};
-struct Panel {
-  const char* y_label;
-  std::vector<Series> series;
-};
+                 kPanelGap = 50, kBottom = 60, kPlotWidth = kWidth - kLeft - kRight;
 
 // The drift correction's flags, as shaded bands.
 struct Shade {
@@ -78,7 +68,26 @@ int decimals_for(double step) {
 
 }  // namespace
 
-void ReplayPlot::add(double t_s, const std::array<double, 6>& values, std::uint32_t status) {
+double ReplayPlot::TimeAxis::x(double t) const { return kLeft + (t - t0) / (t1 - t0) * kPlotWidth; }
+
+double ReplayPlot::ValueAxis::y(double top, double v) const {
+  return top + (hi - v) / (hi - lo) * kPanelHeight;
+}
+
+// Roll and yaw go on past ±180° instead of jumping across the panel: each is moved by whole turns
+// to within half a turn of the row before.
+void ReplayPlot::unwrap_angles(std::array<double, 6>& values) {
+  if (kind_ != Kind::attitude) return;
+  for (const int k : {0, 2}) {
+    if (!std::isfinite(values[k])) continue;
+    if (std::isfinite(last_angle_deg_[k]))
+      values[k] += 360.0 * std::round((last_angle_deg_[k] - values[k]) / 360.0);
+    last_angle_deg_[k] = values[k];
+  }
+}
+
+void ReplayPlot::add(double t_s, std::array<double, 6> values, std::uint32_t status) {
+  unwrap_angles(values);
   ++rows_;
   if (buckets_.empty() || rows_in_last_ == rows_per_bucket_) {
     if (buckets_.size() == 2 * kMaxBuckets) merge_pairs();
@@ -113,18 +122,18 @@ void ReplayPlot::merge_pairs() {
   rows_per_bucket_ *= 2;
 }
 
-std::string ReplayPlot::svg(const std::string& title) const {
-  std::vector<Panel> panels;
+std::vector<ReplayPlot::Panel> ReplayPlot::panels() const {
   if (kind_ == Kind::error) {
-    panels.push_back(
-        {"error (deg)",
-         {{0, "total", "#d62728"}, {1, "heading", "#1f77b4"}, {2, "inclination", "#2ca02c"}}});
-  } else {
-    panels.push_back(
-        {"angle (deg)", {{0, "roll", "#d62728"}, {1, "pitch", "#2ca02c"}, {2, "yaw", "#1f77b4"}}});
-    panels.push_back(
-        {"gyro bias (mrad/s)", {{3, "x", "#d62728"}, {4, "y", "#2ca02c"}, {5, "z", "#1f77b4"}}});
+    return {{"error (deg)",
+             {{0, "total", "#d62728"}, {1, "heading", "#1f77b4"}, {2, "inclination", "#2ca02c"}}}};
   }
+  return {
+      {"angle (deg)", {{0, "roll", "#d62728"}, {1, "pitch", "#2ca02c"}, {2, "yaw", "#1f77b4"}}},
+      {"gyro bias (deg/s)", {{3, "x", "#d62728"}, {4, "y", "#2ca02c"}, {5, "z", "#1f77b4"}}}};
+}
+
+std::string ReplayPlot::svg(const std::string& title) const {
+  const std::vector<Panel> panels = this->panels();
   const double height =
       kTop + static_cast<double>(panels.size()) * (kPanelHeight + kPanelGap) - kPanelGap + kBottom;
   std::string s =
@@ -133,113 +142,145 @@ std::string ReplayPlot::svg(const std::string& title) const {
       number(kWidth, 0) + "\" height=\"" + number(height, 0) +
       "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  // The title's lines, the first larger.
-  double title_y = 22;
+  if (buckets_.empty()) return s + title_lines(title) + "<text x=\"70\" y=\"80\">no rows</text>\n</svg>\n";
+  // Time runs from the first row: a log with epoch times would label its axis 1703340050.
+  const double t0 = buckets_.front().t0_s;
+  const bool offset = std::abs(t0) >= 5e-4;
+  s += title_lines(offset ? title + "\ntime from t = " + number(t0, 3) + " s, the first row"
+                          : title);
+  const TimeAxis time{t0, std::max(buckets_.back().t1_s, t0 + 1e-9)};
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    s += panel_svg(panels[p], kTop + static_cast<double>(p) * (kPanelHeight + kPanelGap), time);
+  }
+  return s + legend_svg(height - kBottom, offset) + "</svg>\n";
+}
+
+// The title's lines, the first larger.
+std::string ReplayPlot::title_lines(const std::string& title) {
+  std::string s;
+  double y = 22;
   for (std::size_t start = 0, line = 0; start <= title.size(); ++line) {
     const std::size_t end = std::min(title.find('\n', start), title.size());
-    s += "<text x=\"" + number(kWidth / 2, 0) + "\" y=\"" + number(title_y, 0) +
+    s += "<text x=\"" + number(kWidth / 2, 0) + "\" y=\"" + number(y, 0) +
          "\" text-anchor=\"middle\" font-size=\"" + (line == 0 ? "15" : "13") + "\">" +
          escape(title.substr(start, end - start)) + "</text>\n";
-    title_y += 18;
+    y += 18;
     start = end + 1;
   }
-  if (buckets_.empty()) return s + "<text x=\"70\" y=\"80\">no rows</text>\n</svg>\n";
+  return s;
+}
 
-  const double t0 = buckets_.front().t0_s;
-  const double t1 = std::max(buckets_.back().t1_s, t0 + 1e-9);
-  const double plot_w = kWidth - kLeft - kRight;
-  const auto x_of = [&](double t) { return kLeft + (t - t0) / (t1 - t0) * plot_w; };
-
-  for (std::size_t p = 0; p < panels.size(); ++p) {
-    const Panel& panel = panels[p];
-    const double top = kTop + static_cast<double>(p) * (kPanelHeight + kPanelGap);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const Bucket& b : buckets_) {
-      for (const Series& ser : panel.series) {
-        if (std::isfinite(b.lo[ser.index])) lo = std::min(lo, b.lo[ser.index]);
-        if (std::isfinite(b.hi[ser.index])) hi = std::max(hi, b.hi[ser.index]);
-      }
-    }
-    if (!(lo <= hi)) lo = 0, hi = 1;
-    if (kind_ == Kind::error) lo = 0;
-    if (hi - lo < 1e-9) hi = lo + 1;
-    const double pad = 0.05 * (hi - lo);
-    hi += pad;
-    if (kind_ != Kind::error) lo -= pad;
-    const auto y_of = [&](double v) { return top + (hi - v) / (hi - lo) * kPanelHeight; };
-
-    // Flag bands, one run of buckets at a time, behind everything.
-    for (const Shade& shade : kShades) {
-      for (std::size_t i = 0; i < buckets_.size();) {
-        if (!(buckets_[i].status & shade.flag)) {
-          ++i;
-          continue;
-        }
-        std::size_t j = i;
-        while (j + 1 < buckets_.size() && (buckets_[j + 1].status & shade.flag)) ++j;
-        const double xa = x_of(buckets_[i].t0_s), xb = std::max(x_of(buckets_[j].t1_s), xa + 1);
-        s += "<rect x=\"" + number(xa, 1) + "\" y=\"" + number(top, 1) + "\" width=\"" +
-             number(xb - xa, 1) + "\" height=\"" + number(kPanelHeight, 1) + "\" fill=\"" +
-             shade.color + "\" fill-opacity=\"0.12\"/>\n";
-        i = j + 1;
-      }
-    }
-    // Axes, grid and ticks.
-    s += "<rect x=\"" + number(kLeft, 1) + "\" y=\"" + number(top, 1) + "\" width=\"" +
-         number(plot_w, 1) + "\" height=\"" + number(kPanelHeight, 1) +
-         "\" fill=\"none\" stroke=\"black\"/>\n";
-    const double ys = tick_step(hi - lo, 5);
-    for (double v = std::ceil(lo / ys) * ys; v <= hi; v += ys) {
-      const double y = y_of(v);
-      s += "<line x1=\"" + number(kLeft, 1) + "\" x2=\"" + number(kLeft + plot_w, 1) + "\" y1=\"" +
-           number(y, 1) + "\" y2=\"" + number(y, 1) + "\" stroke=\"#ddd\"/>\n";
-      s += "<text x=\"" + number(kLeft - 6, 1) + "\" y=\"" + number(y + 4, 1) +
-           "\" text-anchor=\"end\">" + number(std::abs(v) < ys / 2 ? 0.0 : v, decimals_for(ys)) +
-           "</text>\n";
-    }
-    const double xs = tick_step(t1 - t0, 8);
-    for (double t = std::ceil(t0 / xs) * xs; t <= t1; t += xs) {
-      const double x = x_of(t);
-      s += "<line x1=\"" + number(x, 1) + "\" x2=\"" + number(x, 1) + "\" y1=\"" +
-           number(top + kPanelHeight, 1) + "\" y2=\"" + number(top + kPanelHeight + 5, 1) +
-           "\" stroke=\"black\"/>\n";
-      s += "<text x=\"" + number(x, 1) + "\" y=\"" + number(top + kPanelHeight + 18, 1) +
-           "\" text-anchor=\"middle\">" + number(t, decimals_for(xs)) + "</text>\n";
-    }
-    s += "<text transform=\"translate(16," + number(top + kPanelHeight / 2, 1) +
-         ") rotate(-90)\" text-anchor=\"middle\">" + escape(panel.y_label) + "</text>\n";
-    // Each series: its range per bucket as a band, its greatest values as a line.
-    for (std::size_t k = 0; k < panel.series.size(); ++k) {
-      const Series& ser = panel.series[k];
-      std::string upper, lower;
-      for (const Bucket& b : buckets_) {
-        if (!std::isfinite(b.hi[ser.index]) || !std::isfinite(b.lo[ser.index])) continue;
-        const std::string x = number(x_of(0.5 * (b.t0_s + b.t1_s)), 1);
-        upper += x + "," + number(y_of(b.hi[ser.index]), 1) + " ";
-        lower = x + "," + number(y_of(b.lo[ser.index]), 1) + " " + lower;
-      }
-      s += std::string("<polygon points=\"") + upper + lower + "\" fill=\"" + ser.color +
-           "\" fill-opacity=\"0.25\" stroke=\"none\"/>\n";
-      s += std::string("<polyline points=\"") + upper + "\" fill=\"none\" stroke=\"" + ser.color +
-           "\" stroke-width=\"1.2\"><title>" + ser.name + "</title></polyline>\n";
-      s += std::string("<text x=\"") + number(kLeft + plot_w - 10, 1) + "\" y=\"" +
-           number(top + 16 + 15 * static_cast<double>(k), 1) + "\" text-anchor=\"end\" fill=\"" +
-           ser.color + "\">" + ser.name + "</text>\n";
+// The range of a panel's series, padded; an error axis starts at 0.
+ReplayPlot::ValueAxis ReplayPlot::value_axis(const Panel& panel) const {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Bucket& b : buckets_) {
+    for (const Series& ser : panel.series) {
+      if (std::isfinite(b.lo[ser.index])) lo = std::min(lo, b.lo[ser.index]);
+      if (std::isfinite(b.hi[ser.index])) hi = std::max(hi, b.hi[ser.index]);
     }
   }
-  // The flags' legend and the time axis' name under the last panel.
-  const double bottom = height - kBottom;
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  if (kind_ == Kind::error) lo = 0;
+  if (hi - lo < 1e-9) hi = lo + 1;
+  const double pad = 0.05 * (hi - lo);
+  return {kind_ == Kind::error ? lo : lo - pad, hi + pad};
+}
+
+// The flags' bands, one run of buckets at a time, behind everything.
+std::string ReplayPlot::bands_svg(double top, const TimeAxis& time) const {
+  std::string s;
+  for (const Shade& shade : kShades) {
+    if (!(shade.flag & possible_flags_)) continue;
+    for (std::size_t i = 0; i < buckets_.size();) {
+      if (!(buckets_[i].status & shade.flag)) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j + 1 < buckets_.size() && (buckets_[j + 1].status & shade.flag)) ++j;
+      const double xa = time.x(buckets_[i].t0_s), xb = std::max(time.x(buckets_[j].t1_s), xa + 1);
+      s += "<rect x=\"" + number(xa, 1) + "\" y=\"" + number(top, 1) + "\" width=\"" +
+           number(xb - xa, 1) + "\" height=\"" + number(kPanelHeight, 1) + "\" fill=\"" +
+           shade.color + "\" fill-opacity=\"0.12\"/>\n";
+      i = j + 1;
+    }
+  }
+  return s;
+}
+
+// The frame, the grid and the ticks; time ticks from the first row.
+std::string ReplayPlot::axes_svg(double top, const TimeAxis& time, const ValueAxis& v,
+                                 const char* y_label) {
+  std::string s = "<rect x=\"" + number(kLeft, 1) + "\" y=\"" + number(top, 1) + "\" width=\"" +
+                  number(kPlotWidth, 1) + "\" height=\"" + number(kPanelHeight, 1) +
+                  "\" fill=\"none\" stroke=\"black\"/>\n";
+  const double ys = tick_step(v.hi - v.lo, 5);
+  for (double value = std::ceil(v.lo / ys) * ys; value <= v.hi; value += ys) {
+    const double y = v.y(top, value);
+    s += "<line x1=\"" + number(kLeft, 1) + "\" x2=\"" + number(kLeft + kPlotWidth, 1) +
+         "\" y1=\"" + number(y, 1) + "\" y2=\"" + number(y, 1) + "\" stroke=\"#ddd\"/>\n";
+    s += "<text x=\"" + number(kLeft - 6, 1) + "\" y=\"" + number(y + 4, 1) +
+         "\" text-anchor=\"end\">" +
+         number(std::abs(value) < ys / 2 ? 0.0 : value, decimals_for(ys)) + "</text>\n";
+  }
+  const double xs = tick_step(time.t1 - time.t0, 8);
+  for (double since = 0; since <= time.t1 - time.t0; since += xs) {
+    const double x = time.x(time.t0 + since), bottom = top + kPanelHeight;
+    s += "<line x1=\"" + number(x, 1) + "\" x2=\"" + number(x, 1) + "\" y1=\"" +
+         number(bottom, 1) + "\" y2=\"" + number(bottom + 5, 1) + "\" stroke=\"black\"/>\n";
+    s += "<text x=\"" + number(x, 1) + "\" y=\"" + number(bottom + 18, 1) +
+         "\" text-anchor=\"middle\">" + number(since, decimals_for(xs)) + "</text>\n";
+  }
+  return s + "<text transform=\"translate(16," + number(top + kPanelHeight / 2, 1) +
+         ") rotate(-90)\" text-anchor=\"middle\">" + escape(y_label) + "</text>\n";
+}
+
+// Each series: its range per bucket as a band, its greatest values as a line, its name.
+std::string ReplayPlot::series_svg(const Panel& panel, double top, const TimeAxis& time,
+                                   const ValueAxis& v) const {
+  std::string s;
+  for (std::size_t k = 0; k < panel.series.size(); ++k) {
+    const Series& ser = panel.series[k];
+    std::string upper, lower;
+    for (const Bucket& b : buckets_) {
+      if (!std::isfinite(b.hi[ser.index]) || !std::isfinite(b.lo[ser.index])) continue;
+      const std::string x = number(time.x(0.5 * (b.t0_s + b.t1_s)), 1);
+      upper += x + "," + number(v.y(top, b.hi[ser.index]), 1) + " ";
+      lower = x + "," + number(v.y(top, b.lo[ser.index]), 1) + " " + lower;
+    }
+    s += std::string("<polygon points=\"") + upper + lower + "\" fill=\"" + ser.color +
+         "\" fill-opacity=\"0.25\" stroke=\"none\"/>\n";
+    s += std::string("<polyline points=\"") + upper + "\" fill=\"none\" stroke=\"" + ser.color +
+         "\" stroke-width=\"1.2\"><title>" + ser.name + "</title></polyline>\n";
+    s += std::string("<text x=\"") + number(kLeft + kPlotWidth - 10, 1) + "\" y=\"" +
+         number(top + 16 + 15 * static_cast<double>(k), 1) + "\" text-anchor=\"end\" fill=\"" +
+         ser.color + "\">" + ser.name + "</text>\n";
+  }
+  return s;
+}
+
+std::string ReplayPlot::panel_svg(const Panel& panel, double top, const TimeAxis& time) const {
+  const ValueAxis v = value_axis(panel);
+  return bands_svg(top, time) + axes_svg(top, time, v, panel.y_label) +
+         series_svg(panel, top, time, v);
+}
+
+// The legend of the flags this run's mode can raise, and the time axis' name, under the last
+// panel.
+std::string ReplayPlot::legend_svg(double bottom, bool offset) const {
+  std::string s;
   double x = kLeft;
   for (const Shade& shade : kShades) {
+    if (!(shade.flag & possible_flags_)) continue;
     s += "<rect x=\"" + number(x, 1) + "\" y=\"" + number(bottom + 32, 1) +
          "\" width=\"12\" height=\"12\" fill=\"" + shade.color + "\" fill-opacity=\"0.3\"/>\n";
     s += "<text x=\"" + number(x + 16, 1) + "\" y=\"" + number(bottom + 42, 1) + "\">" +
          shade.name + "</text>\n";
     x += 130;
   }
-  s += "<text x=\"" + number(kLeft + plot_w, 1) + "\" y=\"" + number(bottom + 42, 1) +
-       "\" text-anchor=\"end\">time (s)</text>\n";
-  return s + "</svg>\n";
+  return s + "<text x=\"" + number(kLeft + kPlotWidth, 1) + "\" y=\"" +
+         number(bottom + 42, 1) + "\" text-anchor=\"end\">" +
+         (offset ? "time since the first row (s)" : "time (s)") + "</text>\n";
 }
 
 }  // namespace imutrack

@@ -20,6 +20,8 @@ import time
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
 
 IMUTRACK, SOURCE, OUTPUT = sys.argv[1:4]
 RECORDING = os.path.join(SOURCE, "recordings/xio_fusion/sensor_data.csv.gz")
@@ -126,6 +128,7 @@ return {seq: v.latest.seq, body: [q.w, q.x, q.y, q.z], connected: v.connected,
         yaw: Number(document.getElementById('yaw').textContent),
         scale: Number(document.getElementById('scale').textContent),
         status: document.getElementById('status').textContent,
+        errors: document.getElementById('errors').textContent,
         device: document.getElementById('device-state').textContent};
 """
 
@@ -166,6 +169,9 @@ def check_page_against_stream(driver, stream, rounds):
             fail(f"the scale error shown is {page['scale']}%, the stream's "
                  f"{100 * truth['scale_error']:.4f}%")
         worst_scale = max(worst_scale, scale_difference)
+        # no heading error is shown while the field is rejected: it would be the disturbance's
+        if "mag_rejected" in page["status"] and not page["errors"].endswith("–"):
+            fail(f"a heading error is shown while the field is rejected: {page['errors']}")
         time.sleep(0.3)
     print(f"page against stream over {rounds} estimates: body within {worst_body:.4f} deg, "
           f"roll/pitch/yaw within {worst_euler:.4f} deg, scale error within {worst_scale:.4f}%")
@@ -218,6 +224,17 @@ def main():
         print(f"body drawn on {body_pixels} pixels")
         if body_pixels < 2000:
             fail(f"the 3D body covers only {body_pixels} pixels of the scene")
+        # The camera turns with a drag (three.js's orbit controls).
+        camera_at = "return window.imutrackView.controls.object.position.toArray()"
+        if not driver.execute_script("return window.imutrackView.controls !== null"):
+            fail("the 3D view has no orbit controls")
+        before_drag = driver.execute_script(camera_at)
+        canvas = driver.find_element(By.CSS_SELECTOR, "#scene canvas")
+        ActionChains(driver).move_to_element(canvas).click_and_hold().move_by_offset(200, 0) \
+            .release().perform()
+        after_drag = wait_for("the camera to turn with the drag",
+                              lambda: (p := driver.execute_script(camera_at)) != before_drag and p)
+        print(f"camera moved by the drag: {before_drag} -> {after_drag}")
         # The picture for the docs, once the recording's first rest is over and the body turns.
         wait_for("the recording's motion", lambda: driver.execute_script(READ_PAGE) and
                  driver.execute_script("return window.imutrackView.latest.time") > 14.5)

@@ -31,6 +31,15 @@ function statusWords(status) {
   return words.length ? words.join(", ") : String(status);
 }
 
+// A heading error means something only where the field is the heading's reference: in 9D, while
+// the field is accepted (a disturbed field's is the disturbance's size, not the estimate's).
+function hasHeadingReference(att) {
+  const mode = view.device && view.device.tracker ? view.device.tracker.mode : null;
+  const rejected = Object.entries(view.flags)
+                       .some(([bit, name]) => name === "mag_rejected" && (att.status & Number(bit)));
+  return mode === "9d" && !rejected;
+}
+
 function buildScene() {
   const host = $("scene");
   let renderer;
@@ -74,6 +83,11 @@ function buildScene() {
   world.add(body);
   view.body = body;
   view.world = world;
+  // Drag to turn the camera about the body, wheel or pinch to come closer (if the daemon found
+  // three.js's orbit controls).
+  const controls = THREE.OrbitControls ? new THREE.OrbitControls(camera, renderer.domElement) : null;
+  if (controls) controls.enableDamping = true;
+  view.controls = controls;
 
   const resize = () => {
     const w = host.clientWidth || 1, h = host.clientHeight || 1;
@@ -84,6 +98,7 @@ function buildScene() {
   window.addEventListener("resize", resize);
   resize();
   const draw = () => {
+    if (controls) controls.update();
     renderer.render(scene, camera);
     requestAnimationFrame(draw);
   };
@@ -100,10 +115,11 @@ function showEstimate(att) {
   $("pitch").textContent = fixed(att.pitch, 2);
   $("yaw").textContent = fixed(att.yaw, 2);
   $("q").textContent = att.q.map((c) => fixed(c, 5)).join(", ");
-  $("omega").textContent = triple(att.omega, DEG_PER_RAD, 2);
+  $("omega").textContent = triple(att.omega, DEG_PER_RAD, 3);
   $("bias").textContent = triple(att.bias, DEG_PER_RAD, 3);
   $("status").textContent = statusWords(att.status);
-  $("errors").textContent = fixed(att.inclination_error, 2) + " / " + fixed(att.heading_error, 2);
+  $("errors").textContent = fixed(att.inclination_error, 2) + " / " +
+                            (hasHeadingReference(att) ? fixed(att.heading_error, 2) : "–");
   const scale = att.scale_error;  // a fraction; absent before protocol 1.2
   $("scale").textContent = fixed(scale === null || scale === undefined ? scale : 100 * scale, 3);
 }

@@ -13,6 +13,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kOrbitControlsPath = "examples/js/controls/OrbitControls.js";
+
 std::string contents_of(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream text;
@@ -67,6 +69,12 @@ PageFiles::PageFiles(const std::string& page_dir, const std::string& three_js_pa
   files_["/style.css"] = {"text/css; charset=utf-8", page_file(folder, "style.css")};
   files_["/three.js"] = {"text/javascript; charset=utf-8", contents_of(three_js_path)};
   files_["/flags.json"] = {"application/json", status_flags_json()};
+  // three.js's orbit controls (mouse or touch turns the camera), where Debian's libjs-three has
+  // them beside three.min.js; without them the camera stays where it is.
+  const fs::path orbit = fs::path(three_js_path).parent_path() / kOrbitControlsPath;
+  if (fs::is_regular_file(orbit, ec)) {
+    files_["/orbit-controls.js"] = {"text/javascript; charset=utf-8", contents_of(orbit)};
+  }
 }
 
 const PageFile* PageFiles::find(std::string_view path) const {
