@@ -123,6 +123,21 @@ add_test(NAME WebView.BrowserFollowsTheStreamAndARestart
           $<TARGET_FILE:imutrack> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web_view)
 endif()
 
+# The docs are tests: each ```console transcript in README.md and docs/*.md run against this build,
+# its printed lines compared with the page's (tests/docs/run_doc_examples.py; docs/development.md).
+# Not in a sanitizer build: the pages show the release build's output, and its speed.
+if(NOT IMUTRACK_SANITIZE)
+  file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+  foreach(page ${PROJECT_SOURCE_DIR}/README.md ${doc_pages})
+    file(RELATIVE_PATH page_name ${PROJECT_SOURCE_DIR} ${page})
+    string(REPLACE "/" "." page_name ${page_name})
+    add_test(NAME Docs.${page_name}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_examples.py
+              --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR} ${page})
+    set_tests_properties(Docs.${page_name} PROPERTIES LABELS docs)
+  endforeach()
+endif()
+
 # The bash completion, read from the commands' --help: subcommands, options, option values.
 add_test(NAME BashCompletion.CompletesFromTheHelp
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bash_completion_test.sh

@@ -51,7 +51,8 @@ TEST(ReplayBatchCli, EveryBundledTrialScoresAsItsSingleReplayOnAnyNumberOfThread
   EXPECT_EQ(two.out, one.out);
   EXPECT_NE(two.err.find("| **mean** |"), std::string::npos) << two.err;
   const auto rows = rows_of(two.out);
-  ASSERT_EQ(rows.size(), 10u);  // the nine trials and the mean
+  ASSERT_EQ(rows.size(), 11u);  // the nine trials, the mean and the total
+  std::uint64_t rows_scored = 0;
 
   double sum_total = 0.0;
   for (const auto& entry : std::filesystem::directory_iterator(kBroad)) {
@@ -74,8 +75,16 @@ TEST(ReplayBatchCli, EveryBundledTrialScoresAsItsSingleReplayOnAnyNumberOfThread
     EXPECT_EQ(f[2], "6d");
     EXPECT_EQ(f[10], "");
     sum_total += std::stod(f[4]);
+    rows_scored += std::stoull(f[3]);
   }
   EXPECT_NEAR(std::stod(rows.at("mean")[4]), sum_total / 9.0, 0.0006);
+  // The mean row holds means only; the counts are summed in the total row, which says so.
+  EXPECT_EQ(rows.at("mean")[3], "");
+  EXPECT_EQ(rows.at("total")[3], std::to_string(rows_scored));
+  EXPECT_EQ(rows.at("total")[4], "");
+  EXPECT_NE(two.err.find("| **total** |  | " + std::to_string(rows_scored) + " |"),
+            std::string::npos)
+      << two.err;
 }
 
 TEST(ReplayBatchCli, ABadLogIsReportedAndTheOthersAreStillScored) {
@@ -92,7 +101,7 @@ TEST(ReplayBatchCli, ABadLogIsReportedAndTheOthersAreStillScored) {
   EXPECT_NE(r.err.find("bad.csv:3: column 1 (t_s): time -1 s is not after"), std::string::npos)
       << r.err;
   const auto rows = rows_of(testing::read_file(table));
-  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_EQ(rows.size(), 4u);  // good, bad, mean, total
   EXPECT_EQ(rows.at("good")[4], "0.000");
   EXPECT_NE(rows.at("bad")[10].find("time -1 s is not after"), std::string::npos);
   EXPECT_FALSE(rows.count("untruthed"));

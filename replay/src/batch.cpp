@@ -55,19 +55,21 @@ struct Row {
   std::uint64_t samples = 0, scored = 0;
   double total = NAN, heading = NAN, inclination = NAN;
   double at_rest = NAN, accel_rejected = NAN, mag_rejected = NAN;
-  bool is_mean = false;
+  /// The two closing rows: the mean of the scored logs' figures (no counts), and the total of
+  /// their samples and scored rows (no figures).
+  enum class Summary { none, mean, total } summary = Summary::none;
 };
 
 double percent(std::uint64_t part, std::uint64_t whole) {
   return whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : NAN;
 }
 
-// The per-log rows, then the mean over the logs that were scored.
+// The per-log rows, then the mean over the logs that were scored, then their totals.
 std::vector<Row> table_rows(const std::vector<BatchResult>& results) {
   std::vector<Row> rows;
   Row mean;  // sums first, then means
   mean.name = "mean";
-  mean.is_mean = true;
+  mean.summary = Row::Summary::mean;
   mean.total = mean.heading = mean.inclination = 0.0;
   mean.at_rest = mean.accel_rejected = mean.mag_rejected = 0.0;
   int scored_logs = 0, flagged_logs = 0;
@@ -114,8 +116,19 @@ std::vector<Row> table_rows(const std::vector<BatchResult>& results) {
   const bool any_nine_d = std::any_of(rows.begin(), rows.end(),
                                       [](const Row& r) { return !std::isnan(r.mag_rejected); });
   mean.mag_rejected = any_nine_d ? average(mean.mag_rejected, flagged_logs) : NAN;
+  Row total;
+  total.name = "total";
+  total.summary = Row::Summary::total;
+  total.samples = mean.samples;
+  total.scored = mean.scored;
   rows.push_back(mean);
+  rows.push_back(total);
   return rows;
+}
+
+// A count, or empty in the mean row.
+std::string count_of(const Row& r, std::uint64_t n) {
+  return r.summary == Row::Summary::mean ? "" : std::to_string(n);
 }
 
 // "%.<decimals>f", or empty for NaN (not scored, or not this mode's flag).
@@ -202,8 +215,8 @@ std::string batch_table_csv(const std::vector<BatchResult>& results) {
   for (const Row& r : table_rows(results)) {
     std::string error = r.error;
     std::replace(error.begin(), error.end(), ',', ';');  // one field, whatever it says
-    out += r.name + "," + std::to_string(r.samples) + "," + r.mode + "," +
-           std::to_string(r.scored) + "," + fixed(r.total, 3) + "," + fixed(r.heading, 3) + "," +
+    out += r.name + "," + count_of(r, r.samples) + "," + r.mode + "," + count_of(r, r.scored) +
+           "," + fixed(r.total, 3) + "," + fixed(r.heading, 3) + "," +
            fixed(r.inclination, 3) + "," + fixed(r.at_rest, 1) + "," + fixed(r.accel_rejected, 1) +
            "," + fixed(r.mag_rejected, 1) + "," + error + "\n";
   }
@@ -219,8 +232,8 @@ std::string batch_table_markdown(const std::vector<BatchResult>& results) {
       out += "| " + r.name + " | error: " + r.error + " |||||||\n";
       continue;
     }
-    out += "| " + (r.is_mean ? "**mean**" : r.name) + " | " + r.mode + " | " +
-           std::to_string(r.scored) + " | " + fixed(r.total, 3) + " | " + fixed(r.heading, 3) +
+    const std::string name = r.summary == Row::Summary::none ? r.name : "**" + r.name + "**";
+    out += "| " + name + " | " + r.mode + " | " + count_of(r, r.scored) + " | " + fixed(r.total, 3) + " | " + fixed(r.heading, 3) +
            " | " + fixed(r.inclination, 3) + " | " + fixed(r.at_rest, 1) + " | " +
            fixed(r.accel_rejected, 1) + " | " + fixed(r.mag_rejected, 1) + " |\n";
   }

@@ -15,6 +15,8 @@ Each block runs in one bash, from a scratch folder holding links to the build's 
 folders (build/, recordings/, tests/, examples/, scripts/), with the build's imutrack first on
 PATH; "/tmp/" in a block is a scratch folder of its own. Background jobs are stopped at the block's
 end.
+A ```pycon block (">>> " prompts) runs with Python's doctest, the build's module on PYTHONPATH
+and ELLIPSIS on ("..." in an output line is any text).
 A block preceded by <!-- example: skip REASON --> is not run; the summary counts it with its
 reason. A ``` block that starts with "$ " is refused (make it ```console), and so is a ```sh block
 that shows output after an imutrack command as "# ..." lines.
@@ -138,6 +140,7 @@ def run_block(block, build, source, timeout_s):
     script = ["exec 2>&1", f"cd {work}"]
     for _, command, _ in block.commands:
         script += [command.replace("/tmp/", tmp), f"echo {STATUS_MARK} $?"]
+    script.append("kill $(jobs -p) 2>/dev/null; wait")  # the block's background jobs end with it
     env = dict(os.environ, PATH=f"{build}/apps/imutrack:{os.environ['PATH']}", TMPDIR=str(work),
                LC_ALL="C.UTF-8", COLUMNS="100")
     proc = subprocess.Popen(["bash", "-c", "\n".join(script)], stdout=subprocess.PIPE,
@@ -161,6 +164,22 @@ def run_block(block, build, source, timeout_s):
     if len(results) < len(block.commands):  # the block was stopped within this command
         results.append((None, pieces[-1].splitlines()))
     return results
+
+
+def run_pycon(block, build, source, timeout_s):
+    """Runs a pycon block with doctest; returns its report (empty when every example matched)."""
+    if not list(build.glob("python/imutrack*.so")):
+        return None
+    work = scratch_folder(build, source)
+    example = work / "example.txt"
+    example.write_text("\n".join(block.lines) + "\n")
+    env = dict(os.environ, PYTHONPATH=str(build / "python"), LC_ALL="C.UTF-8")
+    try:
+        r = subprocess.run(["/usr/bin/python3", "-m", "doctest", "-o", "ELLIPSIS", str(example)],
+                           cwd=work, env=env, capture_output=True, text=True, timeout=timeout_s)
+        return (r.stdout + r.stderr).replace(str(example), f"{block.path}:{block.line}")
+    finally:
+        subprocess.run(["rm", "-rf", str(work)], check=False)
 
 
 def check_command(command, expected, status, printed):
@@ -209,10 +228,22 @@ def main():
             if why:
                 print(f"{path}:{block.line}: {why}")
                 failed += 1
-            if block.kind != "console":
+            if block.kind not in ("console", "pycon"):
                 continue
             if block.skip:
                 skipped.append(f"{path}:{block.line}: {block.skip}")
+                continue
+            if block.kind == "pycon":
+                report = run_pycon(block, build, source, args.timeout)
+                if report is None:
+                    skipped.append(f"{path}:{block.line}: the Python module was not built")
+                    continue
+                ran += 1
+                if report:
+                    failed += 1
+                    print(report)
+                else:
+                    matched += 1
                 continue
             ran += 1
             results = run_block(block, build, source, args.timeout)
