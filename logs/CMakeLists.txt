@@ -16,5 +16,6 @@ imutrack_library(logs
   src/output_paths.cpp
   src/csv_file_writer.cpp
   src/orientation_writer.cpp
+  src/truth_writer.cpp
   src/utc_time.cpp)
 target_link_libraries(imutrack_logs PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB)

@@ -44,6 +44,7 @@ add_executable(imutrack_tests
   probe_cli_test.cpp
   mag_fit_test.cpp
   calibration_handoff_test.cpp
+  tum_handoff_test.cpp
   json_protocol_test.cpp
   service_manager_test.cpp
   correction_block_test.cpp

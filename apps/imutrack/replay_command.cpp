@@ -139,9 +139,12 @@ int run_replay_command(ReplayArguments& args) {
   if (opt.euler && opt.format == OrientationFormat::tum) {
     throw cli::UsageError("--euler: the tum format has no room for Euler angles (csv or jsonl)");
   }
-  if ((opt.rate_hz > 0 || opt.euler || opt.format != OrientationFormat::csv) &&
-      opt.output_path.empty()) {
-    throw cli::UsageError("--rate, --format and --euler shape the output: give -o FILE (or -o -)");
+  if ((opt.rate_hz > 0 || opt.euler) && opt.output_path.empty()) {
+    throw cli::UsageError("--rate and --euler shape the output: give -o FILE (or -o -)");
+  }
+  if (opt.format != OrientationFormat::csv && opt.output_path.empty() &&
+      opt.truth_output_path.empty()) {
+    throw cli::UsageError("--format shapes the outputs: give -o FILE (or -o -), or --truth-output");
   }
   if (!opt.at_path.empty() && opt.output_path.empty()) {
     throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
@@ -207,6 +210,10 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->default_val(o.tracker.max_gap_s);
   auto* truth = cmd->add_option("--truth", o.truth_path,
                                 "Truth log t_s,qw,qx,qy,qz (nan allowed): print RMS error angles");
+  cmd->add_option("--truth-output", o.truth_output_path,
+                  "Also write the truth rows that were scored, in the output's --format and the "
+                  "estimates' world frame (as the score aligned them): for evo")
+      ->needs(truth);
   cmd->add_option("--segments", o.segments_path,
                   "Score only inside these segments (t_start_s,t_end_s per row)")
       ->needs(truth);

@@ -7,6 +7,7 @@
 
 #include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
+#include "tum_line.hpp"
 
 namespace imutrack {
 
@@ -50,7 +51,7 @@ OrientationWriter::OrientationWriter(std::string path, OrientationFormat format,
   if (format_ == OrientationFormat::csv) {
     out_.write_line(euler_ ? std::string(kCsvHeader) + ",roll_deg,pitch_deg,yaw_deg" : kCsvHeader);
   } else if (format_ == OrientationFormat::tum) {
-    out_.write_line("# timestamp tx ty tz qx qy qz qw");
+    out_.write_line(tum::kHeader);
   }
 }
 
@@ -109,21 +110,9 @@ void OrientationWriter::write(const Estimate& e) {
       *p++ = '}';
       break;
     }
-    case OrientationFormat::tum: {
-      const auto field = [&p](double x, char after) {
-        p = append_fixed(p, x, kDecimals);
-        if (after) *p++ = after;
-      };
-      field(e.t_s, ' ');
-      field(0.0, ' ');
-      field(0.0, ' ');
-      field(0.0, ' ');
-      field(e.q.x(), ' ');
-      field(e.q.y(), ' ');
-      field(e.q.z(), ' ');
-      field(e.q.w(), 0);
+    case OrientationFormat::tum:
+      p = tum::append_line(p, e.t_s, e.q);
       break;
-    }
   }
   out_.commit_line(p);
 }

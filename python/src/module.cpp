@@ -93,7 +93,8 @@ std::optional<ColumnLayout> columns_layout(const std::string& columns) {
 py::dict replay(const std::string& log, const std::string& truth, const std::string& segments,
                 const std::string& mode, bool offline, const std::string& output,
                 const std::string& calibration, const std::string& columns,
-                const std::string& format, bool euler, double rate_hz, const std::string& svg) {
+                const std::string& format, bool euler, double rate_hz, const std::string& svg,
+                const std::string& truth_output) {
   ReplayOptions o;
   o.log_path = log;
   columns_layout(columns);  // a bad layout is a ValueError before anything is read
@@ -110,6 +111,7 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
   o.svg_path = svg;
   o.truth_path = truth;
   o.segments_path = segments;
+  o.truth_output_path = truth_output;
   o.output_path = output;
   o.offline = offline;
   o.tracker.mode = mode_from_name(mode);
@@ -324,8 +326,9 @@ void bind_logs_and_calibration(py::module_& m) {
         py::arg("mode") = "auto", py::arg("offline") = false, py::arg("output") = "",
         py::arg("calibration") = "", py::arg("columns") = "", py::arg("format") = "csv",
         py::arg("euler") = false, py::arg("rate_hz") = 0.0, py::arg("svg") = "",
+        py::arg("truth_output") = "",
         "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
-        "inclination_deg when a truth log is given)");
+        "inclination_deg when a truth log is given); truth_output is --truth-output");
 }
 
 }  // namespace

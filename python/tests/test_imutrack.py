@@ -240,3 +240,14 @@ def test_a_mag_only_calibration_file_is_taken(tmp_path):
     plain = imutrack.replay(f"{trial}.csv.gz")
     assert r["mode"] == "9d"
     assert not np.allclose(r["final_orientation"], plain["final_orientation"])
+
+
+def test_the_truth_output_is_the_command_lines(tmp_path):
+    trial = BROAD / "02_undisturbed_slow_rotation_B"
+    truth = f"{trial}_truth.csv.gz"
+    imutrack.replay(f"{trial}.csv.gz", truth=truth, format="tum", truth_output=str(tmp_path / "p"))
+    subprocess.run([BINARY, "replay", f"{trial}.csv.gz", "--truth", truth, "--format", "tum",
+                    "--truth-output", str(tmp_path / "c")], check=True, capture_output=True)
+    assert (tmp_path / "p").read_text() == (tmp_path / "c").read_text()
+    with pytest.raises(ValueError, match="--truth-output needs --truth"):
+        imutrack.replay(f"{trial}.csv.gz", truth_output=str(tmp_path / "x"))

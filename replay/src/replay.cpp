@@ -13,6 +13,7 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
+#include "imutrack/logs/truth_writer.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
@@ -73,6 +74,8 @@ class TruthScorer {
   ReplayScore take() { return score_; }
   /// Each scored row's error also goes to plot (may be null).
   void plot_into(ReplayPlot* plot) { plot_ = plot; }
+  /// Each scored truth row, in the estimates' world frame, also goes to truth_out (may be null).
+  void truth_into(TruthWriter* truth_out) { truth_out_ = truth_out; }
 
   /// Resolves an automatic alignment once the tracker's mode is known (before the first score).
   ScoreAlignment resolve_alignment(TrackingMode mode) {
@@ -111,6 +114,8 @@ class TruthScorer {
     }
     const OrientationError error = orientation_error(score_.world_alignment * e.q, row_.q);
     score_.rms.add(error);
+    // truth = A ⊗ estimate, so the truth in the estimates' frame is A⁻¹ ⊗ truth.
+    if (truth_out_) truth_out_->write(row_.t_s, score_.world_alignment.conjugate() * row_.q);
     if (plot_) {
       constexpr double deg = 180.0 / std::numbers::pi;
       plot_->add(
@@ -130,6 +135,7 @@ class TruthScorer {
   bool pending_ = false;
   ReplayScore score_;
   ReplayPlot* plot_ = nullptr;
+  TruthWriter* truth_out_ = nullptr;
 };
 
 // "walk.csv (9d): RMS error total 1.696°, heading 1.344°, inclination 1.034° over 33617 rows".
@@ -219,6 +225,22 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
   return source;
 }
 
+// The truth output needs a truth, and a file of its own.
+void refuse_truth_output(const ReplayOptions& options) {
+  const std::string& path = options.truth_output_path;
+  if (path.empty()) return;
+  if (options.truth_path.empty())
+    throw std::invalid_argument("--truth-output needs --truth: there is no truth to write");
+  refuse_output_over_input(
+      "--truth-output", path,
+      {options.log_path, options.truth_path, options.segments_path, options.at_path});
+  if (path == options.output_path || path == options.svg_path) {
+    throw std::invalid_argument("--truth-output names the same file as " +
+                                std::string(path == options.output_path ? "-o" : "--svg") +
+                                ": " + path);
+  }
+}
+
 ReplayReport run_replay(const ReplayOptions& options) {
   refuse_output_over_input(
       "--output", options.output_path,
@@ -229,6 +251,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   if (!options.svg_path.empty() && options.svg_path == options.output_path) {
     throw std::invalid_argument("--svg and -o name the same file: " + options.svg_path);
   }
+  refuse_truth_output(options);
   ReplayReport report;
   TrackerParams params = options.tracker;
   if (options.bias_window) {
@@ -279,6 +302,12 @@ ReplayReport run_replay(const ReplayOptions& options) {
   if (!options.output_path.empty()) {
     writer =
         std::make_unique<OrientationWriter>(options.output_path, options.format, options.euler);
+  }
+
+  std::unique_ptr<TruthWriter> truth_out;
+  if (scorer && !options.truth_output_path.empty()) {
+    truth_out = std::make_unique<TruthWriter>(options.truth_output_path, options.format);
+    scorer->truth_into(truth_out.get());
   }
 
   std::unique_ptr<ReplayPlot> plot;
@@ -382,6 +411,7 @@ ReplayReport run_replay(const ReplayOptions& options) {
   // at their paths stays), and the caller says why (why_nothing_integrated).
   const bool answered = why_nothing_integrated(options, report).empty();
   if (writer && answered) writer->close();
+  if (truth_out && answered) truth_out->close();
 
   if (scorer) report.score = scorer->take();
   if (plot && answered)

@@ -6,8 +6,9 @@
 //   jsonl  one JSON object per line with the same fields:
 //          {"t_s":1.5,"q":[w,x,y,z],"omega_rad_s":[x,y,z],"bias_rad_s":[x,y,z],"status":0}
 //   tum    the TUM RGB-D trajectory format that evo reads (`evo_traj tum FILE`):
-//          "t_s tx ty tz qx qy qz qw", space-separated, position 0 (an IMU has none) and the
-//          quaternion SCALAR LAST, as that format defines it: the one place imutrack writes it so.
+//          "t_s tx ty tz qx qy qz qw", space-separated, the time with fixed microseconds,
+//          position 0 (an IMU has none) and the quaternion SCALAR LAST, as that format defines
+//          it: the one format imutrack writes so. (truth_writer.hpp writes the truth beside it.)
 // With euler, csv and jsonl also carry roll, pitch and yaw in degrees (Z-Y-X, euler_angles.hpp:
 // q = Rz(yaw) ⊗ Ry(pitch) ⊗ Rx(roll)), for plots; the quaternion stays the state.
 #pragma once

@@ -47,6 +47,10 @@ struct ReplayOptions {
   bool init_from_truth = false;  ///< initial orientation: the truth's first valid row
   std::string truth_path;        ///< truth log to score against; empty: no scoring
   std::string segments_path;     ///< score only inside these segments; empty: every valid row
+  /// The truth rows that were scored, turned into the estimates' world frame by the alignment
+  /// the score used, written in `format` (truth_writer.hpp): what evo compares the output with.
+  /// Needs truth_path; empty: none.
+  std::string truth_output_path;
   std::string at_path;  ///< write estimates at these query times instead of at every sample
   /// When > 0, write estimates on a regular grid at this rate instead of at every sample, Hz: at
   /// the multiples of 1/rate_hz from the first estimate's time to the last's, by slerp.
