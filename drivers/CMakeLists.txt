@@ -12,6 +12,7 @@ imutrack_library(drivers
   src/protocols/protocol_guess.cpp
   src/serial/byte_source.cpp
   src/serial/serial_port.cpp
+  src/serial/port_probe.cpp
   src/serial/raw_capture.cpp
   src/serial/emulated_imu.cpp
   src/timing/sample_clock.cpp

@@ -5,11 +5,16 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "imutrack/daemon/protocol_client.hpp"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 
@@ -47,28 +52,90 @@ TEST(ProbeCli, FindsEveryProtocolAndItsRateOnAnEmulatedDevice) {
   }
 }
 
+// A pseudo-terminal that sends random bytes while it lives.
+class NoisyPort {
+ public:
+  NoisyPort() : master_(::posix_openpt(O_RDWR | O_NOCTTY)) {
+    EXPECT_GE(master_, 0);
+    EXPECT_EQ(::grantpt(master_), 0);
+    EXPECT_EQ(::unlockpt(master_), 0);
+    path_ = ::ptsname(master_);
+    noise_ = std::thread([this] {
+      std::mt19937 rng(7);
+      std::vector<unsigned char> bytes(256);
+      while (!stop_) {
+        for (auto& b : bytes) b = static_cast<unsigned char>(rng());
+        [[maybe_unused]] const ssize_t n = ::write(master_, bytes.data(), bytes.size());
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+  }
+  ~NoisyPort() {
+    stop_ = true;
+    noise_.join();
+    ::close(master_);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  int master_;
+  std::string path_;
+  std::atomic<bool> stop_{false};
+  std::thread noise_;
+};
+
 TEST(ProbeCli, SaysNothingIsRecognisedInNoise) {
-  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(::grantpt(master), 0);
-  ASSERT_EQ(::unlockpt(master), 0);
-  const std::string slave = ::ptsname(master);
-  std::atomic<bool> stop{false};
-  std::thread noise([&] {
-    std::mt19937 rng(7);
-    std::vector<unsigned char> bytes(256);
-    while (!stop) {
-      for (auto& b : bytes) b = static_cast<unsigned char>(rng());
-      [[maybe_unused]] const ssize_t n = ::write(master, bytes.data(), bytes.size());
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  });
-  const auto r = testing::run_imutrack("probe --seconds 0.8 " + slave);
-  stop = true;
-  noise.join();
-  ::close(master);
+  NoisyPort port;
+  const auto r = testing::run_imutrack("probe --seconds 0.8 " + port.path());
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find(slave + ": nothing recognised:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(port.path() + ": nothing recognised:"), std::string::npos) << r.err;
+}
+
+// run without --protocol probes the device once and runs with what it found, saying so; on noise
+// it stops with the probe's report; a device that is not there needs --protocol.
+TEST(ProbeCli, RunWithoutAProtocolProbesTheDeviceOnce) {
+  testing::TempDir dir;
+  std::string log = "t_s,gx,gy,gz,ax,ay,az\n";
+  for (int k = 0; k < 400; ++k) log += std::to_string(k / 100.0) + ",0.1,0,0,0,0,9.8\n";
+  dir.write("log.csv", log);
+  const std::string bin = IMUTRACK_BINARY, link = dir.file("imu"), socket = dir.file("s");
+  // The emulator's first line is its pty's path: once read, the link is there.
+  FILE* emulator = ::popen((bin + " emulate --loop --protocol witmotion --from " +
+                            dir.file("log.csv") + " --link " + link + " 2>/dev/null")
+                               .c_str(),
+                           "r");
+  ASSERT_NE(emulator, nullptr);
+  char first_line[256];
+  ASSERT_NE(std::fgets(first_line, sizeof first_line, emulator), nullptr);
+  const std::string script = "exec " + bin + " run --device " + link + " --listen unix:" + socket +
+                             " 2>" + dir.file("run.err") + " & echo $! >" + dir.file("pid");
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  {
+    daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // listens once the probe is done
+    client.send("?DEVICE;\n");
+    const auto device = client.wait_for("DEVICE", 5.0);
+    ASSERT_TRUE(device);
+    EXPECT_EQ((*device)["protocol"], "witmotion");
+  }
+  ::kill(std::stoi(testing::read_file(dir.file("pid"))), SIGTERM);
+  std::system(("pkill -f -- '--link " + link + "'").c_str());
+  ::pclose(emulator);
+  const std::string err = testing::read_file(dir.file("run.err"));
+  EXPECT_NE(err.find("no --protocol given; probed " + link + ": witmotion at 115200 baud"),
+            std::string::npos)
+      << err;
+
+  NoisyPort noise;
+  const auto noisy = testing::run_imutrack("run --device " + noise.path() + " --baud 115200");
+  EXPECT_EQ(noisy.exit_code, 1) << noisy.err;
+  EXPECT_NE(noisy.err.find("no --protocol given, and probing found none: " + noise.path() +
+                           ": nothing recognised"),
+            std::string::npos)
+      << noisy.err;
+  const auto absent = testing::run_imutrack("run --device /dev/imutrack-absent");
+  EXPECT_EQ(absent.exit_code, 1);
+  EXPECT_NE(absent.err.find("or give --protocol, and the daemon waits for it"), std::string::npos)
+      << absent.err;
 }
 
 }  // namespace

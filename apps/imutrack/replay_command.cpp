@@ -194,20 +194,14 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "matrix · (raw − bias)")
       ->excludes(bias)
       ->excludes(window);
-  cmd->add_option("--integrator", args->integrator,
-                  "first: exact exp-map step; second: with two-sample coning correction")
-      ->check(CLI::IsMember({"first", "second"}))
-      ->default_str("first");
+  cli::add_integrator_option(*cmd, args->integrator);
   auto* init = cmd->add_option("--init", args->init,
                                "Initial orientation w,x,y,z, body to world (default: from the "
                                "first accelerometer reading with yaw 0, else identity)");
   cmd->add_flag("--init-from-truth", o.init_from_truth,
                 "Initial orientation = the first valid row of --truth")
       ->excludes(init);
-  cmd->add_option("--max-gap", o.tracker.max_gap_s,
-                  "Do not integrate over intervals longer than this, seconds")
-      ->check(cli::positive_number)
-      ->default_val(o.tracker.max_gap_s);
+  cli::add_max_gap_option(*cmd, o.tracker.max_gap_s);
   auto* truth = cmd->add_option("--truth", o.truth_path,
                                 "Truth log t_s,qw,qx,qy,qz (nan allowed): print RMS error angles");
   cmd->add_option("--truth-output", o.truth_output_path,

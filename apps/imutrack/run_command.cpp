@@ -14,8 +14,10 @@
 #include "imutrack/daemon/daemon.hpp"
 #include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/daemon/service_manager.hpp"
+#include "imutrack/logs/io_error.hpp"
 #include "mqtt_options.hpp"
 #include "number_validators.hpp"
+#include "probe_command.hpp"
 #include "tracking_options.hpp"
 #include "web_options.hpp"
 
@@ -59,6 +61,30 @@ void apply_config_file(const std::string& path, CLI::App& cmd, RunArguments& a) 
   }
 }
 
+// No protocol given: the device is probed once, as `imutrack probe` does (at --baud alone if it
+// was given), and what was found is used, and said; nothing found is an error with the probe's
+// report. A device that is not there yet cannot be probed: then --protocol is needed.
+void probe_for_protocol(RunArguments& a) {
+  const std::string& device = a.config.device;
+  const std::vector<int> bauds =
+      a.cmd->count("--baud") > 0 ? std::vector<int>{a.config.baud} : kUsualBauds;
+  PortProbe probe;
+  try {
+    probe = cli::probe_with_progress(device, bauds, 1.0);
+  } catch (const IoError& e) {
+    throw IoError(std::string(e.what()) +
+                  "; without --protocol the device is probed for one, so it must be there (or "
+                  "give --protocol, and the daemon waits for it)");
+  }
+  if (probe.guess.protocol.empty()) {
+    throw IoError("no --protocol given, and probing found none: " +
+                  cli::nothing_recognised(device, probe));
+  }
+  std::fprintf(stderr, "no --protocol given; probed %s", cli::probe_report(device, probe).c_str());
+  a.config.protocol = probe.guess.protocol;
+  a.config.baud = probe.baud;
+}
+
 // Runs the daemon as its arguments say; the options below only fill them in.
 int run_daemon(RunArguments& a) {
   if (!a.config_file.empty()) apply_config_file(a.config_file, *a.cmd, a);
@@ -70,9 +96,7 @@ int run_daemon(RunArguments& a) {
   cli::finish_tracking_options(a.tracking);
   if (a.config.device.empty())
     throw cli::UsageError("--device is required (or device in --config)");
-  if (a.config.protocol.empty()) {
-    throw cli::UsageError("--protocol is required (or protocol in --config)");
-  }
+  if (a.config.protocol.empty()) probe_for_protocol(a);
   if (!a.bias.empty()) {
     a.config.tracker.gyro_bias_rad_s =
         cli::parse_vector3("--bias", a.bias, "three numbers bx,by,bz in rad/s");
@@ -127,7 +151,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   std::string* integrator = &a->integrator;
   std::string* socket_mode = &a->socket_mode;
   cmd->add_option("--device", c.device, "Serial port path or usb:VID:PID[:SERIAL]");
-  cli::add_protocol_option(*cmd, c.protocol, "Protocol the device speaks");
+  cli::add_protocol_option(*cmd, c.protocol,
+                           "Protocol the device speaks (default: the device is probed for it, "
+                           "as imutrack probe does)");
   cmd->add_option("--baud", c.baud,
                   "Baud rate; on a UART it also times the samples of a device without a clock")
       ->default_val(115200)
@@ -169,10 +195,8 @@ std::function<int()> add_run_command(CLI::App& app) {
           "BX,BY,BZ"));
   cmd->add_option("--calibration", a->calibration,
                   "Calibration file (imutrack calibrate): gyro = matrix · (raw − bias)");
-  cmd->add_option("--integrator", *integrator, "first or second")
-      ->check(CLI::IsMember({"first", "second"}));
-  cmd->add_option("--max-gap", c.tracker.max_gap_s, "Longest interval integrated over, seconds")
-      ->check(cli::positive_number);
+  cli::add_integrator_option(*cmd, *integrator);
+  cli::add_max_gap_option(*cmd, c.tracker.max_gap_s);
   a->tracking.params = &c.tracker;
   cli::add_tracking_options(*cmd, a->tracking);
   cmd->add_option("--config", a->config_file, "TOML file with the same keys as these flags");

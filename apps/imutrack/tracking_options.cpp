@@ -49,6 +49,23 @@ std::string key_of(const char* flag) {
 
 }  // namespace
 
+CLI::Option* add_integrator_option(CLI::App& cmd, std::string& integrator) {
+  return cmd
+      .add_option("--integrator", integrator,
+                  "first: the exact exp-map step per sample; second: with the two-sample coning "
+                  "correction (docs/replay.md)")
+      ->check(CLI::IsMember({"first", "second"}))
+      ->default_str("first");
+}
+
+CLI::Option* add_max_gap_option(CLI::App& cmd, double& max_gap_s) {
+  return cmd
+      .add_option("--max-gap", max_gap_s,
+                  "Do not integrate over intervals longer than this, seconds")
+      ->check(positive_number)
+      ->default_val(max_gap_s);
+}
+
 TrackingMode parse_tracking_mode(std::string_view text) {
   if (text == "gyro") return TrackingMode::gyro;
   if (text == "6d") return TrackingMode::six_d;
@@ -71,8 +88,10 @@ void add_tracking_options(CLI::App& cmd, TrackingOptions& o) {
   cmd.add_flag("--no-bias-learning", o.no_bias_learning,
                "Keep the gyro bias fixed in 6d and 9d (default: learn it online)");
   cmd.add_option("--drift", o.drift_settings,
-                 "NAME=VALUE: any other drift-correction parameter, by its field name in "
-                 "drift_correction_params.hpp (repeatable), e.g. rest_min_s=3")
+                 "NAME=VALUE (repeatable), e.g. rest_min_s=3: any other drift-correction "
+                 "number, NAME one of " +
+                     drift_number_names() +
+                     " (docs/replay.md gives their units and defaults)")
       ->take_all()
       ->allow_extra_args(false);
 }

@@ -24,6 +24,10 @@ struct TrackingOptions {
 /// --mag-dip-reject, --no-bias-learning and --drift NAME=VALUE (every other number of
 /// DriftCorrectionParams) to cmd, with the defaults of DriftCorrectionParams.
 void add_tracking_options(CLI::App& cmd, TrackingOptions& options);
+/// --integrator (first or second), the same for replay and run.
+CLI::Option* add_integrator_option(CLI::App& cmd, std::string& integrator);
+/// --max-gap, its default the value max_gap_s holds.
+CLI::Option* add_max_gap_option(CLI::App& cmd, double& max_gap_s);
 
 /// Config-file keys (the flags' long names with '_' for '-', and a [drift] table with the
 /// parameters' field names): sets what the command line did not.
