@@ -45,6 +45,7 @@ add_executable(imutrack_tests
   mag_fit_test.cpp
   calibration_handoff_test.cpp
   tum_handoff_test.cpp
+  progress_cli_test.cpp
   json_protocol_test.cpp
   service_manager_test.cpp
   correction_block_test.cpp
@@ -58,7 +59,7 @@ add_executable(imutrack_tests
 target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web imutrack::mqtt
                       imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib PkgConfig::libmosquitto
-                      spdlog::spdlog
+                      spdlog::spdlog util
                       imutrack_warnings)
 target_compile_definitions(imutrack_tests PRIVATE
   IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -68,9 +68,8 @@ std::string run_daemon_with(const std::string& calibration, const testing::TempD
                     record = dir.file("recorded.csv");
   const pid_t emulator = spawn({bin, "emulate", "--protocol", "mip", "--loop", "--from",
                                 dir.file("play.csv"), "--link", link});
-  const pid_t daemon =
-      spawn({bin, "run", "--device", link, "--protocol", "mip", "--listen", "unix:" + socket,
-             "--record", record, "--calibration", calibration});
+  const pid_t daemon = spawn({bin, "run", "--device", link, "--protocol", "mip", "--listen",
+                              "unix:" + socket, "--record", record, "--calibration", calibration});
   {
     daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // waits for the daemon to listen
     client.send("?WATCH={\"enable\":true};\n");
@@ -109,7 +108,7 @@ TEST(CalibrationHandoff, AMultiPositionFileIsTakenByReplayAndRun) {
   testing::MultiPositionSession session;
   session.gyro_bias = Eigen::Vector3d(0.01, -0.02, 0.005);
   session.accel_bias = Eigen::Vector3d(0.1, -0.05, 0.2);
-  session.gyro_noise = 1e-3;  // rad/s
+  session.gyro_noise = 1e-3;   // rad/s
   session.accel_noise = 0.01;  // m/s²
   const std::string log = dir.file("session.csv"), cal = dir.file("multipos.json");
   {

@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <regex>
 #include <thread>
 
 #include "imutrack/daemon/protocol_client.hpp"
@@ -21,6 +23,7 @@
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "imutrack/tracker/tracker_params_check.hpp"
 #include "support/clockless_stream.hpp"
 #include "support/daemon_rig.hpp"
 #include "support/decoder_harness.hpp"
@@ -564,6 +567,29 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
 
 namespace imutrack {
 namespace {
+
+// The example config's [drift] numbers, set or commented out, are the defaults: a user who
+// uncomments one changes nothing until they change its value.
+TEST(DaemonConfigExample, ItsDriftNumbersAreTheDefaults) {
+  std::ifstream example(std::string(IMUTRACK_SOURCE_DIR) + "/apps/imutrack/imutrack.example.toml");
+  const DriftCorrectionParams defaults;
+  bool in_drift = false;
+  int checked = 0;
+  for (std::string line; std::getline(example, line);) {
+    if (line.starts_with("[")) in_drift = line == "[drift]";
+    const std::smatch m = [&] {
+      std::smatch match;
+      std::regex_search(line, match, std::regex(R"(^#? ?(\w+) = ([-0-9.e]+))"));
+      return match;
+    }();
+    if (!in_drift || m.empty()) continue;
+    const DriftNumber* number = find_drift_number(m[1].str());
+    ASSERT_NE(number, nullptr) << line;
+    EXPECT_EQ(std::stod(m[2].str()), defaults.*(number->field)) << line;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
 
 TEST(Daemon, ReopeningRecordingsAfterARotationStartsFreshCompleteFiles) {
   testing::TempDir dir;

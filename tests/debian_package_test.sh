@@ -56,6 +56,11 @@ pc=$root/usr/lib/pkgconfig
 c++ -O2 -o "$work/track_gyro" "$(dirname "$0")/../examples/track_gyro.cpp" \
   $(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs imutrack-tracker)
 "$work/track_gyro" | grep -q "turned by 57.296 deg"
+# And find_package from the unpacked root: the CMake package locates itself as the .pc file does.
+cmake -S "$(dirname "$0")/../examples" -B "$work/examples" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$root/usr" >/dev/null
+cmake --build "$work/examples" >/dev/null
+"$work/examples/track_gyro" | grep -q "turned by 57.296 deg"
 zcat "$root/usr/share/man/man1/imutrack-replay.1.gz" | grep -qF -- '\-\-truth'
 if [ -d "$root/usr/lib/python3/dist-packages" ]; then
   (cd "$work" && PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 -c \

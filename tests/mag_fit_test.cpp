@@ -115,7 +115,8 @@ TEST(MagFit, AFitThatExplainsLittleOfTheNormsSpreadIsNotApplicable) {
   const auto why = why_not_applicable(fit);
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("the fit explains little of how the field's norm varies"), std::string::npos);
-  EXPECT_FALSE(why_not_applicable(fit_mag_calibration(turned_readings(Distortion{}, 2000, 0.3, 1))));
+  EXPECT_FALSE(
+      why_not_applicable(fit_mag_calibration(turned_readings(Distortion{}, 2000, 0.3, 1))));
 }
 
 // The tracker corrects each reading with the fit: its heading from distorted readings is the one

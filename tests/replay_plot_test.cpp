@@ -68,7 +68,8 @@ std::vector<double> polyline_ys(const std::string& svg, const std::string& serie
   const std::size_t at = svg.rfind("<polyline points=\"", end) + 18;
   std::vector<double> ys;
   std::istringstream points(svg.substr(at, svg.find('"', at) - at));
-  for (std::string point; points >> point;) ys.push_back(std::stod(point.substr(point.find(',') + 1)));
+  for (std::string point; points >> point;)
+    ys.push_back(std::stod(point.substr(point.find(',') + 1)));
   return ys;
 }
 

@@ -74,10 +74,9 @@ TEST(TumHandoff, TheOutputAndTheTruthAreWhatEvoReadsAndScoreAsReplayDoes) {
       std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/02_undisturbed_slow_rotation_B";
   const std::string out = dir.file("out.tum"), truth = dir.file("truth.tum");
   // 6D: the world frame is aligned to the truth's at the first scored row, as the truth file is.
-  const auto r = testing::run_imutrack("replay " + t + ".csv.gz --mode 6d --truth " + t +
-                                       "_truth.csv.gz --segments " + t +
-                                       "_movement_segments.csv --format tum -o " + out +
-                                       " --truth-output " + truth);
+  const auto r = testing::run_imutrack(
+      "replay " + t + ".csv.gz --mode 6d --truth " + t + "_truth.csv.gz --segments " + t +
+      "_movement_segments.csv --format tum -o " + out + " --truth-output " + truth);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<TumPose> estimates = read_tum(out), truth_rows = read_tum(truth);
   ASSERT_GT(estimates.size(), 50000u);
@@ -100,8 +99,8 @@ TEST(TumHandoff, EpochTimesPrintWithFixedMicroseconds) {
     log += row;
   }
   dir.write("epoch.csv", log);
-  const auto r =
-      testing::run_imutrack("replay " + dir.file("epoch.csv") + " --format tum -o " + dir.file("o"));
+  const auto r = testing::run_imutrack("replay " + dir.file("epoch.csv") + " --format tum -o " +
+                                       dir.file("o"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<TumPose> poses = read_tum(dir.file("o"));
   ASSERT_EQ(poses.size(), 100u);
@@ -117,9 +116,9 @@ TEST(TumHandoff, TheTruthOutputNeedsATruthAndAFileOfItsOwn) {
       testing::run_imutrack("replay " + t + ".csv.gz --truth-output " + dir.file("truth.csv"));
   EXPECT_EQ(alone.exit_code, 2);
   EXPECT_NE(alone.err.find("--truth-output requires --truth"), std::string::npos) << alone.err;
-  const auto same = testing::run_imutrack("replay " + t + ".csv.gz --truth " + t +
-                                          "_truth.csv.gz -o " + dir.file("x") +
-                                          " --truth-output " + dir.file("x"));
+  const auto same =
+      testing::run_imutrack("replay " + t + ".csv.gz --truth " + t + "_truth.csv.gz -o " +
+                            dir.file("x") + " --truth-output " + dir.file("x"));
   EXPECT_EQ(same.exit_code, 2);
   EXPECT_NE(same.err.find("--truth-output names the same file as -o"), std::string::npos)
       << same.err;

@@ -12,6 +12,7 @@ add_executable(imutrack
   emulate_command.cpp
   ports_command.cpp
   probe_command.cpp
+  terminal_progress.cpp
   capture_command.cpp
   run_command.cpp
   demo_command.cpp

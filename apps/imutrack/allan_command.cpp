@@ -12,6 +12,7 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
+#include "terminal_progress.hpp"
 
 namespace imutrack {
 
@@ -52,19 +53,15 @@ int run_allan(AllanArguments& a) {
   refuse_output_over_input("--output", a.csv, {a.log});
   refuse_output_over_input("--svg", a.svg, {a.log});
   refuse_output_over_input("--kalibr", a.kalibr, {a.log});
-  bool progress_shown = false;
-  const auto progress = [&](std::string_view what) {
-    std::fprintf(stderr, "\r%.*s", static_cast<int>(what.size()), what.data());
-    progress_shown = true;
-  };
+  cli::TerminalProgress line("", 0);
+  const auto progress = [&](std::string_view what) { line.say(what); };
   std::optional<TimeWindow> window;
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
   const std::optional<ColumnLayout> columns = cli::parse_columns_option(a.columns);
   const ColumnLayout* layout = columns ? &*columns : nullptr;
-  const RestLogAllan allan = ::isatty(STDERR_FILENO)
-                                 ? allan_of_rest_log(a.log, window, progress, layout)
-                                 : allan_of_rest_log(a.log, window, {}, layout);
-  if (progress_shown) std::fprintf(stderr, "\n");
+  const RestLogAllan allan = line.shown() ? allan_of_rest_log(a.log, window, progress, layout)
+                                          : allan_of_rest_log(a.log, window, {}, layout);
+  line.finish();
   cli::say_columns(a.log, allan.columns_note);
   cli::warn(allan.cut_last_row);
   const double tau0 = allan.tau0_s;

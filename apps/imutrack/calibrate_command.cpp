@@ -100,8 +100,8 @@ int calibrate_bias(const BiasArguments& a) {
   // A fit's bias to 4 decimals of °/s: its standard error is about 0.001 °/s.
   const Eigen::Vector3d b = fit.bias_rad_s * cli::kDegPerRad,
                         e = fit.standard_error_rad_s * cli::kDegPerRad;
-  std::printf("gyro bias: %.4f, %.4f, %.4f deg/s (standard error %.4f, %.4f, %.4f)\n", b.x(),
-              b.y(), b.z(), e.x(), e.y(), e.z());
+  std::printf("gyro bias: %.4f, %.4f, %.4f deg/s (standard error %.4f, %.4f, %.4f)\n", b.x(), b.y(),
+              b.z(), e.x(), e.y(), e.z());
   std::printf("noise: %.3e, %.3e, %.3e rad/s per sample; density %.3e, %.3e, %.3e rad/s/sqrt(Hz)\n",
               fit.noise_stddev_rad_s.x(), fit.noise_stddev_rad_s.y(), fit.noise_stddev_rad_s.z(),
               fit.noise_density_rad_s_sqrt_hz.x(), fit.noise_density_rad_s_sqrt_hz.y(),

@@ -76,8 +76,8 @@ int calibrate_mag(const MagArguments& a) {
   std::fflush(stdout);  // the figures before what they warn of, on a terminal and in a pipe
   for (const auto& w : fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (const auto why = why_not_applicable(fit); why && !a.force) {
-    throw IoError::in_file(a.log, "magnetometer: " + *why +
-                                      "; nothing written (--force writes it all the same)");
+    throw IoError::in_file(
+        a.log, "magnetometer: " + *why + "; nothing written (--force writes it all the same)");
   }
   if (!a.output.empty()) {
     // One calibration file collects what each method fits: an existing one keeps its other

@@ -12,6 +12,7 @@
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "number_validators.hpp"
+#include "terminal_progress.hpp"
 
 namespace imutrack {
 
@@ -44,13 +45,17 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
 int calibrate_multipos(MultiposArguments& a) {
   refuse_output_over_input("--output", a.output, {a.log});
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
+  cli::TerminalProgress progress("", 0);
+  progress.say("reading " + a.log);
   const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
   MultiPositionCalibration c;
   try {
-    c = calibrate_multi_position(samples, a.params);
+    c = calibrate_multi_position(samples, a.params,
+                                 [&](std::string_view stage) { progress.say(stage); });
   } catch (const CalibrationDataError& e) {
     throw IoError::in_file(a.log, e.what());
   }
+  progress.finish();
   const double g = a.params.gravity_m_s2;
   const char* raw_unit = a.params.raw_counts ? "counts" : "SI";
   std::printf("static poses: %zu (%.1f s in all)\n", c.intervals.size(), [&] {

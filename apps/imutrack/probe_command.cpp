@@ -46,7 +46,8 @@ PortProbe probe_with_progress(const std::string& device, const std::vector<int>&
     }
   };
   PortProbe probe = probe_port(device, bauds, seconds, progress);
-  if (terminal && probe.kind == PortKind::uart && bauds.size() > 1) std::fprintf(stderr, "\r\033[K");
+  if (terminal && probe.kind == PortKind::uart && bauds.size() > 1)
+    std::fprintf(stderr, "\r\033[K");
   return probe;
 }
 

@@ -9,8 +9,11 @@
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/replay/batch.hpp"
+#include "terminal_progress.hpp"
 
 namespace imutrack {
+
+using cli::TerminalProgress;
 
 int run_batch_command(const ReplayOptions& options, const BatchArguments& batch) {
   if (!options.output_path.empty() || !options.at_path.empty() || !options.truth_path.empty() ||
@@ -27,7 +30,11 @@ int run_batch_command(const ReplayOptions& options, const BatchArguments& batch)
   }
   const unsigned jobs = batch.jobs ? batch.jobs : std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<BatchResult> results = run_batch(entries, options, jobs);
+  std::vector<BatchResult> results;
+  {
+    TerminalProgress progress("replaying logs:", entries.size());
+    results = run_batch(entries, options, jobs, [&](std::size_t done) { progress.update(done); });
+  }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

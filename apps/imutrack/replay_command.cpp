@@ -13,6 +13,7 @@
 #include "number_validators.hpp"
 #include "replay_batch_command.hpp"
 #include "shown_units.hpp"
+#include "terminal_progress.hpp"
 #include "tracking_options.hpp"
 
 namespace imutrack {
@@ -149,7 +150,19 @@ int run_replay_command(ReplayArguments& args) {
   if (!opt.at_path.empty() && opt.output_path.empty()) {
     throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
   }
-  const ReplayReport report = run_replay(opt);
+  ReplayReport report;
+  {
+    // On a terminal: the samples read, then --offline's smoothing, done of total.
+    cli::TerminalProgress line("reading " + opt.log_path + ":", 0);
+    const char* stage_shown = "reading";
+    report = run_replay(opt, [&](const char* stage, std::uint64_t done, std::uint64_t total) {
+      if (std::string_view(stage) != stage_shown) {
+        stage_shown = stage;
+        line.restart(std::string(stage) + ":", total);
+      }
+      line.update(done);
+    });
+  }
   cli::warn(report.cut_last_row);
   // The report goes where the orientation CSV does not.
   print_report(opt.output_path == "-" ? stderr : stdout, opt, report);

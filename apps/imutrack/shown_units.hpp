@@ -10,6 +10,8 @@ namespace imutrack::cli {
 inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 /// An angular rate or gyro bias as shown: rad/s to °/s.
-constexpr double shown_deg_s(double rad_s) { return rad_s * kDegPerRad; }
+constexpr double shown_deg_s(double rad_s) {
+  return rad_s * kDegPerRad;
+}
 
 }  // namespace imutrack::cli

@@ -90,8 +90,7 @@ void add_tracking_options(CLI::App& cmd, TrackingOptions& o) {
   cmd.add_option("--drift", o.drift_settings,
                  "NAME=VALUE (repeatable), e.g. rest_min_s=3: any other drift-correction "
                  "number, NAME one of " +
-                     drift_number_names() +
-                     " (docs/replay.md gives their units and defaults)")
+                     drift_number_names() + " (docs/replay.md gives their units and defaults)")
       ->take_all()
       ->allow_extra_args(false);
 }

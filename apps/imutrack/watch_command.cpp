@@ -14,8 +14,8 @@
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/tracker/status_names.hpp"
-#include "shown_units.hpp"
 #include "number_validators.hpp"
+#include "shown_units.hpp"
 
 namespace imutrack {
 

@@ -246,9 +246,9 @@ std::string allan_svg(const std::vector<AllanAxis>& axes, const std::string& tit
   // The note in the legend's column, a line at a time, so it stays inside the canvas.
   const char* note[] = {"dashed: the fitted", "slopes −½ (N)", "and +½ (K)"};
   for (std::size_t line = 0; line < std::size(note); ++line) {
-    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" fill=\"#555\">%s</text>\n",
-                  W - R + 15, 74 + 20.0 * static_cast<double>(axes.size()) +
-                  16.0 * static_cast<double>(line), note[line]);
+    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" fill=\"#555\">%s</text>\n", W - R + 15,
+                  74 + 20.0 * static_cast<double>(axes.size()) + 16.0 * static_cast<double>(line),
+                  note[line]);
     s += buf;
   }
   return s + "</svg>\n";

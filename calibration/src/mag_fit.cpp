@@ -108,9 +108,9 @@ void solve_iron(const std::vector<Eigen::Vector3d>& readings, MagFit& fit) {
   double soft[6] = {1, 1, 1, 0, 0, 0};
   ceres::Problem problem;
   for (const auto& r : readings) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NormResidual, 1, 3, 6>(
-                                 new NormResidual{r, fit.field_norm}),
-                             new ceres::HuberLoss(kHuberShare * fit.field_norm), bias, soft);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<NormResidual, 1, 3, 6>(new NormResidual{r, fit.field_norm}),
+        new ceres::HuberLoss(kHuberShare * fit.field_norm), bias, soft);
   }
   if (fit.shape == MagFitShape::sphere) problem.SetParameterBlockConstant(soft);
   ceres::Solver::Options options;

@@ -27,8 +27,12 @@ double direction_coverage(const std::vector<Eigen::Vector3d>& ups) {
 
 }  // namespace
 
-MultiPositionCalibration calibrate_multi_position(const std::vector<ImuSample>& samples,
-                                                  const MultiPositionParams& p) {
+MultiPositionCalibration calibrate_multi_position(
+    const std::vector<ImuSample>& samples, const MultiPositionParams& p,
+    const std::function<void(std::string_view stage)>& on_stage) {
+  const auto stage = [&](const std::string& what) {
+    if (on_stage) on_stage(what);
+  };
   if (samples.size() < 100) {
     throw CalibrationDataError("only " + std::to_string(samples.size()) +
                                " samples: record a rest, then 12 or more static poses");
@@ -38,6 +42,7 @@ MultiPositionCalibration calibrate_multi_position(const std::vector<ImuSample>& 
         "the log has no accelerometer columns (ax,ay,az): the multi-position method needs them");
   }
   // 1. Static poses, with thresholds from the initial rest.
+  stage("finding the static poses");
   MultiPositionCalibration out;
   out.intervals = detect_static_intervals(samples, p.static_detection);
   const std::size_t poses = out.intervals.size();
@@ -55,6 +60,7 @@ MultiPositionCalibration calibrate_multi_position(const std::vector<ImuSample>& 
   }
 
   // 2. Accelerometer.
+  stage("fitting the accelerometer to " + std::to_string(poses) + " poses");
   std::vector<Eigen::Vector3d> means;
   for (const auto& iv : out.intervals) means.push_back(mean_accel(samples, iv));
   out.accel = fit_accel_to_poses(means, p.gravity_m_s2);
@@ -89,6 +95,7 @@ MultiPositionCalibration calibrate_multi_position(const std::vector<ImuSample>& 
   out.gyro_bias = fit_gyro_bias(rest, tau0_s);
 
   // 4. Gyro scale and misalignment.
+  stage("fitting the gyro to " + std::to_string(poses - 1) + " turns");
   std::vector<PoseTransition> transitions;
   for (std::size_t i = 0; i + 1 < poses; ++i) {
     transitions.push_back({out.intervals[i].end, out.intervals[i + 1].begin, ups[i], ups[i + 1]});

@@ -9,7 +9,7 @@
 namespace imutrack {
 
 namespace {
-constexpr int kDecimals = 9;                    // as the orientation output: 1 ns, 2e-9
+constexpr int kDecimals = 9;                        // as the orientation output: 1 ns, 2e-9
 constexpr std::size_t kMaxLineBytes = 8 * 34 + 32;  // 8 numbers and jsonl's names
 
 char* append_text(char* p, const char* text) {

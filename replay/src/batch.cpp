@@ -174,12 +174,13 @@ std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths
 }
 
 std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
-                                   const ReplayOptions& options, unsigned jobs) {
+                                   const ReplayOptions& options, unsigned jobs,
+                                   const std::function<void(std::size_t done)>& on_done) {
   if (!options.output_path.empty() || !options.at_path.empty()) {
     throw std::invalid_argument("--batch writes a table, not orientation outputs: no -o or --at");
   }
   std::vector<BatchResult> results(entries.size());
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
   const auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < entries.size();) {
       BatchResult& r = results[i];
@@ -197,6 +198,8 @@ std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
       } catch (const std::exception& e) {
         r.error = e.what();
       }
+      const std::size_t finished = ++done;
+      if (on_done) on_done(finished);
     }
   };
   const unsigned threads =
@@ -216,9 +219,9 @@ std::string batch_table_csv(const std::vector<BatchResult>& results) {
     std::string error = r.error;
     std::replace(error.begin(), error.end(), ',', ';');  // one field, whatever it says
     out += r.name + "," + count_of(r, r.samples) + "," + r.mode + "," + count_of(r, r.scored) +
-           "," + fixed(r.total, 3) + "," + fixed(r.heading, 3) + "," +
-           fixed(r.inclination, 3) + "," + fixed(r.at_rest, 1) + "," + fixed(r.accel_rejected, 1) +
-           "," + fixed(r.mag_rejected, 1) + "," + error + "\n";
+           "," + fixed(r.total, 3) + "," + fixed(r.heading, 3) + "," + fixed(r.inclination, 3) +
+           "," + fixed(r.at_rest, 1) + "," + fixed(r.accel_rejected, 1) + "," +
+           fixed(r.mag_rejected, 1) + "," + error + "\n";
   }
   return out;
 }
@@ -233,9 +236,10 @@ std::string batch_table_markdown(const std::vector<BatchResult>& results) {
       continue;
     }
     const std::string name = r.summary == Row::Summary::none ? r.name : "**" + r.name + "**";
-    out += "| " + name + " | " + r.mode + " | " + count_of(r, r.scored) + " | " + fixed(r.total, 3) + " | " + fixed(r.heading, 3) +
-           " | " + fixed(r.inclination, 3) + " | " + fixed(r.at_rest, 1) + " | " +
-           fixed(r.accel_rejected, 1) + " | " + fixed(r.mag_rejected, 1) + " |\n";
+    out += "| " + name + " | " + r.mode + " | " + count_of(r, r.scored) + " | " +
+           fixed(r.total, 3) + " | " + fixed(r.heading, 3) + " | " + fixed(r.inclination, 3) +
+           " | " + fixed(r.at_rest, 1) + " | " + fixed(r.accel_rejected, 1) + " | " +
+           fixed(r.mag_rejected, 1) + " |\n";
   }
   return out;
 }

@@ -13,12 +13,12 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
-#include "imutrack/logs/truth_writer.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/truth_log_reader.hpp"
+#include "imutrack/logs/truth_writer.hpp"
 #include "imutrack/replay/prefetching_sample_source.hpp"
 #include "imutrack/replay/replay_plot.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
@@ -236,12 +236,12 @@ void refuse_truth_output(const ReplayOptions& options) {
       {options.log_path, options.truth_path, options.segments_path, options.at_path});
   if (path == options.output_path || path == options.svg_path) {
     throw std::invalid_argument("--truth-output names the same file as " +
-                                std::string(path == options.output_path ? "-o" : "--svg") +
-                                ": " + path);
+                                std::string(path == options.output_path ? "-o" : "--svg") + ": " +
+                                path);
   }
 }
 
-ReplayReport run_replay(const ReplayOptions& options) {
+ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& progress) {
   refuse_output_over_input(
       "--output", options.output_path,
       {options.log_path, options.truth_path, options.segments_path, options.at_path});
@@ -296,6 +296,8 @@ ReplayReport run_replay(const ReplayOptions& options) {
     for (ImuSample s; reader->next(s);) {
       if (smoother.size() == 0) check_mode_has_readings(options, s);
       smoother.add(s);
+      if (progress && smoother.size() % kReplayProgressEvery == 0)
+        progress("reading", smoother.size(), 0);
     }
   }
   std::unique_ptr<OrientationWriter> writer;
@@ -377,10 +379,15 @@ ReplayReport run_replay(const ReplayOptions& options) {
   if (options.offline) {
     Estimate last;
     bool any = false;
+    const std::uint64_t total = smoother.size();
+    std::uint64_t handed_out = 0;
+    if (progress) progress("smoothing", 0, total);
     smoother.run([&](const Estimate& e) {
       consume(e, smoother.mode());
       last = e;
       any = true;
+      if (progress && ++handed_out % kReplayProgressEvery == 0)
+        progress("smoothing", handed_out, total);
     });
     report.counters = smoother.counters();
     report.gyro_bias_rad_s = smoother.final_bias();
@@ -392,6 +399,8 @@ ReplayReport run_replay(const ReplayOptions& options) {
       if (tracker.counters().samples == 0) check_mode_has_readings(options, sample);
       const Estimate& e = tracker.update(sample);  // resolves an automatic mode
       consume(e, tracker.mode());
+      if (progress && tracker.counters().samples % kReplayProgressEvery == 0)
+        progress("reading", tracker.counters().samples, 0);
     }
     report.counters = tracker.counters();
     report.gyro_bias_rad_s = tracker.params().gyro_bias_rad_s;

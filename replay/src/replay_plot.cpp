@@ -68,7 +68,9 @@ int decimals_for(double step) {
 
 }  // namespace
 
-double ReplayPlot::TimeAxis::x(double t) const { return kLeft + (t - t0) / (t1 - t0) * kPlotWidth; }
+double ReplayPlot::TimeAxis::x(double t) const {
+  return kLeft + (t - t0) / (t1 - t0) * kPlotWidth;
+}
 
 double ReplayPlot::ValueAxis::y(double top, double v) const {
   return top + (hi - v) / (hi - lo) * kPanelHeight;
@@ -127,9 +129,8 @@ std::vector<ReplayPlot::Panel> ReplayPlot::panels() const {
     return {{"error (deg)",
              {{0, "total", "#d62728"}, {1, "heading", "#1f77b4"}, {2, "inclination", "#2ca02c"}}}};
   }
-  return {
-      {"angle (deg)", {{0, "roll", "#d62728"}, {1, "pitch", "#2ca02c"}, {2, "yaw", "#1f77b4"}}},
-      {"gyro bias (deg/s)", {{3, "x", "#d62728"}, {4, "y", "#2ca02c"}, {5, "z", "#1f77b4"}}}};
+  return {{"angle (deg)", {{0, "roll", "#d62728"}, {1, "pitch", "#2ca02c"}, {2, "yaw", "#1f77b4"}}},
+          {"gyro bias (deg/s)", {{3, "x", "#d62728"}, {4, "y", "#2ca02c"}, {5, "z", "#1f77b4"}}}};
 }
 
 std::string ReplayPlot::svg(const std::string& title) const {
@@ -142,7 +143,8 @@ std::string ReplayPlot::svg(const std::string& title) const {
       number(kWidth, 0) + "\" height=\"" + number(height, 0) +
       "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  if (buckets_.empty()) return s + title_lines(title) + "<text x=\"70\" y=\"80\">no rows</text>\n</svg>\n";
+  if (buckets_.empty())
+    return s + title_lines(title) + "<text x=\"70\" y=\"80\">no rows</text>\n</svg>\n";
   // Time runs from the first row: a log with epoch times would label its axis 1703340050.
   const double t0 = buckets_.front().t0_s;
   const bool offset = std::abs(t0) >= 5e-4;
@@ -226,8 +228,8 @@ std::string ReplayPlot::axes_svg(double top, const TimeAxis& time, const ValueAx
   const double xs = tick_step(time.t1 - time.t0, 8);
   for (double since = 0; since <= time.t1 - time.t0; since += xs) {
     const double x = time.x(time.t0 + since), bottom = top + kPanelHeight;
-    s += "<line x1=\"" + number(x, 1) + "\" x2=\"" + number(x, 1) + "\" y1=\"" +
-         number(bottom, 1) + "\" y2=\"" + number(bottom + 5, 1) + "\" stroke=\"black\"/>\n";
+    s += "<line x1=\"" + number(x, 1) + "\" x2=\"" + number(x, 1) + "\" y1=\"" + number(bottom, 1) +
+         "\" y2=\"" + number(bottom + 5, 1) + "\" stroke=\"black\"/>\n";
     s += "<text x=\"" + number(x, 1) + "\" y=\"" + number(bottom + 18, 1) +
          "\" text-anchor=\"middle\">" + number(since, decimals_for(xs)) + "</text>\n";
   }
@@ -278,9 +280,9 @@ std::string ReplayPlot::legend_svg(double bottom, bool offset) const {
          shade.name + "</text>\n";
     x += 130;
   }
-  return s + "<text x=\"" + number(kLeft + kPlotWidth, 1) + "\" y=\"" +
-         number(bottom + 42, 1) + "\" text-anchor=\"end\">" +
-         (offset ? "time since the first row (s)" : "time (s)") + "</text>\n";
+  return s + "<text x=\"" + number(kLeft + kPlotWidth, 1) + "\" y=\"" + number(bottom + 42, 1) +
+         "\" text-anchor=\"end\">" + (offset ? "time since the first row (s)" : "time (s)") +
+         "</text>\n";
 }
 
 }  // namespace imutrack

@@ -1,6 +1,8 @@
 #include "support/run_command.hpp"
 
+#include <pty.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 
@@ -21,6 +23,28 @@ CommandResult run_command(const std::string& shell_text) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(out);
   r.err = read_file(err);
+  return r;
+}
+
+CommandResult run_imutrack_on_terminal(const std::string& args) {
+  TempDir dir;
+  const std::string out = dir.file("stdout");
+  int terminal = -1;
+  const pid_t pid = ::forkpty(&terminal, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    // The child's standard streams are the pty's; standard output goes to a file instead.
+    const std::string command = std::string(IMUTRACK_BINARY) + " " + args + " >" + out;
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  CommandResult r;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(terminal, buffer, sizeof buffer)) > 0;) r.err.append(buffer, n);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(terminal);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out);
   return r;
 }
 

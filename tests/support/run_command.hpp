@@ -15,5 +15,8 @@ struct CommandResult {
 CommandResult run_imutrack(const std::string& args);
 /// Runs any shell text the same way (a checker such as python3 -c '...').
 CommandResult run_command(const std::string& shell_text);
+/// Runs `imutrack ARGS` with standard error on a pseudo-terminal, as a user at a terminal sees
+/// it (standard output to a file): err holds what the terminal received.
+CommandResult run_imutrack_on_terminal(const std::string& args);
 
 }  // namespace imutrack::testing

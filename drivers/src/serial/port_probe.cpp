@@ -50,7 +50,8 @@ PortProbe probe_port(const std::string& device, const std::vector<int>& bauds, d
       probe.guess = g, probe.baud = rates[k], probe.confident = true;
       return probe;
     }
-    if (!g.protocol.empty() && g.samples > probe.guess.samples) probe.guess = g, probe.baud = rates[k];
+    if (!g.protocol.empty() && g.samples > probe.guess.samples)
+      probe.guess = g, probe.baud = rates[k];
   }
   return probe;
 }

@@ -12,9 +12,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "imutrack/calibration/accel_pose_fit.hpp"
@@ -55,7 +57,10 @@ class CalibrationDataError : public std::runtime_error {
 };
 
 /// Calibrates from a whole log (time increasing, with an accelerometer).
-MultiPositionCalibration calibrate_multi_position(const std::vector<ImuSample>& samples,
-                                                  const MultiPositionParams& params);
+/// on_stage, if set, is told each stage as it begins ("finding the static poses", ...), for a
+/// progress line.
+MultiPositionCalibration calibrate_multi_position(
+    const std::vector<ImuSample>& samples, const MultiPositionParams& params,
+    const std::function<void(std::string_view stage)>& on_stage = {});
 
 }  // namespace imutrack

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,16 @@ struct BatchResult {
 /// Replays every entry with options (its log, truth and segments set per entry; options'
 /// output_path and at_path must be empty) on `jobs` threads (at least 1). The results are in the
 /// entries' order and do not depend on jobs: each replay is the single replay of that log.
+/// on_done, if set, is called from the worker threads as each log is done, with the number done
+/// so far.
 std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
-                                   const ReplayOptions& options, unsigned jobs);
+                                   const ReplayOptions& options, unsigned jobs,
+                                   const std::function<void(std::size_t done)>& on_done = {});
 
 /// The table as CSV: name,samples,mode,rows_scored,total_deg,heading_deg,inclination_deg,
-/// at_rest_pct,accel_rejected_pct,mag_rejected_pct,error, one row per log, then "mean" (of the
-/// logs that were scored). Angles with 3 decimals, as a single replay prints them.
+/// at_rest_pct,accel_rejected_pct,mag_rejected_pct,error, one row per log, then "mean" (the mean
+/// of the scored logs' figures) and "total" (their samples and scored rows). Angles with 3
+/// decimals, as a single replay prints them.
 std::string batch_table_csv(const std::vector<BatchResult>& results);
 
 /// The same table in Markdown, for the terminal.

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -109,9 +110,16 @@ std::string why_nothing_integrated(const ReplayOptions& options, const ReplayRep
 /// layout.
 std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options);
 
+/// How far a replay is, for a progress line: the stage ("reading": samples read, total 0 as a log
+/// does not say its length; "smoothing": --offline's estimates handed out, of total), every
+/// kReplayProgressEvery samples.
+using ReplayProgress =
+    std::function<void(const char* stage, std::uint64_t done, std::uint64_t total)>;
+inline constexpr std::uint64_t kReplayProgressEvery = 1u << 16;
+
 /// Runs the replay. Throws IoError for bad input or output (naming file, line and column) and
 /// std::invalid_argument (a usage error) for options that contradict the data; output rows written
 /// before an error stay complete and readable.
-ReplayReport run_replay(const ReplayOptions& options);
+ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& progress = {});
 
 }  // namespace imutrack

@@ -22,14 +22,14 @@ enum class PortKind {
 
 /// The usual rates, most common first: 115200 (most boards' default), 9600 (many WitMotion
 /// boards ship at it), then the fast ones and the rest.
-inline const std::vector<int> kUsualBauds{115200, 9600, 921600, 460800, 230400, 57600, 38400,
-                                          19200};
+inline const std::vector<int> kUsualBauds{115200, 9600,  921600, 460800,
+                                          230400, 57600, 38400,  19200};
 
 struct PortProbe {
   PortKind kind = PortKind::uart;
-  ProtocolGuess guess;           ///< protocol empty: nothing recognised
-  int baud = 0;                  ///< where the guess was heard
-  bool confident = false;        ///< 10 samples or more from 90% of the bytes or more
+  ProtocolGuess guess;            ///< protocol empty: nothing recognised
+  int baud = 0;                   ///< where the guess was heard
+  bool confident = false;         ///< 10 samples or more from 90% of the bytes or more
   std::uint64_t bytes_heard = 0;  ///< at every rate tried
   std::size_t rates_tried = 0;
 };
