@@ -83,10 +83,10 @@ TEST(ReplayPlot, EpochTimesAWrappingYawAndA6dRunReadWell) {
     plot.add(t, {0, 0, yaw, 0, 0, 0}, i > 3000 ? kStatusAccelRejected : 0u);
   }
   const std::string svg = plot.svg("turning");
-  EXPECT_NE(svg.find(">time from t = 1703340000.000 s, the first row<"), std::string::npos);
+  EXPECT_NE(svg.find(">time from t = 1703340000.000 s, the first sample<"), std::string::npos);
   EXPECT_EQ(count(svg, "17033400"), 1u) << "no tick labelled with the epoch";
   EXPECT_NE(svg.find(">60</text>"), std::string::npos) << "the last tick: 60 s after the first";
-  EXPECT_NE(svg.find("time since the first row (s)"), std::string::npos);
+  EXPECT_NE(svg.find("time since the first sample (s)"), std::string::npos);
   const std::vector<double> ys = polyline_ys(svg, "yaw");
   ASSERT_GT(ys.size(), 100u);
   double largest_step = 0;

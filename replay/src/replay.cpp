@@ -336,7 +336,10 @@ ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& prog
       report.initial_orientation = e.q;
       report.mode = mode;
       if (scorer) report.alignment = scorer->resolve_alignment(mode);
-      if (plot) plot->set_possible_flags(drift_flags_of(mode));
+      if (plot) {
+        plot->set_possible_flags(drift_flags_of(mode));
+        plot->set_time_origin(e.t_s);
+      }
       first = false;
       if (gridded) {
         grid_k = static_cast<std::int64_t>(std::ceil(e.t_s * options.rate_hz));

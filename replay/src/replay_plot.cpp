@@ -145,12 +145,13 @@ std::string ReplayPlot::svg(const std::string& title) const {
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (buckets_.empty())
     return s + title_lines(title) + "<text x=\"70\" y=\"80\">no rows</text>\n</svg>\n";
-  // Time runs from the first row: a log with epoch times would label its axis 1703340050.
+  // Time counts from the log's first sample: epoch times would label the axis 1703340050.
   const double t0 = buckets_.front().t0_s;
-  const bool offset = std::abs(t0) >= 5e-4;
-  s += title_lines(offset ? title + "\ntime from t = " + number(t0, 3) + " s, the first row"
+  const double origin = std::isfinite(origin_s_) ? origin_s_ : t0;
+  const bool offset = std::abs(origin) >= 5e-4;
+  s += title_lines(offset ? title + "\ntime from t = " + number(origin, 3) + " s, the first sample"
                           : title);
-  const TimeAxis time{t0, std::max(buckets_.back().t1_s, t0 + 1e-9)};
+  const TimeAxis time{t0, std::max(buckets_.back().t1_s, t0 + 1e-9), origin};
   for (std::size_t p = 0; p < panels.size(); ++p) {
     s += panel_svg(panels[p], kTop + static_cast<double>(p) * (kPanelHeight + kPanelGap), time);
   }
@@ -210,7 +211,7 @@ std::string ReplayPlot::bands_svg(double top, const TimeAxis& time) const {
   return s;
 }
 
-// The frame, the grid and the ticks; time ticks from the first row.
+// The frame, the grid and the ticks; time ticks counted from the origin.
 std::string ReplayPlot::axes_svg(double top, const TimeAxis& time, const ValueAxis& v,
                                  const char* y_label) {
   std::string s = "<rect x=\"" + number(kLeft, 1) + "\" y=\"" + number(top, 1) + "\" width=\"" +
@@ -226,8 +227,9 @@ std::string ReplayPlot::axes_svg(double top, const TimeAxis& time, const ValueAx
          number(std::abs(value) < ys / 2 ? 0.0 : value, decimals_for(ys)) + "</text>\n";
   }
   const double xs = tick_step(time.t1 - time.t0, 8);
-  for (double since = 0; since <= time.t1 - time.t0; since += xs) {
-    const double x = time.x(time.t0 + since), bottom = top + kPanelHeight;
+  for (double since = std::ceil((time.t0 - time.origin) / xs) * xs; since <= time.t1 - time.origin;
+       since += xs) {
+    const double x = time.x(time.origin + since), bottom = top + kPanelHeight;
     s += "<line x1=\"" + number(x, 1) + "\" x2=\"" + number(x, 1) + "\" y1=\"" + number(bottom, 1) +
          "\" y2=\"" + number(bottom + 5, 1) + "\" stroke=\"black\"/>\n";
     s += "<text x=\"" + number(x, 1) + "\" y=\"" + number(bottom + 18, 1) +
@@ -281,7 +283,7 @@ std::string ReplayPlot::legend_svg(double bottom, bool offset) const {
     x += 130;
   }
   return s + "<text x=\"" + number(kLeft + kPlotWidth, 1) + "\" y=\"" + number(bottom + 42, 1) +
-         "\" text-anchor=\"end\">" + (offset ? "time since the first row (s)" : "time (s)") +
+         "\" text-anchor=\"end\">" + (offset ? "time since the first sample (s)" : "time (s)") +
          "</text>\n";
 }
 

@@ -5,8 +5,8 @@
 //                  past ±180° goes on instead of jumping) above the gyro bias in use (°/s).
 // Both shade the time where the drift correction was at rest, rejected the accelerometer or
 // rejected the magnetometer (the estimate's flags), so a user sees why the error grew where it
-// did; the legend names only the flags the run's mode can raise. Time runs from the first row,
-// whose time the title gives.
+// did; the legend names only the flags the run's mode can raise. Time counts from the log's
+// first sample, whose time the title gives when it is not 0.
 //
 // A log of any length fits: the rows go into at most 2·kMaxBuckets time buckets, each keeping the
 // least and greatest value of every series and the flags seen; when full, neighbours merge, so
@@ -37,6 +37,8 @@ class ReplayPlot {
   /// The StatusFlag bits of the drift correction the run can raise (its mode's): only these are
   /// shaded and named in the legend. Default: at rest, accel and mag rejected.
   void set_possible_flags(std::uint32_t flags) { possible_flags_ = flags; }
+  /// The time the axis counts from, s: the log's first sample (default: the first row added).
+  void set_time_origin(double t_s) { origin_s_ = t_s; }
 
   /// One row at t_s (increasing), its values as Kind says (error: the first three), and the
   /// estimate's StatusFlag bits.
@@ -63,7 +65,8 @@ class ReplayPlot {
     std::vector<Series> series;
   };
   struct TimeAxis {
-    double t0, t1;  ///< s
+    double t0, t1;  ///< the rows' span, s
+    double origin;  ///< what the labels count from, s
     double x(double t) const;
   };
   struct ValueAxis {
@@ -85,7 +88,8 @@ class ReplayPlot {
 
   Kind kind_;
   std::uint32_t possible_flags_ = kStatusAtRest | kStatusAccelRejected | kStatusMagRejected;
-  std::array<double, 3> last_angle_deg_{NAN, NAN, NAN};  ///< roll, pitch, yaw of the row before
+  std::array<double, 3> last_angle_deg_{NAN, NAN, NAN};
+  double origin_s_ = NAN;  ///< roll, pitch, yaw of the row before
   std::vector<Bucket> buckets_;
   std::size_t rows_per_bucket_ = 1;
   std::size_t rows_in_last_ = 0;
