@@ -25,7 +25,8 @@ void TerminalProgress::update(std::uint64_t done) {
   if (!terminal_) return;
   const std::lock_guard lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  if (drawn_ && now - last_draw_ < kRedrawEvery && done < total_) return;
+  const bool last = total_ > 0 && done >= total_;  // always shown: the work is done
+  if (drawn_ && now - last_draw_ < kRedrawEvery && !last) return;
   last_draw_ = now;
   draw(done);
 }

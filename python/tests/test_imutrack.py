@@ -251,3 +251,19 @@ def test_the_truth_output_is_the_command_lines(tmp_path):
     assert (tmp_path / "p").read_text() == (tmp_path / "c").read_text()
     with pytest.raises(ValueError, match="--truth-output needs --truth"):
         imutrack.replay(f"{trial}.csv.gz", truth_output=str(tmp_path / "x"))
+
+
+def test_a_multi_position_calibration_from_the_command_line_is_the_one_python_applies(tmp_path):
+    # calibrate multipos -> replay with the file, from the command line and from Python: the
+    # same last orientation.
+    log = SOURCE / "recordings" / "imu_tk_xsens" / "xsens_raw_counts.csv.gz"
+    cal, out = tmp_path / "multipos.json", tmp_path / "out.csv"
+    subprocess.run([BINARY, "calibrate", "multipos", str(log), "--raw", "--gravity", "9.81744",
+                    "--initial-rest", "50", "-o", str(cal)], check=True, capture_output=True)
+    subprocess.run([BINARY, "replay", str(log), "--calibration", str(cal), "-o", str(out)],
+                   check=True, capture_output=True)
+    last = out.read_text().splitlines()[-1].split(",")
+    r = imutrack.replay(str(log), calibration=str(cal))
+    assert np.allclose(r["final_orientation"], [float(x) for x in last[1:5]], atol=1e-9)
+    with pytest.raises(imutrack.IoError, match="are the units those of the columns"):
+        imutrack.replay(str(log))  # raw counts: only the calibration makes them rates
