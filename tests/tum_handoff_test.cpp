@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +50,16 @@ std::vector<TumPose> read_tum(const std::string& path) {
   return poses;
 }
 
+// Digits, a point, then exactly six digits.
+bool fixed_microseconds(const std::string& text) {
+  const auto point = text.find('.');
+  const auto digits = [](const std::string& part) {
+    return !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return point != std::string::npos && digits(text.substr(0, point)) &&
+         digits(text.substr(point + 1)) && text.size() - point - 1 == 6;
+}
+
 double rms_angle_deg_as_evo_associates(const std::vector<TumPose>& truth,
                                        const std::vector<TumPose>& estimates) {
   double sum2 = 0;
@@ -81,13 +90,14 @@ TEST(TumHandoff, TheOutputAndTheTruthAreWhatEvoReadsAndScoreAsReplayDoes) {
   const std::vector<TumPose> estimates = read_tum(out), truth_rows = read_tum(truth);
   ASSERT_GT(estimates.size(), 50000u);
   ASSERT_GT(truth_rows.size(), 30000u);
-  const std::regex microseconds(R"(\d+\.\d{6})");
-  EXPECT_TRUE(std::regex_match(estimates[1].time_text, microseconds)) << estimates[1].time_text;
-  EXPECT_TRUE(std::regex_match(truth_rows[1].time_text, microseconds)) << truth_rows[1].time_text;
-  std::smatch total;
-  ASSERT_TRUE(std::regex_search(r.out, total, std::regex(R"(RMS error: total ([0-9.]+) deg)")));
+  EXPECT_TRUE(fixed_microseconds(estimates[1].time_text)) << estimates[1].time_text;
+  EXPECT_TRUE(fixed_microseconds(truth_rows[1].time_text)) << truth_rows[1].time_text;
+  const std::string label = "RMS error: total ";
+  const auto at = r.out.find(label);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double total_deg = std::stod(r.out.substr(at + label.size()));
   // The estimate nearest in time, not the one interpolated at the truth's time: within 0.02°.
-  EXPECT_NEAR(rms_angle_deg_as_evo_associates(truth_rows, estimates), std::stod(total[1]), 0.02);
+  EXPECT_NEAR(rms_angle_deg_as_evo_associates(truth_rows, estimates), total_deg, 0.02);
 }
 
 TEST(TumHandoff, EpochTimesPrintWithFixedMicroseconds) {
