@@ -46,6 +46,7 @@ add_executable(imutrack_tests
   calibration_handoff_test.cpp
   tum_handoff_test.cpp
   progress_cli_test.cpp
+  estimate_resampler_test.cpp
   json_protocol_test.cpp
   service_manager_test.cpp
   correction_block_test.cpp

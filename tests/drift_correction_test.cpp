@@ -388,7 +388,8 @@ TEST(DriftCorrection, ALastingNewFieldBecomesTheReference) {
 // give the estimate a correction at every sample gives, at any sensor rate and with a jittery
 // clock (periods of varying length). Between corrections the gyro's remaining bias drifts for one
 // period more (here up to 0.02 rad/s × 40 ms = 0.05°).
-TEST(DriftCorrection, TheCorrectionPeriodChangesTheCostNotTheEstimate) {
+// (What the period saves, the cost per sample, is measured by bench/tracker_modes_bench, not here.)
+TEST(DriftCorrection, TheCorrectionPeriodDoesNotChangeTheEstimate) {
   const struct { double rate_hz, jitter; } streams[] = {{100, 0}, {1000, 0}, {100, 0.3}};
   for (const auto& [rate, jitter] : streams) {
     const Stream s = coning_stream(5, 60, Vector3d(0.01, -0.02, 0.005), rate, jitter);

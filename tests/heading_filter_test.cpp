@@ -128,7 +128,8 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
   Tracker tracker(params);
   const Turntable table;
   DriftCorrectionState settled, after_rejection;
-  for (std::size_t k = 0; k < static_cast<std::size_t>(150 * kRateHz); ++k) {
+  const std::size_t samples = static_cast<std::size_t>(150 * kRateHz);
+  for (std::size_t k = 0; k < samples; ++k) {
     const double t = static_cast<double>(k) / kRateHz;
     const Quaterniond q = table.orientation(t);
     ImuSample x;
@@ -141,22 +142,23 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
     const DriftCorrectionState& state = tracker.drift_correction().state();
     if (k + 1 == static_cast<std::size_t>(60 * kRateHz)) settled = state;
     if (k + 1 == static_cast<std::size_t>(90 * kRateHz)) after_rejection = state;
-    if (k + 1 == static_cast<std::size_t>(150 * kRateHz)) {
-      // 30 s at 0.5 rad/s is Θ = 15 rad turned about the vertical with nothing measured: the
-      // prediction F P Fᵀ + Q, summed, adds −2Θ c + Θ² σ_ŝ² (c the covariance) and the walk.
-      const DriftCorrectionCoefficients c(params.drift);
-      const double turned = 15;
-      EXPECT_NEAR(after_rejection.heading_variance_rad2 - settled.heading_variance_rad2,
-                  -2 * turned * settled.heading_scale_covariance +
-                      turned * turned * settled.heading_scale_variance + c.heading_walk(30),
-                  0.02 * (after_rejection.heading_variance_rad2 - settled.heading_variance_rad2));
-      EXPECT_GT(after_rejection.heading_variance_rad2, 2 * settled.heading_variance_rad2);
-      // ... and the field, back, brings it down to where it had settled.
-      // (a little below it: ŝ has been learned from more turns since)
-      EXPECT_LT(state.heading_variance_rad2, 1.05 * settled.heading_variance_rad2);
-      EXPECT_GT(state.heading_variance_rad2, 0.5 * settled.heading_variance_rad2);
-    }
   }
+  const DriftCorrectionState& end = tracker.drift_correction().state();
+  ASSERT_EQ(tracker.counters().samples, samples);
+  ASSERT_GT(settled.heading_variance_rad2, 0.0) << "the 60 s state was taken";
+  // 30 s at 0.5 rad/s is Θ = 15 rad turned about the vertical with nothing measured: the
+  // prediction F P Fᵀ + Q, summed, adds −2Θ c + Θ² σ_ŝ² (c the covariance) and the walk.
+  const DriftCorrectionCoefficients c(params.drift);
+  const double turned = 15;
+  EXPECT_NEAR(after_rejection.heading_variance_rad2 - settled.heading_variance_rad2,
+              -2 * turned * settled.heading_scale_covariance +
+                  turned * turned * settled.heading_scale_variance + c.heading_walk(30),
+              0.02 * (after_rejection.heading_variance_rad2 - settled.heading_variance_rad2));
+  EXPECT_GT(after_rejection.heading_variance_rad2, 2 * settled.heading_variance_rad2);
+  // ... and the field, back, brings it down to where it had settled.
+  // (a little below it: ŝ has been learned from more turns since)
+  EXPECT_LT(end.heading_variance_rad2, 1.05 * settled.heading_variance_rad2);
+  EXPECT_GT(end.heading_variance_rad2, 0.5 * settled.heading_variance_rad2);
 }
 
 // 300 s at 2 rad/s one way with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a

@@ -65,7 +65,10 @@ TEST(JsonProtocol, NonFiniteEstimateFieldsAreNullAndHugeOnesStayNumbers) {
   const json j = parse_line(estimate_line(e));
   EXPECT_TRUE(j["time"].is_null());
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(j["q"][i].is_null()) << i;
-  EXPECT_TRUE(j["roll"].is_null() || j["roll"].is_number());
+  // Euler angles of a NaN quaternion are NaN too: null, like the quaternion.
+  EXPECT_TRUE(j["roll"].is_null()) << j["roll"];
+  EXPECT_TRUE(j["pitch"].is_null()) << j["pitch"];
+  EXPECT_TRUE(j["yaw"].is_null()) << j["yaw"];
   EXPECT_TRUE(j["omega"][0].is_null());
   EXPECT_DOUBLE_EQ(j["omega"][1].get<double>(), 0.5);
   EXPECT_TRUE(j["bias"][0].is_null());
@@ -80,6 +83,18 @@ TEST(JsonProtocol, NonFiniteEstimateFieldsAreNullAndHugeOnesStayNumbers) {
   const json h = parse_line(estimate_line(huge));
   EXPECT_NEAR(h["time"].get<double>() / 1e300, 1.0, 1e-9);
   EXPECT_NEAR(h["omega"][0].get<double>() / -1e200, 1.0, 1e-9);
+}
+
+// ATT's q is scalar first, as everywhere in imutrack: [w, x, y, z], each component in its place.
+TEST(JsonProtocol, TheEstimatesQuaternionIsWrittenScalarFirst) {
+  Estimate e;
+  e.q = Eigen::Quaterniond(0.1, 0.3, 0.5, 0.7).normalized();
+  const json j = parse_line(estimate_line(e));
+  ASSERT_EQ(j["q"].size(), 4u);
+  EXPECT_NEAR(j["q"][0].get<double>(), e.q.w(), 1e-9);
+  EXPECT_NEAR(j["q"][1].get<double>(), e.q.x(), 1e-9);
+  EXPECT_NEAR(j["q"][2].get<double>(), e.q.y(), 1e-9);
+  EXPECT_NEAR(j["q"][3].get<double>(), e.q.z(), 1e-9);
 }
 
 TEST(JsonProtocol, RepliesWriteNonFiniteNumbersAsNullAndBadBytesAsReplacements) {

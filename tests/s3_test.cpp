@@ -103,15 +103,17 @@ TYPED_TEST(S3Properties, ExpInvertsLogOnRandomRotations) {
   }
 }
 
-// The rotation-vector pair of manif and Sophus: exp(θ) rotates by |θ| (not 2|θ|), bit for bit the
-// half-angle exp of θ/2, and log inverts it for |θ| < π.
+// The rotation-vector pair of manif and Sophus: exp(θ) is the rotation by |θ| (not 2|θ|) about θ̂,
+// as Eigen's AngleAxis writes it down independently, and log inverts it for |θ| < π.
 TYPED_TEST(S3Properties, ExpOfARotationVectorRotatesByItsLength) {
   using Scalar = TypeParam;
   for (int i = 0; i < 1000; ++i) {
     const auto theta = this->random_vector(std::numbers::pi * 0.999);
     const auto q = s3::exp<Scalar>(theta);
     EXPECT_NEAR(s3::rotation_angle(q), theta.norm(), this->tol * 10);
-    EXPECT_EQ(q.coeffs(), s3::exp_half<Scalar>(theta / Scalar(2)).coeffs());
+    const Eigen::Quaternion<Scalar> axis_angle(
+        Eigen::AngleAxis<Scalar>(theta.norm(), theta.normalized()));
+    EXPECT_LT(this->rotation_gap(q, axis_angle), this->tol * 10) << theta.transpose();
     EXPECT_LT((s3::log<Scalar>(q) - theta).norm(), this->tol * 20) << theta.transpose();
   }
   // A quarter turn about z takes x to y.

@@ -252,6 +252,25 @@ TEST(XsensDecoder, EverySplitOfAFrameDecodesTheSame) {
   EXPECT_EQ(sink.samples.size(), 100u);
 }
 
+// The checksum makes the bytes after the preamble sum to 0 mod 256: any one byte changed after
+// the preamble (in the bus id, message id, length, payload or the checksum itself) must cost the
+// frame, never turn into a sample. A checksum that accepted anything would let each through.
+TEST(XsensDecoder, EveryByteChangedAfterThePreambleCostsTheFrame) {
+  const auto good = hex_bytes(kX1);
+  for (std::size_t k = 1; k < good.size(); ++k) {
+    for (const std::uint8_t flip : {0x01, 0x80}) {
+      auto frame = good;
+      frame[k] ^= flip;
+      xsens::Decoder decoder;
+      CollectingSink sink;
+      decoder.feed(frame, 0.0, sink);
+      EXPECT_TRUE(sink.samples.empty()) << "byte " << k << " flipped by " << int{flip};
+      EXPECT_EQ(decoder.counters().frames, 0u) << "byte " << k;
+    }
+  }
+  EXPECT_EQ(decode(kX1).size(), 1u);  // the unchanged frame decodes
+}
+
 TEST(XsensDecoder, ResynchronisesAfterGarbageAndCorruption) {
   std::vector<std::uint8_t> stream = hex_bytes("00 FA 13 FA FA FF");  // garbage and false syncs
   const auto good = hex_bytes(kX1);
