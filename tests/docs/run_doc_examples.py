@@ -20,6 +20,7 @@ and ELLIPSIS on ("..." in an output line is any text).
 A block preceded by <!-- example: skip REASON --> is not run; the summary counts it with its
 reason. A ``` block that starts with "$ " is refused (make it ```console), and so is a ```sh block
 that shows output after an imutrack command as "# ..." lines.
+A page has one H1 ("# " outside code blocks); another is refused.
 --update writes what the commands print into the file where a block differs and has no
 placeholder (review the diff)."""
 import argparse
@@ -88,6 +89,17 @@ def read_blocks(path):
         skip = None
         k += 1
     return blocks
+
+
+def extra_titles(path):
+    """The lines of the page's H1 headings after the first, outside code blocks."""
+    titles, fenced = [], False
+    for n, text in enumerate(path.read_text().splitlines(), 1):
+        if text.startswith("```"):
+            fenced = not fenced
+        elif not fenced and text.startswith("# "):
+            titles.append(n)
+    return titles[1:]
 
 
 def misplaced_transcripts(block):
@@ -222,6 +234,9 @@ def main():
     failed = ran = matched = 0
     skipped = []
     for path in args.files:
+        for n in extra_titles(path):
+            print(f"{path}:{n}: a second H1 heading: a page has one title (use ## below it)")
+            failed += 1
         blocks = read_blocks(path)
         for block in blocks[::-1] if args.update else blocks:
             why = misplaced_transcripts(block)
