@@ -9,7 +9,9 @@
 //
 // Robust: a Huber loss (scale 3 % of the norm) down-weights readings disturbed by a passing
 // magnet or a motor. A symmetric matrix has no rotation in it: the corrected axes are the raw
-// ones (a rotation of the whole field is not observable from norms alone).
+// ones (a rotation of the whole field is not observable from norms alone). Turns that missed a
+// direction cannot determine the soft iron along it: the fit is then the hard iron alone (the
+// matrix the identity). why_not_applicable() says when a fit should not be used at all.
 #pragma once
 
 #include <Eigen/Core>

@@ -88,8 +88,8 @@ class ReplayPlot {
 
   Kind kind_;
   std::uint32_t possible_flags_ = kStatusAtRest | kStatusAccelRejected | kStatusMagRejected;
-  std::array<double, 3> last_angle_deg_{NAN, NAN, NAN};
-  double origin_s_ = NAN;  ///< roll, pitch, yaw of the row before
+  std::array<double, 3> last_angle_deg_{NAN, NAN, NAN};  ///< roll, pitch, yaw of the row before
+  double origin_s_ = NAN;  ///< what the time axis counts from, s (NaN: the first row)
   std::vector<Bucket> buckets_;
   std::size_t rows_per_bucket_ = 1;
   std::size_t rows_in_last_ = 0;
