@@ -2,6 +2,7 @@
 # JSON line protocol, with recordings, stream health warnings, and the client class of the protocol.
 imutrack_library(daemon
   src/json_protocol.cpp
+  src/estimate_message.cpp
   src/client_connection.cpp
   src/listen_address.cpp
   src/tcp_listener.cpp

@@ -5,10 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 
+#include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/daemon/protocol_client.hpp"
@@ -95,6 +97,53 @@ TEST(JsonProtocol, TheEstimatesQuaternionIsWrittenScalarFirst) {
   EXPECT_NEAR(j["q"][1].get<double>(), e.q.x(), 1e-9);
   EXPECT_NEAR(j["q"][2].get<double>(), e.q.y(), 1e-9);
   EXPECT_NEAR(j["q"][3].get<double>(), e.q.z(), 1e-9);
+}
+
+// What format_estimate writes, read_estimate_message reads back (to the digits written); what it
+// wrote as null reads as NaN; another class, or no object, is not an estimate.
+TEST(EstimateMessage, ReadsBackWhatTheDaemonWritesAndNullsAsNan) {
+  Estimate e;
+  e.t_s = 12.5;
+  e.q = Eigen::Quaterniond(0.1, 0.3, 0.5, 0.7).normalized();
+  e.omega_rad_s = {0.25, -0.5, 1.0};
+  e.bias_rad_s = {0.001, -0.002, 0.003};
+  e.bias_sigma_rad_s = 0.0005;
+  e.inclination_error_deg = 1.5;
+  e.heading_error_deg = -2.25;
+  e.gyro_scale_error = 0.001;
+  e.status = 256 | 1024;
+  e.sequence = 77;
+  const auto m = daemon::read_estimate_message(parse_line(estimate_line(e)));
+  ASSERT_TRUE(m);
+  EXPECT_DOUBLE_EQ(m->time_s, 12.5);
+  EXPECT_LT(m->q.angularDistance(e.q), 1e-8);
+  EXPECT_NEAR(m->q.w(), e.q.w(), 1e-9);  // scalar first, as written
+  EXPECT_LT((m->omega_rad_s - e.omega_rad_s).norm(), 1e-6);
+  EXPECT_LT((m->bias_rad_s - e.bias_rad_s).norm(), 1e-7);
+  EXPECT_NEAR(m->bias_sigma_rad_s, 0.0005, 1e-7);
+  EXPECT_NEAR(m->inclination_error_deg, 1.5, 1e-4);
+  EXPECT_NEAR(m->heading_error_deg, -2.25, 1e-4);
+  EXPECT_NEAR(m->scale_error, 0.001, 1e-6);
+  EXPECT_EQ(m->status, 256u | 1024u);
+  EXPECT_EQ(m->seq, 77u);
+
+  Estimate blank;
+  blank.q = Eigen::Quaterniond(kNan, kNan, kNan, kNan);
+  blank.bias_rad_s = {kNan, 0.5, kNan};
+  const auto n = daemon::read_estimate_message(parse_line(estimate_line(blank)));
+  ASSERT_TRUE(n);
+  EXPECT_TRUE(std::isnan(n->q.w()) && std::isnan(n->roll_deg));
+  EXPECT_TRUE(std::isnan(n->bias_rad_s.x()));
+  EXPECT_DOUBLE_EQ(n->bias_rad_s.y(), 0.5);
+  // An older daemon's line without scale_error, or a field of the wrong type: NaN, no throw.
+  const auto old = daemon::read_estimate_message(
+      json::parse(R"({"class":"ATT","time":"soon","q":[1,0,0,0],"status":null})"));
+  ASSERT_TRUE(old);
+  EXPECT_TRUE(std::isnan(old->time_s) && std::isnan(old->scale_error));
+  EXPECT_EQ(old->status, 0u);
+  EXPECT_FALSE(daemon::read_estimate_message(json::parse(R"({"class":"DEVICE"})")));
+  EXPECT_FALSE(daemon::read_estimate_message(json::parse("[1,2]")));
+  EXPECT_FALSE(daemon::read_estimate_message(json::parse(R"({"class":3})")));
 }
 
 TEST(JsonProtocol, RepliesWriteNonFiniteNumbersAsNullAndBadBytesAsReplacements) {

@@ -13,6 +13,7 @@
 
 #include "cli_values.hpp"
 #include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/drivers/serial/emulated_imu.hpp"
 #include "imutrack/logs/io_error.hpp"
@@ -110,10 +111,12 @@ int run_demo(DemoArguments& a) {
       const std::string line = client.line(0.2);
       if (line.empty()) continue;
       const auto j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded()) continue;
-      if (j["class"] == "DEVICE") rate_hz = j["rate_hz"].get<double>();
-      if (j["class"] != "ATT") continue;
-      const auto& b = j["bias"];
+      if (j.is_object() && j.contains("class") && j["class"] == "DEVICE") {
+        const auto rate = j.find("rate_hz");
+        rate_hz = rate != j.end() && rate->is_number() ? rate->get<double>() : 0.0;
+      }
+      const std::optional<daemon::EstimateMessage> att = daemon::read_estimate_message(j);
+      if (!att) continue;
       // The daemon measures its rate over whole seconds: "--" until the first one is done.
       char rate[16];
       if (rate_hz > 0) {
@@ -121,13 +124,12 @@ int run_demo(DemoArguments& a) {
       } else {
         std::snprintf(rate, sizeof rate, "    --");
       }
+      const Eigen::Vector3d bias_deg_s = att->bias_rad_s * cli::kDegPerRad;
       std::printf(
           "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %6.3f %6.3f "
           "%6.3f deg/s  status %s\n",
-          j["time"].get<double>(), rate, j["roll"].get<double>(), j["pitch"].get<double>(),
-          j["yaw"].get<double>(), cli::shown_deg_s(b[0].get<double>()),
-          cli::shown_deg_s(b[1].get<double>()), cli::shown_deg_s(b[2].get<double>()),
-          status_names(j["status"].get<std::uint32_t>()).c_str());
+          att->time_s, rate, att->roll_deg, att->pitch_deg, att->yaw_deg, bias_deg_s.x(),
+          bias_deg_s.y(), bias_deg_s.z(), status_names(att->status).c_str());
       std::fflush(stdout);
       ++shown;
     }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli_values.hpp"
+#include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/tracker/status_names.hpp"
@@ -36,15 +37,8 @@ double number(const nlohmann::json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
-double element(const nlohmann::json& j, const char* key, std::size_t i) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_array() && i < it->size() && (*it)[i].is_number()
-             ? (*it)[i].get<double>()
-             : NAN;
-}
-
 // One screen: the estimate (ATT) and what the daemon last said of its device (DEVICE).
-std::string render(const std::string& address, const nlohmann::json& att,
+std::string render(const std::string& address, const daemon::EstimateMessage& att,
                    const nlohmann::json& device) {
   char text[2048];
   std::string s;
@@ -62,24 +56,20 @@ std::string render(const std::string& address, const nlohmann::json& att,
   line("imutrack watch %s    %s", address.c_str(), where.c_str());
   const std::string mode =
       device.is_object() && device.contains("tracker") ? device["tracker"].value("mode", "?") : "?";
-  line("time    %12.3f s     rate %8.2f Hz    mode %s", number(att, "time"),
+  line("time    %12.3f s     rate %8.2f Hz    mode %s", att.time_s,
        device.is_object() ? number(device, "rate_hz") : NAN, mode.c_str());
-  line("roll    %9.2f deg    pitch %8.2f deg    yaw %8.2f deg", number(att, "roll"),
-       number(att, "pitch"), number(att, "yaw"));
-  line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", element(att, "q", 0), element(att, "q", 1),
-       element(att, "q", 2), element(att, "q", 3));
-  const auto deg_s = [&](const char* key, int k) {
-    return cli::shown_deg_s(k < 0 ? number(att, key) : element(att, key, k));
-  };
-  line("omega   x %9.3f  y %9.3f  z %9.3f deg/s", deg_s("omega", 0), deg_s("omega", 1),
-       deg_s("omega", 2));
-  line("bias    x %9.3f  y %9.3f  z %9.3f deg/s  (1 sigma %.3f)", deg_s("bias", 0),
-       deg_s("bias", 1), deg_s("bias", 2), deg_s("bias_sigma", -1));
+  line("roll    %9.2f deg    pitch %8.2f deg    yaw %8.2f deg", att.roll_deg, att.pitch_deg,
+       att.yaw_deg);
+  line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", att.q.w(), att.q.x(), att.q.y(), att.q.z());
+  const Eigen::Vector3d omega = att.omega_rad_s * cli::kDegPerRad,
+                        bias = att.bias_rad_s * cli::kDegPerRad;
+  line("omega   x %9.3f  y %9.3f  z %9.3f deg/s", omega.x(), omega.y(), omega.z());
+  line("bias    x %9.3f  y %9.3f  z %9.3f deg/s  (1 sigma %.3f)", bias.x(), bias.y(), bias.z(),
+       cli::shown_deg_s(att.bias_sigma_rad_s));
   line("accel and field disagree by   inclination %6.2f deg   heading %7.2f deg",
-       number(att, "inclination_error"), number(att, "heading_error"));
-  line("gyro scale error learned about the vertical   %+7.3f %%", 100 * number(att, "scale_error"));
-  const auto status = static_cast<std::uint32_t>(att.value("status", 0));
-  line("status  %u: %s", status, status_names(status).c_str());
+       att.inclination_error_deg, att.heading_error_deg);
+  line("gyro scale error learned about the vertical   %+7.3f %%", 100 * att.scale_error);
+  line("status  %u: %s", att.status, status_names(att.status).c_str());
   if (device.is_object()) {
     const nlohmann::json& decoder =
         device.contains("decoder") ? device["decoder"] : nlohmann::json{};
@@ -149,9 +139,11 @@ int run_watch(const WatchArguments& a) {
         }
         const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
         if (!j.is_object()) continue;
-        if (j.value("class", "") == "DEVICE") device = j;
-        if (j.value("class", "") != "ATT") continue;
-        const std::string screen = render(a.address, j, device);
+        const auto klass = j.find("class");
+        if (klass != j.end() && *klass == "DEVICE") device = j;
+        const std::optional<daemon::EstimateMessage> att = daemon::read_estimate_message(j);
+        if (!att || *klass != "ATT") continue;
+        const std::string screen = render(a.address, *att, device);
         // On a terminal, home the cursor and clear below: the block is redrawn in place.
         std::printf("%s%s%s", terminal ? "\x1b[H\x1b[J" : "", screen.c_str(), terminal ? "" : "\n");
         std::fflush(stdout);

@@ -1,0 +1,54 @@
+#include "imutrack/daemon/estimate_message.hpp"
+
+namespace imutrack::daemon {
+
+namespace {
+
+double number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
+}
+
+double element(const nlohmann::json& j, const char* key, std::size_t i) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_array() && i < it->size() && (*it)[i].is_number()
+             ? (*it)[i].get<double>()
+             : NAN;
+}
+
+template <typename Integer>
+Integer integer(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number_unsigned() ? it->get<Integer>() : Integer{0};
+}
+
+Eigen::Vector3d triple(const nlohmann::json& j, const char* key) {
+  return {element(j, key, 0), element(j, key, 1), element(j, key, 2)};
+}
+
+}  // namespace
+
+std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& message) {
+  if (!message.is_object()) return std::nullopt;
+  const auto klass = message.find("class");
+  if (klass == message.end() || !klass->is_string() || (*klass != "ATT" && *klass != "POLL"))
+    return std::nullopt;
+  EstimateMessage m;
+  m.time_s = number(message, "time");
+  m.q = Eigen::Quaterniond(element(message, "q", 0), element(message, "q", 1),
+                           element(message, "q", 2), element(message, "q", 3));
+  m.roll_deg = number(message, "roll");
+  m.pitch_deg = number(message, "pitch");
+  m.yaw_deg = number(message, "yaw");
+  m.omega_rad_s = triple(message, "omega");
+  m.bias_rad_s = triple(message, "bias");
+  m.bias_sigma_rad_s = number(message, "bias_sigma");
+  m.inclination_error_deg = number(message, "inclination_error");
+  m.heading_error_deg = number(message, "heading_error");
+  m.scale_error = number(message, "scale_error");
+  m.status = integer<std::uint32_t>(message, "status");
+  m.seq = integer<std::uint64_t>(message, "seq");
+  return m;
+}
+
+}  // namespace imutrack::daemon
