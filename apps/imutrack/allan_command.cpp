@@ -59,8 +59,7 @@ int run_allan(AllanArguments& a) {
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
   const std::optional<ColumnLayout> columns = cli::parse_columns_option(a.columns);
   const ColumnLayout* layout = columns ? &*columns : nullptr;
-  const RestLogAllan allan = line.shown() ? allan_of_rest_log(a.log, window, progress, layout)
-                                          : allan_of_rest_log(a.log, window, {}, layout);
+  const RestLogAllan allan = allan_of_rest_log(a.log, window, progress, layout);
   line.finish();
   cli::say_columns(a.log, allan.columns_note);
   cli::warn(allan.cut_last_row);

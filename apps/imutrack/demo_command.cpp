@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -112,8 +113,8 @@ int run_demo(DemoArguments& a) {
       if (line.empty()) continue;
       const auto j = nlohmann::json::parse(line, nullptr, false);
       if (j.is_object() && j.contains("class") && j["class"] == "DEVICE") {
-        const auto rate = j.find("rate_hz");
-        rate_hz = rate != j.end() && rate->is_number() ? rate->get<double>() : 0.0;
+        const double rate = daemon::number_field(j, "rate_hz");
+        rate_hz = std::isnan(rate) ? 0.0 : rate;
       }
       const std::optional<daemon::EstimateMessage> att = daemon::read_estimate_message(j);
       if (!att) continue;

@@ -1,7 +1,5 @@
 #include "probe_command.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,6 +8,7 @@
 #include "cli_values.hpp"
 #include "imutrack/drivers/protocols/protocol_guess.hpp"
 #include "number_validators.hpp"
+#include "terminal_progress.hpp"
 
 namespace imutrack {
 
@@ -38,17 +37,13 @@ namespace cli {
 
 PortProbe probe_with_progress(const std::string& device, const std::vector<int>& bauds,
                               double seconds) {
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  const auto progress = [&](int baud, std::size_t k, std::size_t count) {
-    if (terminal && count > 1) {
-      std::fprintf(stderr, "\rlistening to %s at %d baud (%zu of %zu) ", device.c_str(), baud,
-                   k + 1, count);
+  TerminalProgress line("", 0);  // cleared when it goes out of scope
+  return probe_port(device, bauds, seconds, [&](int baud, std::size_t k, std::size_t count) {
+    if (count > 1) {
+      line.say("listening to " + device + " at " + std::to_string(baud) + " baud (" +
+               std::to_string(k + 1) + " of " + std::to_string(count) + ")");
     }
-  };
-  PortProbe probe = probe_port(device, bauds, seconds, progress);
-  if (terminal && probe.kind == PortKind::uart && bauds.size() > 1)
-    std::fprintf(stderr, "\r\033[K");
-  return probe;
+  });
 }
 
 std::string probe_report(const std::string& device, const PortProbe& probe) {

@@ -32,11 +32,6 @@ struct WatchArguments {
   bool json = false;   ///< pass the daemon's lines through
 };
 
-double number(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
-}
-
 // One screen: the estimate (ATT) and what the daemon last said of its device (DEVICE).
 std::string render(const std::string& address, const daemon::EstimateMessage& att,
                    const nlohmann::json& device) {
@@ -57,7 +52,7 @@ std::string render(const std::string& address, const daemon::EstimateMessage& at
   const std::string mode =
       device.is_object() && device.contains("tracker") ? device["tracker"].value("mode", "?") : "?";
   line("time    %12.3f s     rate %8.2f Hz    mode %s", att.time_s,
-       device.is_object() ? number(device, "rate_hz") : NAN, mode.c_str());
+       daemon::number_field(device, "rate_hz"), mode.c_str());
   line("roll    %9.2f deg    pitch %8.2f deg    yaw %8.2f deg", att.roll_deg, att.pitch_deg,
        att.yaw_deg);
   line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", att.q.w(), att.q.x(), att.q.y(), att.q.z());

@@ -4,11 +4,6 @@ namespace imutrack::daemon {
 
 namespace {
 
-double number(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
-}
-
 double element(const nlohmann::json& j, const char* key, std::size_t i) {
   const auto it = j.find(key);
   return it != j.end() && it->is_array() && i < it->size() && (*it)[i].is_number()
@@ -28,24 +23,30 @@ Eigen::Vector3d triple(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
+double number_field(const nlohmann::json& message, const char* key) {
+  if (!message.is_object()) return NAN;
+  const auto it = message.find(key);
+  return it != message.end() && it->is_number() ? it->get<double>() : NAN;
+}
+
 std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& message) {
   if (!message.is_object()) return std::nullopt;
   const auto klass = message.find("class");
   if (klass == message.end() || !klass->is_string() || (*klass != "ATT" && *klass != "POLL"))
     return std::nullopt;
   EstimateMessage m;
-  m.time_s = number(message, "time");
+  m.time_s = number_field(message, "time");
   m.q = Eigen::Quaterniond(element(message, "q", 0), element(message, "q", 1),
                            element(message, "q", 2), element(message, "q", 3));
-  m.roll_deg = number(message, "roll");
-  m.pitch_deg = number(message, "pitch");
-  m.yaw_deg = number(message, "yaw");
+  m.roll_deg = number_field(message, "roll");
+  m.pitch_deg = number_field(message, "pitch");
+  m.yaw_deg = number_field(message, "yaw");
   m.omega_rad_s = triple(message, "omega");
   m.bias_rad_s = triple(message, "bias");
-  m.bias_sigma_rad_s = number(message, "bias_sigma");
-  m.inclination_error_deg = number(message, "inclination_error");
-  m.heading_error_deg = number(message, "heading_error");
-  m.scale_error = number(message, "scale_error");
+  m.bias_sigma_rad_s = number_field(message, "bias_sigma");
+  m.inclination_error_deg = number_field(message, "inclination_error");
+  m.heading_error_deg = number_field(message, "heading_error");
+  m.scale_error = number_field(message, "scale_error");
   m.status = integer<std::uint32_t>(message, "status");
   m.seq = integer<std::uint64_t>(message, "seq");
   return m;

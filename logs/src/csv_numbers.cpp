@@ -89,6 +89,11 @@ bool parse_number(std::string_view field, double& value) {
   return ec == std::errc() && stop == end;
 }
 
+char* append_text(char* out, std::string_view text) {
+  std::memcpy(out, text.data(), text.size());
+  return out + text.size();
+}
+
 char* append_shortest(char* out, double x) {
   if (std::isnan(x)) {
     std::memcpy(out, "nan", 3);

@@ -17,11 +17,6 @@ constexpr int kEulerDecimals = 6;  // 1e-6 degree, below any IMU's resolution
 // 15 numbers of at most 32 bytes, their separators, and jsonl's names and brackets.
 constexpr std::size_t kMaxLineBytes = 15 * 34 + 128;
 
-char* append_text(char* p, std::string_view text) {
-  std::memcpy(p, text.data(), text.size());
-  return p + text.size();
-}
-
 // NaN (an --at time outside the log) as JSON has no NaN: null.
 char* append_json_number(char* p, double x, int decimals) {
   return std::isfinite(x) ? append_fixed(p, x, decimals) : append_text(p, "null");

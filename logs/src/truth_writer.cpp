@@ -1,6 +1,5 @@
 #include "imutrack/logs/truth_writer.hpp"
 
-#include <cstring>
 #include <utility>
 
 #include "imutrack/logs/csv_numbers.hpp"
@@ -11,12 +10,6 @@ namespace imutrack {
 namespace {
 constexpr int kDecimals = 9;                        // as the orientation output: 1 ns, 2e-9
 constexpr std::size_t kMaxLineBytes = 8 * 34 + 32;  // 8 numbers and jsonl's names
-
-char* append_text(char* p, const char* text) {
-  const std::size_t n = std::strlen(text);
-  std::memcpy(p, text, n);
-  return p + n;
-}
 }  // namespace
 
 TruthWriter::TruthWriter(std::string path, OrientationFormat format)

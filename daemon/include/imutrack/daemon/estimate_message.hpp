@@ -27,6 +27,9 @@ struct EstimateMessage {
   std::uint64_t seq = 0;
 };
 
+/// The number message[key] holds; NaN when it is absent, null or not a number.
+double number_field(const nlohmann::json& message, const char* key);
+
 /// The estimate an ATT or POLL message holds; nothing for another class, or for what is not a
 /// JSON object.
 std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& message);

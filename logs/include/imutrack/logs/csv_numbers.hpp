@@ -17,6 +17,9 @@ bool parse_number(std::string_view field, double& value);
 /// "inf", "-inf", "1.5e+12"). Returns one past the last character written; needs 32 bytes.
 char* append_fixed(char* out, double x, int decimals);
 
+/// Appends text as it is. Returns one past the last character written.
+char* append_text(char* out, std::string_view text);
+
 /// Appends the shortest text that reads back as exactly x (needs 32 bytes).
 char* append_shortest(char* out, double x);
 
