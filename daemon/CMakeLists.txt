@@ -11,6 +11,7 @@ imutrack_library(daemon
   src/stream_health.cpp
   src/protocol_client.cpp
   src/service_manager.cpp
+  src/state_file.cpp
   src/daemon.cpp)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json

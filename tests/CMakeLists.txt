@@ -7,6 +7,8 @@ add_executable(imutrack_tests
   s3_test.cpp
   gyro_integrator_test.cpp
   tracker_test.cpp
+  tracker_state_test.cpp
+  state_file_test.cpp
   sample_log_test.cpp
   column_layout_test.cpp
   foreign_csv_cli_test.cpp

@@ -37,46 +37,26 @@ std::string rms_line(const std::string& out) {
   return at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
 }
 
-pid_t spawn(std::vector<std::string> args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  return pid;
-}
-
-int stop(pid_t pid) {
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // `run` with a calibration file, on an emulated IMU: the daemon starts, tracks, and the
 // recording it writes names the file it applied. Returns the recording's metadata lines.
 std::string run_daemon_with(const std::string& calibration, const testing::TempDir& dir) {
   std::string play = "t_s,gx,gy,gz,ax,ay,az\n";
   for (int k = 0; k < 200; ++k) play += std::to_string(k * 0.01) + ",0.1,0,0,0,0,9.81\n";
   dir.write("play.csv", play);
-  const std::string bin = IMUTRACK_BINARY, link = dir.file("imu"), socket = dir.file("imu.sock"),
+  const std::string link = dir.file("imu"), socket = dir.file("imu.sock"),
                     record = dir.file("recorded.csv");
-  const pid_t emulator = spawn({bin, "emulate", "--protocol", "mip", "--loop", "--from",
-                                dir.file("play.csv"), "--link", link});
-  const pid_t daemon = spawn({bin, "run", "--device", link, "--protocol", "mip", "--listen",
-                              "unix:" + socket, "--record", record, "--calibration", calibration});
+  const pid_t emulator = testing::start_imutrack(
+      {"emulate", "--protocol", "mip", "--loop", "--from", dir.file("play.csv"), "--link", link});
+  const pid_t daemon =
+      testing::start_imutrack({"run", "--device", link, "--protocol", "mip", "--listen",
+                               "unix:" + socket, "--record", record, "--calibration", calibration});
   {
     daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // waits for the daemon to listen
     client.send("?WATCH={\"enable\":true};\n");
     EXPECT_TRUE(client.wait_for("ATT", 10.0)) << "no estimate from the daemon";
   }
-  EXPECT_EQ(stop(daemon), 0);
-  stop(emulator);
+  EXPECT_EQ(testing::stop_process(daemon), 0);
+  testing::stop_process(emulator);
   std::ifstream in(record);
   std::string line, metadata;
   while (std::getline(in, line) && line.starts_with("#")) metadata += line + "\n";

@@ -552,10 +552,11 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
   const std::string example =
       std::string(IMUTRACK_SOURCE_DIR) + "/apps/imutrack/imutrack.example.toml";
   const std::string err = dir.file("run.err");
-  const std::string script = std::string(IMUTRACK_BINARY) + " run --config " + example +
-                             " --listen 127.0.0.1:0 --record '' --capture '' --device "
-                             "/dev/imutrack-absent 2>" +
-                             err + " & sleep 0.5; kill -TERM $!; wait $!";
+  const std::string script =
+      std::string(IMUTRACK_BINARY) + " run --config " + example +
+      " --listen 127.0.0.1:0 --record '' --capture '' --state-file '' --device "
+      "/dev/imutrack-absent 2>" +
+      err + " & sleep 0.5; kill -TERM $!; wait $!";
   EXPECT_EQ(std::system(script.c_str()), 0);  // SIGTERM: a clean exit 0
   const std::string log = testing::read_file(err);
   EXPECT_NE(log.find("/dev/imutrack-absent: no such serial port"), std::string::npos) << log;

@@ -131,7 +131,7 @@ TEST(DriftCorrection, WithoutARestTheInclinationStillConvergesAndTheBiasIsLearne
   // Before the bias is learned the tilt lags by bias × τ_a (0.0247 rad/s × 3 s = 4.2°).
   EXPECT_LT(worst_inclination, 1.0);
   // The axes the tilt sees are learned to 2%; the vertical one is not observable in 6D.
-  const Vector3d learned = tracker.params().gyro_bias_rad_s;
+  const Vector3d learned = tracker.gyro_bias_rad_s();
   EXPECT_NEAR(learned.x(), bias.x(), 0.02 * bias.x()) << learned.transpose();
   EXPECT_NEAR(learned.y(), bias.y(), 0.02 * bias.y()) << learned.transpose();
 }
@@ -149,7 +149,7 @@ TEST(DriftCorrection, ABiasStepIsRelearnedAtTheNextRest) {
   params.mode = TrackingMode::nine_d;
   Tracker tracker(params);
   for (const auto& x : a.samples) tracker.update(x);
-  EXPECT_LT((tracker.params().gyro_bias_rad_s - Vector3d(0.02, -0.01, 0.005)).norm(), 2e-4);
+  EXPECT_LT((tracker.gyro_bias_rad_s() - Vector3d(0.02, -0.01, 0.005)).norm(), 2e-4);
 }
 
 // A stream of any motion: the orientation and the world-frame acceleration as functions of time,
@@ -326,8 +326,7 @@ TEST(DriftCorrection, TheSlowStartOfATurnIsNotLearnedAsABiasStep) {
   double worst_bias = 0;
   for (const auto& x : s.samples) {
     tracker.update(x);
-    if (x.t_s > 10)
-      worst_bias = std::max(worst_bias, std::abs(tracker.params().gyro_bias_rad_s.x()));
+    if (x.t_s > 10) worst_bias = std::max(worst_bias, std::abs(tracker.gyro_bias_rad_s().x()));
   }
   // Measured: half the slow rate, the Kalman filter's ordinary gain over 5 s (the whole rate, in
   // a second, without the accelerometer's check).
@@ -420,7 +419,7 @@ TEST(DriftCorrection, TheCorrectionPeriodDoesNotChangeTheEstimate) {
       EXPECT_LT(worst_apart, 0.04) << name;
       EXPECT_LT(worst_b, worst_a + 0.02) << name;
       EXPECT_LT(worst_b, 0.5) << name;
-      EXPECT_LT((a.params().gyro_bias_rad_s - b.params().gyro_bias_rad_s).norm(), 1e-4) << name;
+      EXPECT_LT((a.gyro_bias_rad_s() - b.gyro_bias_rad_s()).norm(), 1e-4) << name;
     }
   }
 }

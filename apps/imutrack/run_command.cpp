@@ -182,6 +182,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   cli::add_mqtt_options(*cmd, a->mqtt);
   cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
+  cmd->add_option("--state-file", c.state_path,
+                  "Keep what the tracker learns about the sensor (gyro bias, noise, scale) here: "
+                  "started from when it fits this device and calibration, saved at stop");
   cmd->add_option("--bias", a->bias, "Gyro bias bx,by,bz in rad/s")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {

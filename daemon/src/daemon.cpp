@@ -9,8 +9,11 @@
 #include <cstring>
 
 #include "imutrack/daemon/json_protocol.hpp"
+#include "imutrack/daemon/state_file.hpp"
 #include "imutrack/drivers/serial/serial_port.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/output_file.hpp"
+#include "imutrack/tracker/learned_sensor.hpp"
 
 namespace imutrack::daemon {
 
@@ -44,7 +47,40 @@ Daemon::Daemon(DaemonConfig config)
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   recorder_ =
       std::make_unique<Recorder>(config_.record_path, config_.capture_path, recording_metadata());
+  if (!config_.state_path.empty()) start_from_saved_state();
   spdlog::info("listening on {}", server_->bound_address());
+}
+
+void Daemon::start_from_saved_state() {
+  // Writable now, not only at stop: a temporary beside the path, abandoned.
+  { OutputFile writable(config_.state_path, OutputMode::replace); }
+  if (::access(config_.state_path.c_str(), F_OK) != 0) {
+    spdlog::info("state: {} does not exist yet; it is written at stop", config_.state_path);
+    return;
+  }
+  const SavedState saved = read_state_file(config_.state_path);
+  if (const std::string why = why_not_for(saved, config_); !why.empty()) {
+    spdlog::warn("state: {} not used, {}; learning afresh (it is replaced at stop)",
+                 config_.state_path, why);
+    return;
+  }
+  start_from(tracker_, saved.learned);
+  const Eigen::Vector3d& b = saved.learned.gyro_bias_rad_s;
+  spdlog::info(
+      "state: starting from {} (saved {} after {} samples): gyro bias {:.6f},{:.6f},{:.6f} "
+      "rad/s",
+      config_.state_path, saved.saved_utc, saved.samples, b.x(), b.y(), b.z());
+}
+
+void Daemon::save_state() {
+  if (!tracker_.started()) return;  // nothing learned: a file from an earlier run stays
+  try {
+    write_state_file(config_.state_path, state_to_save(config_, tracker_.state()));
+    spdlog::info("state: saved to {}", config_.state_path);
+  } catch (const IoError& e) {
+    spdlog::error("state: {}", e.what());
+    exit_status_ = 1;
+  }
 }
 
 Recorder::Metadata Daemon::recording_metadata() const {
@@ -410,6 +446,7 @@ int Daemon::run() {
   }
   service_.stopping();
   flush_recordings();
+  if (!config_.state_path.empty()) save_state();
   spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
   return exit_status_;
 }

@@ -215,6 +215,28 @@ void bind_tracker(py::module_& m) {
       .def_readonly("gyro_scale_error", &Estimate::gyro_scale_error)
       .def_readonly("status", &Estimate::status)
       .def_readonly("sequence", &Estimate::sequence);
+  py::class_<TrackerState>(m, "TrackerState",
+                           "What a tracker learned and did (tracker_state.hpp): from "
+                           "Tracker.state(), for Tracker.set_state()")
+      .def_property_readonly("mode",
+                             [](const TrackerState& s) { return tracking_mode_name(s.mode); })
+      .def_readonly("started", &TrackerState::started)
+      .def_property_readonly("gyro_bias_rad_s",
+                             [](const TrackerState& s) { return vector3(s.gyro_bias_rad_s); })
+      .def_property_readonly("bias_seed_rad_s",
+                             [](const TrackerState& s) { return vector3(s.bias_seed_rad_s); })
+      .def_property_readonly(
+          "bias_sigma_rad_s",
+          [](const TrackerState& s) { return std::sqrt(s.correction.bias_variance); })
+      .def_property_readonly(
+          "gyro_noise_rad_s",
+          [](const TrackerState& s) { return std::sqrt(s.correction.gyro_noise_variance); })
+      .def_property_readonly("gyro_scale_error",
+                             [](const TrackerState& s) { return s.correction.heading_scale_error; })
+      .def_property_readonly("at_rest", [](const TrackerState& s) { return s.correction.at_rest; })
+      .def_property_readonly("q",
+                             [](const TrackerState& s) { return quaternion_wxyz(s.integrator.q); })
+      .def_property_readonly("samples", [](const TrackerState& s) { return s.counters.samples; });
   py::class_<Tracker>(m, "Tracker", "The tracker, one sample at a time (see also track())")
       .def(py::init<const TrackerParams&>(), py::arg("params") = TrackerParams{})
       .def(
@@ -230,6 +252,14 @@ void bind_tracker(py::module_& m) {
           },
           py::arg("t_s"), py::arg("gyro"), py::arg("accel") = py::none(),
           py::arg("mag") = py::none())
+      .def("state", &Tracker::state,
+           "A copy of what the tracker learned and did; set_state() continues from it exactly")
+      .def("set_state", &Tracker::set_state, py::arg("state"),
+           "Continues from a state() of a tracker with the same parameters")
+      .def("reset", &Tracker::reset, "Forgets everything since the tracker was made")
+      .def_property_readonly(
+          "params", [](const Tracker& t) { return t.params(); },
+          "A copy of the parameters the tracker was made with (it never changes them)")
       .def_property_readonly("estimate", &Tracker::estimate)
       .def_property_readonly("mode", [](const Tracker& t) { return tracking_mode_name(t.mode()); });
   m.def("track", &track, py::arg("t"), py::arg("gyro"), py::arg("accel") = py::none(),

@@ -62,6 +62,30 @@ def test_the_batch_call_equals_the_tracker_sample_by_sample():
     assert 0 < abs(tracker.estimate.gyro_scale_error) < 0.001
 
 
+def test_a_tracker_set_to_another_ones_state_continues_exactly_and_params_stay_as_given():
+    log = imutrack.read_sample_log(str(BROAD / f"{TRIALS[0]}.csv.gz"))
+    params = imutrack.TrackerParams()
+    through, resumed = imutrack.Tracker(params), imutrack.Tracker(params)
+    rows = [(log["t"][k], log["gyro"][k], log["accel"][k], log["mag"][k])
+            for k in range(len(log["t"]))]
+    half = len(rows) // 2
+    for row in rows[:half]:
+        through.update(*row)
+    state = through.state()
+    assert state.started and state.samples == half and state.mode == "9d"
+    # the bias was learned into the state, never into the parameters
+    assert np.linalg.norm(state.gyro_bias_rad_s - state.bias_seed_rad_s) > 1e-4
+    np.testing.assert_array_equal(through.params.gyro_bias_rad_s, [0, 0, 0])
+    resumed.set_state(state)
+    for row in rows[half:]:
+        a, b = through.update(*row), resumed.update(*row)
+        np.testing.assert_array_equal(a.q, b.q)
+        np.testing.assert_array_equal(a.bias_rad_s, b.bias_rad_s)
+    resumed.reset()
+    assert not resumed.state().started and resumed.state().samples == 0
+    np.testing.assert_array_equal(resumed.state().gyro_bias_rad_s, [0, 0, 0])
+
+
 @pytest.mark.parametrize("trial", TRIALS)
 def test_scores_are_the_command_lines_on_every_bundled_broad_trial(trial):
     for mode, offline in (("6d", False), ("9d", False), ("9d", True)):

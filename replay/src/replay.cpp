@@ -406,7 +406,7 @@ ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& prog
         progress("reading", tracker.counters().samples, 0);
     }
     report.counters = tracker.counters();
-    report.gyro_bias_rad_s = tracker.params().gyro_bias_rad_s;
+    report.gyro_bias_rad_s = tracker.gyro_bias_rad_s();
     report.last_t_s = tracker.estimate().t_s;
     report.final_orientation = tracker.estimate().q;
   }

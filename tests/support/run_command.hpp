@@ -1,7 +1,10 @@
 // Runs the imutrack executable as a user would, capturing its exit status and output.
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
+#include <vector>
 
 namespace imutrack::testing {
 
@@ -18,5 +21,13 @@ CommandResult run_command(const std::string& shell_text);
 /// Runs `imutrack ARGS` with standard error on a pseudo-terminal, as a user at a terminal sees
 /// it (standard output to a file): err holds what the terminal received.
 CommandResult run_imutrack_on_terminal(const std::string& args);
+
+/// Starts `imutrack ARGS` (each a whole argument, no shell) in the background, its standard
+/// output and error to `log_path`; returns its pid.
+pid_t start_imutrack(const std::vector<std::string>& args,
+                     const std::string& log_path = "/dev/null");
+/// Stops a process started so (SIGTERM) and waits for it; returns its exit status (-1 if a signal
+/// ended it).
+int stop_process(pid_t pid);
 
 }  // namespace imutrack::testing

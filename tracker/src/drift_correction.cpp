@@ -71,6 +71,12 @@ DriftCorrection::DriftCorrection(const DriftCorrectionParams& params,
   state_.heading_scale_variance = params.gyro_scale_uncertainty * params.gyro_scale_uncertainty;
 }
 
+void DriftCorrection::set_state(const DriftCorrectionState& state) {
+  state_ = state;
+  coefficients_ = DriftCorrectionCoefficients(params_);
+  if (state.gains_interval_s > 0) coefficients_.set_interval(params_, state.gains_interval_s);
+}
+
 Eigen::Quaterniond DriftCorrection::align_heading(const Eigen::Quaterniond& q,
                                                   const Eigen::Vector3d& mag) {
   const Eigen::Vector3d m = s3::rotate(q, mag);
@@ -320,6 +326,7 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   if (!coefficients_.fits(dt)) [[unlikely]] {
     coefficients_.set_interval(params_, dt);
     s.accel_world.set_interval(dt, params_.tau_accel_s);
+    s.gains_interval_s = dt;
   }
   s.flags = 0;
   std::uint32_t events = 0;

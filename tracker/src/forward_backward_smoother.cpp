@@ -159,8 +159,8 @@ void ForwardBackwardSmoother::forward_pass(const std::function<void(const Estima
   }
   counters_ = forward.counters();
   mode_ = forward.mode();
-  final_bias_ = forward.params().gyro_bias_rad_s;
-  backward_seed_bias_ = forward.params().gyro_bias_rad_s;
+  final_bias_ = forward.gyro_bias_rad_s();
+  backward_seed_bias_ = forward.gyro_bias_rad_s();
   backward_start_ = forward.estimate().q;
 }
 

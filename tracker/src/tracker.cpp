@@ -47,6 +47,7 @@ const TrackerParams& checked(const TrackerParams& params) {
 Tracker::Tracker(const TrackerParams& params)
     : params_(checked(params)),
       mode_(params.mode),
+      gyro_bias_rad_s_(params.gyro_bias_rad_s),
       bias_seed_(params.gyro_bias_rad_s),
       integrator_(params.integrator,
                   params.initial_orientation.value_or(Eigen::Quaterniond::Identity())),
@@ -57,14 +58,43 @@ Tracker::Tracker(const TrackerParams& params)
       mag_is_calibrated_(params.mag_matrix != Eigen::Matrix3d::Identity() ||
                          params.mag_bias != Eigen::Vector3d::Zero()) {
   estimate_.q = integrator_.orientation();
-  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  estimate_.bias_rad_s = gyro_bias_rad_s_;
 }
 
 void Tracker::set_gyro_bias(const Eigen::Vector3d& bias_rad_s) {
-  params_.gyro_bias_rad_s = bias_rad_s;
+  gyro_bias_rad_s_ = bias_rad_s;
   bias_seed_ = bias_rad_s;
   correction_ = DriftCorrection(params_.drift, params_.gyro_matrix.inverse());
   fast_path_ = false;  // the next sample reports the new bias
+}
+
+TrackerState Tracker::state() const {
+  return {mode_,
+          started_,
+          resuming_,
+          gyro_bias_rad_s_,
+          bias_seed_,
+          integrator_.state(),
+          correction_.state(),
+          estimate_,
+          counters_};
+}
+
+void Tracker::set_state(const TrackerState& state) {
+  mode_ = state.mode;
+  started_ = state.started;
+  resuming_ = state.resuming;
+  gyro_bias_rad_s_ = state.gyro_bias_rad_s;
+  bias_seed_ = state.bias_seed_rad_s;
+  integrator_.set_state(state.integrator);
+  correction_.set_state(state.correction);
+  estimate_ = state.estimate;
+  counters_ = state.counters;
+  update_fast_path();
+}
+
+void Tracker::reset() {
+  set_state(Tracker(params_).state());
 }
 
 void Tracker::set_orientation(const Eigen::Quaterniond& q) {
@@ -99,8 +129,8 @@ void Tracker::start(const ImuSample& sample) {
 
 [[gnu::always_inline]] inline Eigen::Vector3d Tracker::gyro_rate(const Eigen::Vector3d& raw) const {
   // An identity matrix (no calibration, or a bias-only one: the usual case) skips the product.
-  return gyro_is_scaled_ ? calibrated(params_.gyro_matrix, params_.gyro_bias_rad_s, raw)
-                         : Eigen::Vector3d(raw - params_.gyro_bias_rad_s);
+  return gyro_is_scaled_ ? calibrated(params_.gyro_matrix, gyro_bias_rad_s_, raw)
+                         : Eigen::Vector3d(raw - gyro_bias_rad_s_);
 }
 
 template <bool kCalibrated>
@@ -125,11 +155,11 @@ template <bool kCalibrated>
 
 std::uint32_t Tracker::correct_now() {
   Eigen::Quaterniond q = integrator_.orientation();
-  const std::uint32_t status = correction_.correct(q, bias_seed_, params_.gyro_bias_rad_s);
+  const std::uint32_t status = correction_.correct(q, bias_seed_, gyro_bias_rad_s_);
   integrator_.correct(q);
-  if (!params_.gyro_bias_rad_s.allFinite()) [[unlikely]]
+  if (!gyro_bias_rad_s_.allFinite()) [[unlikely]]
     return status | restore_state(estimate_.q);
-  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  estimate_.bias_rad_s = gyro_bias_rad_s_;
   const DriftCorrectionState& c = correction_.state();
   estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
   estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
@@ -179,10 +209,10 @@ std::uint32_t Tracker::restore_state(const Eigen::Quaterniond& last_good_q) {
   // it had learned is kept, its uncertainty is not).
   ++counters_.state_restorations;
   integrator_.reset(last_good_q);
-  params_.gyro_bias_rad_s = estimate_.bias_rad_s.allFinite() ? estimate_.bias_rad_s : bias_seed_;
-  bias_seed_ = params_.gyro_bias_rad_s;
+  gyro_bias_rad_s_ = estimate_.bias_rad_s.allFinite() ? estimate_.bias_rad_s : bias_seed_;
+  bias_seed_ = gyro_bias_rad_s_;
   correction_ = DriftCorrection(params_.drift, params_.gyro_matrix.inverse());
-  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  estimate_.bias_rad_s = gyro_bias_rad_s_;
   return kStatusStateRestored;
 }
 
@@ -193,7 +223,7 @@ const Estimate& Tracker::update(const ImuSample& sample) {
   // general path below; both integrate the same way (integrate()).
   if (fast_path_) [[likely]] {
     const double dt = sample.t_s - estimate_.t_s;
-    const Eigen::Vector3d omega = sample.gyro_rad_s - params_.gyro_bias_rad_s;
+    const Eigen::Vector3d omega = sample.gyro_rad_s - gyro_bias_rad_s_;
     if (dt > 0 && dt <= params_.max_gap_s && within_range(omega, params_.max_rate_rad_s))
         [[likely]] {
       estimate_.sequence = counters_.samples++;
@@ -220,7 +250,7 @@ const Estimate& Tracker::update_general(const ImuSample& sample) {
     estimate_.status = kStatusResumed;
     estimate_.t_s = sample.t_s;
     estimate_.omega_rad_s = omega;
-    estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+    estimate_.bias_rad_s = gyro_bias_rad_s_;
     update_fast_path();
     return estimate_;
   }
@@ -244,7 +274,7 @@ const Estimate& Tracker::update_general(const ImuSample& sample) {
   estimate_.t_s = sample.t_s;
   estimate_.q = integrator_.orientation();
   estimate_.omega_rad_s = omega;
-  estimate_.bias_rad_s = params_.gyro_bias_rad_s;
+  estimate_.bias_rad_s = gyro_bias_rad_s_;
   update_fast_path();
   return estimate_;
 }

@@ -5,10 +5,11 @@
 //     flagged `resumed`;
 //   * line noise: the decoder resynchronises and counts;
 //   * slow clients: their bounded buffers drop the oldest lines.
-// Recordings are flushed at least once a second and on exit, and reopened on request (SIGHUP, for
-// logrotate); a reopen or restart never truncates one (see Recorder). stop() and
-// reopen_recordings() may be called from a signal handler. There is no allocation and no logging
-// per sample.
+// What the tracker learned about the sensor is kept across runs when a state file is given
+// (DaemonConfig::state_path). Recordings are flushed at least once a second and on exit, and
+// reopened on request (SIGHUP, for logrotate); a reopen or restart never truncates one (see
+// Recorder). stop() and reopen_recordings() may be called from a signal handler. There is no
+// allocation and no logging per sample.
 #pragma once
 
 #include <atomic>
@@ -70,6 +71,8 @@ class Daemon final : private SampleSink {
   void flush_recordings();
   Recorder::Metadata recording_metadata() const;
   void finish_bias();
+  void start_from_saved_state();  ///< config_.state_path, when it exists and fits
+  void save_state();
   void broadcast();
   void report_device_to_sinks();
 

@@ -34,6 +34,9 @@ struct DaemonConfig {
   std::string capture_path;      ///< raw capture of the received bytes; empty: none
   TrackerParams tracker;         ///< integrator, bias, gap limit
   std::string calibration_path;  ///< the calibration file the tracker's bias and matrix came from
+  /// What the tracker learned about the sensor (state_file.hpp): read at start when the file
+  /// exists and fits this device, written at stop. Empty: none.
+  std::string state_path;
   double reconnect_max_s = 2.0;  ///< longest wait between reopen attempts, seconds (backoff cap)
   double bias_rest_s = 2.0;      ///< how long ?BIAS averages the gyro, seconds
   /// ?BIAS refuses the estimate if the gyro's standard deviation over the rest exceeds this,

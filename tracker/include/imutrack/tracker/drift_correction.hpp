@@ -93,6 +93,9 @@ struct DriftCorrectionState {
   /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected as the last correction found
   /// them: every sample until the next correction carries them.
   std::uint32_t flags = 0;
+  /// The correction interval the gains were last made for, s (0: none yet): the stream's, learned
+  /// from its blocks (DriftCorrectionCoefficients::set_interval).
+  double gains_interval_s = 0;
   /// Up (unit, body frame) as the accelerometer measured it when the rest conditions began ...
   Eigen::Vector3d rest_up_measured = Eigen::Vector3d::UnitZ();
   /// ... and as the bias-corrected gyro has turned it since: the two part when a bias changed.
@@ -186,6 +189,9 @@ class DriftCorrection {
   static Eigen::Quaterniond align_heading(const Eigen::Quaterniond& q, const Eigen::Vector3d& mag);
 
   const DriftCorrectionState& state() const { return state_; }
+  /// Continues from a state that state() returned, of a correction with the same parameters (the
+  /// gains are made again for the interval it names).
+  void set_state(const DriftCorrectionState& state);
   /// The learned bias's uncertainty, rad/s (1σ per axis).
   double bias_sigma_rad_s() const { return std::sqrt(state_.bias_variance); }
 

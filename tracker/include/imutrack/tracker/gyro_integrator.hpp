@@ -85,6 +85,8 @@ class GyroIntegrator {
 
   const Eigen::Quaterniond& orientation() const { return state_.q; }
   const GyroIntegratorState& state() const { return state_; }
+  /// Continues from a state that state() returned.
+  void set_state(const GyroIntegratorState& state) { state_ = state; }
   IntegratorOrder order() const { return order_; }
 
  private:

@@ -11,27 +11,14 @@
 // update() does not allocate, throw or log: it is the per-sample path of the daemon and of replay.
 #pragma once
 
-#include <cstdint>
-
 #include "imutrack/tracker/drift_correction.hpp"
 #include "imutrack/tracker/estimate.hpp"
 #include "imutrack/tracker/gyro_integrator.hpp"
 #include "imutrack/tracker/imu_sample.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
+#include "imutrack/tracker/tracker_state.hpp"
 
 namespace imutrack {
-
-/// What the tracker has seen, for `?DEVICE`-style reports and tests.
-struct TrackerCounters {
-  std::uint64_t samples = 0;               ///< fed to update(), refused ones included
-  std::uint64_t integrated = 0;            ///< samples whose interval was integrated
-  std::uint64_t rejected_non_finite = 0;   ///< refused for a non-finite time or rate
-  std::uint64_t rejected_time = 0;         ///< refused for a time not after the previous one
-  std::uint64_t gaps = 0;                  ///< intervals longer than max_gap_s, not integrated
-  std::uint64_t renormalizations = 0;      ///< times |q| was renormalised
-  std::uint64_t rejected_implausible = 0;  ///< refused for a rate beyond max_rate_rad_s
-  std::uint64_t state_restorations = 0;    ///< times the last good state had to be restored
-};
 
 class Tracker {
  public:
@@ -45,8 +32,16 @@ class Tracker {
   void set_orientation(const Eigen::Quaterniond& q);
 
   /// Sets the gyro bias subtracted from now on, rad/s (a re-estimate at rest); in 6D and 9D the
-  /// online estimate restarts from it.
+  /// online estimate restarts from it. The parameters are left as they were given.
   void set_gyro_bias(const Eigen::Vector3d& bias_rad_s);
+
+  /// Everything the tracker has learned and done since it was made: a copy, for a checkpoint
+  /// (set_state() continues from it exactly) or to look into the filter.
+  TrackerState state() const;
+  /// Continues from a state that state() returned, of a tracker made with the same parameters.
+  void set_state(const TrackerState& state);
+  /// Forgets everything since the tracker was made: the state its parameters give.
+  void reset();
 
   /// The stream restarts (a device reconnected, its clock perhaps reset): the next sample sets a
   /// new time origin and is not integrated over (kStatusResumed); the orientation is kept.
@@ -57,7 +52,11 @@ class Tracker {
 
   const Estimate& estimate() const { return estimate_; }
   const TrackerCounters& counters() const { return counters_; }
+  /// What the tracker was made with; never changed by it (what it learns is in state()).
   const TrackerParams& params() const { return params_; }
+  /// The gyro bias subtracted now, rad/s in the raw sensor axes: the parameters' seed plus what
+  /// was learned (TrackerState::gyro_bias_rad_s).
+  const Eigen::Vector3d& gyro_bias_rad_s() const { return gyro_bias_rad_s_; }
   bool started() const { return started_; }
   /// The mode in use: TrackerParams::mode, with automatic resolved at the first sample.
   TrackingMode mode() const { return mode_; }
@@ -88,7 +87,8 @@ class Tracker {
 
   TrackerParams params_;
   TrackingMode mode_;
-  Eigen::Vector3d bias_seed_;  ///< the bias the online estimate started from, raw units
+  Eigen::Vector3d gyro_bias_rad_s_;  ///< subtracted now, raw units
+  Eigen::Vector3d bias_seed_;        ///< the bias the online estimate started from, raw units
   GyroIntegrator integrator_;
   DriftCorrection correction_;
   bool gyro_is_scaled_;       ///< gyro_matrix is not the identity (else the product is skipped)
