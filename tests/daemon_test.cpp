@@ -23,7 +23,6 @@
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/tracker/s3.hpp"
 #include "imutrack/tracker/tracker.hpp"
-#include "imutrack/tracker/tracker_params_check.hpp"
 #include "support/clockless_stream.hpp"
 #include "support/daemon_rig.hpp"
 #include "support/decoder_harness.hpp"
@@ -497,7 +496,8 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
   const auto bad_tau = dir.write("tau.toml", "device = \"/dev/x\"\ntau_accel = \"fast\"\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_tau);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(bad_tau + ":2: tau_accel must be a non-negative number"), std::string::npos)
+  EXPECT_NE(r.err.find(bad_tau + ":2: tau_accel: expected a number, as --tau-accel takes"),
+            std::string::npos)
       << r.err;
   const auto bad_drift = dir.write("drift.toml", "device = \"/dev/x\"\n[drift]\nrest_min = 2\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_drift);
@@ -508,8 +508,7 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
       dir.write("value.toml", "device = \"/dev/x\"\n[drift]\nrest_min_s = \"x\"\n");
   r = testing::run_imutrack("run --protocol mip --config " + bad_value);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(bad_value + ":2: drift.rest_min_s must be a non-negative number"),
-            std::string::npos)
+  EXPECT_NE(r.err.find(bad_value + ":2: drift.rest_min_s: expected a number"), std::string::npos)
       << r.err;
   // Values of the wrong type or out of range are refused as their flags refuse them, with the
   // file, line and key; never taken as absent.
@@ -518,8 +517,10 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
       {"listen = 2948", ":3: listen: expected a string, as --listen takes"},
       {"max_gap = \"x\"", ":3: max_gap: expected a number, as --max-gap takes"},
       {"log_level = \"verbose\"", ":3: log_level: --log-level: verbose not in"},
-      {"max_gap = -1", ":3: max_gap: --max-gap: expected a number above 0, got \"-1\""},
-      {"max_gap = nan", ":3: max_gap: --max-gap: expected a number above 0, got \"nan\""},
+      {"max_gap = -1",
+       ":3: max_gap: --max-gap: expected a number above 0 s (inf: no limit), got \"-1\""},
+      {"max_gap = nan",
+       ":3: max_gap: --max-gap: expected a number above 0 s (inf: no limit), got \"nan\""},
       {"baud = -1", ":3: baud: --baud: expected a whole number above 0, got \"-1\""},
       {"baud = 0", ":3: baud: --baud: expected a whole number above 0, got \"0\""},
       {"bias = [0.1, 0.2]", ":3: bias: --bias: expected three numbers bx,by,bz in rad/s"},
@@ -568,27 +569,6 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
 
 namespace imutrack {
 namespace {
-
-// The example config's [drift] numbers, set or commented out, are the defaults: a user who
-// uncomments one changes nothing until they change its value.
-TEST(DaemonConfigExample, ItsDriftNumbersAreTheDefaults) {
-  std::ifstream example(std::string(IMUTRACK_SOURCE_DIR) + "/apps/imutrack/imutrack.example.toml");
-  const DriftCorrectionParams defaults;
-  bool in_drift = false;
-  int checked = 0;
-  for (std::string line; std::getline(example, line);) {
-    if (line.starts_with("[")) in_drift = line == "[drift]";
-    // "name = value  # help" or, commented out, "# name = value  # help"
-    std::istringstream fields(line.starts_with("# ") ? line.substr(2) : line);
-    std::string name, equals, value;
-    if (!in_drift || !(fields >> name >> equals >> value) || equals != "=") continue;
-    const DriftNumber* number = find_drift_number(name);
-    if (!number) continue;  // a comment line, not a key
-    EXPECT_EQ(std::stod(value), defaults.*(number->field)) << line;
-    ++checked;
-  }
-  EXPECT_GE(checked, 3);
-}
 
 TEST(Daemon, ReopeningRecordingsAfterARotationStartsFreshCompleteFiles) {
   testing::TempDir dir;

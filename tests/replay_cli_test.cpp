@@ -178,13 +178,14 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"mode_6d_without_accel", "--mode 6d", "has no accelerometer (ax,ay,az)"},
         UsageCase{"mode_9d_without_accel", "--mode 9d --offline", "has no accelerometer"},
         UsageCase{"tau_negative", "--tau-accel -1",
-                  "--tau-accel: expected a number of 0 or more, got \"-1\""},
-        UsageCase{"max_gap_zero", "--max-gap 0", "--max-gap: expected a number above 0"},
+                  "--tau-accel: expected a finite number of 0 s or more, got \"-1\""},
+        UsageCase{"max_gap_zero", "--max-gap 0",
+                  "--max-gap: expected a number above 0 s (inf: no limit)"},
         UsageCase{"drift_unknown", "--drift rest_min=3", "--drift: expected NAME=VALUE with NAME"},
         UsageCase{"drift_own_flag", "--drift tau_accel_s=2",
                   "--drift: tau_accel_s has its own flag, --tau-accel"},
         UsageCase{"drift_negative", "--drift rest_min_s=-1",
-                  "--drift: rest_min_s: expected a number of 0 or more"}),
+                  "--drift: rest_min_s: expected a finite number of 0 s or more"}),
     [](const auto& test_case) { return std::string(test_case.param.name); });
 
 TEST(ReplayCli, ModesAndOfflineOnABundledRecording) {

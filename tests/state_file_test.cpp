@@ -132,10 +132,10 @@ class StateFileDaemon : public ::testing::Test {
   void TearDown() override { testing::stop_process(emulator); }
 
   pid_t start_daemon(const std::string& log) {
-    return testing::start_imutrack({"run", "--device", dir.file("imu"), "--protocol", "mip",
-                                    "--listen", "unix:" + dir.file("imu.sock"), "--state-file",
-                                    dir.file("state.json")},
-                                   dir.file(log));
+    return testing::start_imutrack(
+        {"run", "--device", dir.file("imu"), "--protocol", "mip", "--listen",
+         "unix:" + dir.file("imu.sock"), "--state-file", dir.file("state.json")},
+        dir.file(log));
   }
 
   // Estimates from the daemon until `done` says so (or 20 s pass); returns the last.
@@ -158,9 +158,8 @@ class StateFileDaemon : public ::testing::Test {
 TEST_F(StateFileDaemon, ARestartedDaemonReportsTheBiasItLearnedBefore) {
   const Eigen::Vector3d truth(kBiasX, kBiasY, kBiasZ);
   const pid_t first = start_daemon("first.log");
-  const auto learned = watch_until([&](const daemon::EstimateMessage& e) {
-    return (e.bias_rad_s - truth).norm() < 2e-4;
-  });
+  const auto learned = watch_until(
+      [&](const daemon::EstimateMessage& e) { return (e.bias_rad_s - truth).norm() < 2e-4; });
   ASSERT_LT((learned.bias_rad_s - truth).norm(), 2e-4) << "the first daemon learned no bias";
   ASSERT_EQ(testing::stop_process(first), 0);
   const SavedState saved = daemon::read_state_file(dir.file("state.json"));

@@ -14,7 +14,8 @@ add_library(imutrack_tracker
   src/rest_bias.cpp
   src/status_names.cpp
   src/tracker_params_check.cpp
-  src/learned_sensor.cpp)
+  src/learned_sensor.cpp
+  src/tracker_param_table.cpp)
 add_library(imutrack::tracker ALIAS imutrack_tracker)
 target_include_directories(imutrack_tracker PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -5,6 +5,7 @@ add_executable(imutrack
   cli_values.cpp
   config_values.cpp
   tracking_options.cpp
+  params_command.cpp
   share_data.cpp
   replay_command.cpp
   replay_batch_command.cpp

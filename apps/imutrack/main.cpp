@@ -17,6 +17,7 @@
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/version.hpp"
+#include "params_command.hpp"
 #include "ports_command.hpp"
 #include "probe_command.hpp"
 #include "replay_command.hpp"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   actions["decode"] = imutrack::add_decode_command(app);
   actions["emulate"] = imutrack::add_emulate_command(app);
   actions["ports"] = imutrack::add_ports_command(app);
+  actions["params"] = imutrack::add_params_command(app);
   actions["probe"] = imutrack::add_probe_command(app);
   actions["capture"] = imutrack::add_capture_command(app);
   actions["run"] = imutrack::add_run_command(app);

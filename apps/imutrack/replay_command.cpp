@@ -214,7 +214,6 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cmd->add_flag("--init-from-truth", o.init_from_truth,
                 "Initial orientation = the first valid row of --truth")
       ->excludes(init);
-  cli::add_max_gap_option(*cmd, o.tracker.max_gap_s);
   auto* truth = cmd->add_option("--truth", o.truth_path,
                                 "Truth log t_s,qw,qx,qy,qz (nan allowed): print RMS error angles");
   cmd->add_option("--truth-output", o.truth_output_path,

@@ -199,7 +199,6 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--calibration", a->calibration,
                   "Calibration file (imutrack calibrate): gyro = matrix · (raw − bias)");
   cli::add_integrator_option(*cmd, *integrator);
-  cli::add_max_gap_option(*cmd, c.tracker.max_gap_s);
   a->tracking.params = &c.tracker;
   cli::add_tracking_options(*cmd, a->tracking);
   cmd->add_option("--config", a->config_file, "TOML file with the same keys as these flags");

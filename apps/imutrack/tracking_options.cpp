@@ -1,40 +1,43 @@
 #include "tracking_options.hpp"
 
 #include <array>
+#include <cctype>
 
 #include "cli_values.hpp"
-#include "imutrack/tracker/tracker_params_check.hpp"
-#include "number_validators.hpp"
+#include "imutrack/tracker/tracker_param_table.hpp"
 
 namespace imutrack::cli {
 
 namespace {
 
-struct NumericOption {
-  const char* flag;  ///< the long flag; its config key is the name without "--"
-  double DriftCorrectionParams::*field;
-  const char* help;
+// The tracker's numbers that have a flag of their own; every other drift number is set with
+// --drift NAME=VALUE. Each flag's help, default and range are the parameter table's.
+struct OwnFlag {
+  const char* flag;   ///< its config key is the name without "--", '_' for '-'
+  const char* param;  ///< the parameter table's name
 };
 
-constexpr std::array<NumericOption, 6> kNumericOptions{{
-    {"--tau-accel", &DriftCorrectionParams::tau_accel_s,
-     "Inclination correction time constant, s (6d, 9d)"},
-    {"--tau-mag", &DriftCorrectionParams::tau_mag_s, "Heading correction time constant, s (9d)"},
-    {"--tau-bias", &DriftCorrectionParams::tau_motion_bias_s,
-     "Time constant of bias learning while moving, s (0: only at rest)"},
-    {"--accel-reject", &DriftCorrectionParams::accel_reject_m_s2,
-     "Pause the inclination correction while the norm of the specific force, low-passed over "
-     "tau-accel, is this far from gravity, m/s^2"},
-    {"--mag-reject", &DriftCorrectionParams::mag_norm_reject,
-     "Ignore magnetometer readings whose norm departs this fraction from the learned one"},
-    {"--mag-dip-reject", &DriftCorrectionParams::mag_dip_reject_deg,
-     "... or whose dip angle departs this much from the learned one, degrees"},
+constexpr std::array<OwnFlag, 10> kOwnFlags{{
+    {"--tau-accel", "drift.tau_accel_s"},
+    {"--tau-mag", "drift.tau_mag_s"},
+    {"--tau-bias", "drift.tau_motion_bias_s"},
+    {"--accel-reject", "drift.accel_reject_m_s2"},
+    {"--mag-reject", "drift.mag_norm_reject"},
+    {"--mag-dip-reject", "drift.mag_dip_reject_deg"},
+    {"--max-gap", "max_gap_s"},
+    {"--max-rate", "max_rate_rad_s"},
+    {"--max-force", "max_specific_force_m_s2"},
+    {"--max-field", "max_field_uT"},
 }};
 
-// The flag that already sets this field, if any.
-const NumericOption* flag_for(const DriftNumber& f) {
-  for (const auto& n : kNumericOptions) {
-    if (n.field == f.field) return &n;
+const TrackerParam& param_of(const OwnFlag& f) {
+  return *find_tracker_param(f.param);
+}
+
+// The flag that already sets this parameter, if any.
+const OwnFlag* flag_for(const TrackerParam& p) {
+  for (const auto& f : kOwnFlags) {
+    if (f.param == std::string_view(p.name)) return &f;
   }
   return nullptr;
 }
@@ -45,6 +48,18 @@ std::string key_of(const char* flag) {
     if (c == '-') c = '_';
   }
   return k;
+}
+
+// "expected a finite number of 0 or more, got "-1"": the parameter's range, as a flag says it.
+std::string why_not_value(const TrackerParam& p, const std::string& text, double& value) {
+  if (CLI::detail::lexical_cast(text, value) && p.why_not(value).empty()) return {};
+  return "expected " + p.range_text() + ", got \"" + text + "\"";
+}
+
+std::string flag_help(const TrackerParam& p) {
+  std::string help(p.help);
+  help[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(help[0])));
+  return *p.unit ? help + ", " + p.unit : help;
 }
 
 }  // namespace
@@ -58,12 +73,40 @@ CLI::Option* add_integrator_option(CLI::App& cmd, std::string& integrator) {
       ->default_str("first");
 }
 
-CLI::Option* add_max_gap_option(CLI::App& cmd, double& max_gap_s) {
-  return cmd
-      .add_option("--max-gap", max_gap_s,
-                  "Do not integrate over intervals longer than this, seconds")
-      ->check(positive_number)
-      ->default_val(max_gap_s);
+// The flag and config key of each parameter that is not a number of the tracking options.
+struct OtherSpelling {
+  const char* param;
+  const char* flag;
+  const char* key;
+};
+constexpr std::array<OtherSpelling, 9> kOtherSpellings{{
+    {"mode", "--mode", "mode"},
+    {"integrator", "--integrator", "integrator"},
+    {"drift.estimate_bias", "--no-bias-learning", "no_bias_learning"},
+    {"gyro_bias_rad_s", "--bias", "bias"},
+    {"gyro_matrix", "--calibration", "calibration"},
+    {"accel_bias", "--calibration", "calibration"},
+    {"accel_matrix", "--calibration", "calibration"},
+    {"mag_bias", "--calibration", "calibration"},
+    {"mag_matrix", "--calibration", "calibration"},
+}};
+
+std::string flag_of(const TrackerParam& p) {
+  if (const OwnFlag* f = flag_for(p)) return f->flag;
+  if (p.drift_number) return "--drift " + std::string(p.field_name()) + "=VALUE";
+  for (const auto& o : kOtherSpellings) {
+    if (o.param == std::string_view(p.name)) return o.flag;
+  }
+  return p.name == std::string_view("initial_orientation") ? "--init (replay)" : "";
+}
+
+std::string config_key_of(const TrackerParam& p) {
+  if (const OwnFlag* f = flag_for(p)) return key_of(f->flag);
+  if (p.drift_number) return "[drift] " + std::string(p.field_name());
+  for (const auto& o : kOtherSpellings) {
+    if (o.param == std::string_view(p.name)) return o.key;
+  }
+  return "";
 }
 
 TrackingMode parse_tracking_mode(std::string_view text) {
@@ -80,17 +123,23 @@ void add_tracking_options(CLI::App& cmd, TrackingOptions& o) {
                  "auto (the richest the log or device allows)")
       ->check(CLI::IsMember({"gyro", "6d", "9d", "auto"}))
       ->default_str("auto");
-  for (const auto& n : kNumericOptions) {
-    cmd.add_option(n.flag, o.params->drift.*n.field, n.help)
-        ->check(cli::non_negative_number)
-        ->default_val(o.params->drift.*n.field);
+  for (const auto& f : kOwnFlags) {
+    const TrackerParam& p = param_of(f);
+    cmd.add_option(f.flag, p.value_in(*o.params), flag_help(p))
+        ->check(CLI::Validator(
+            [&p](std::string& text) {
+              double value = 0;
+              return why_not_value(p, text, value);
+            },
+            "NUMBER"))
+        ->default_val(p.value_in(*o.params));
   }
   cmd.add_flag("--no-bias-learning", o.no_bias_learning,
                "Keep the gyro bias fixed in 6d and 9d (default: learn it online)");
   cmd.add_option("--drift", o.drift_settings,
                  "NAME=VALUE (repeatable), e.g. rest_min_s=3: any other drift-correction "
                  "number, NAME one of " +
-                     drift_number_names() + " (docs/replay.md gives their units and defaults)")
+                     drift_number_names() + " (imutrack params lists their units and defaults)")
       ->take_all()
       ->allow_extra_args(false);
 }
@@ -119,30 +168,22 @@ bool apply_tracking_config_key(std::string_view key, const toml::node& value, co
     const toml::table* table = value.as_table();
     if (!table) throw bad("a table of drift-correction parameters");
     for (auto&& [name, v] : *table) {
-      const DriftNumber* f = find_drift_number(name.str());
-      if (!f) {
+      const TrackerParam* p = find_drift_number(name.str());
+      if (!p) {
         throw UsageError("--config: " + file + ": [drift] has no parameter \"" +
                          std::string(name.str()) + "\" (expected one of " + drift_number_names() +
                          ")");
       }
-      if (const NumericOption* n = flag_for(*f)) {
-        throw UsageError("--config: " + file + ": drift." + std::string(name.str()) +
-                         " has its own key, " + key_of(n->flag));
+      if (const OwnFlag* f = flag_for(*p)) {
+        throw UsageError("--config: " + file + ": " + p->name + " has its own key, " +
+                         key_of(f->flag));
       }
       const auto number = v.value<double>();
-      if (!number || !is_non_negative(*number)) {
-        throw UsageError("--config: " + file + ": drift." + std::string(name.str()) +
-                         " must be a non-negative number");
-      }
-      o.params->drift.*(f->field) = *number;  // --drift on the command line comes later and wins
+      if (!number) throw UsageError("--config: " + file + ": " + p->name + ": expected a number");
+      if (const std::string why = p->why_not(*number); !why.empty())
+        throw UsageError("--config: " + file + ": " + why);
+      p->value_in(*o.params) = *number;  // --drift on the command line comes later and wins
     }
-    return true;
-  }
-  for (const auto& n : kNumericOptions) {
-    if (key != key_of(n.flag)) continue;
-    const auto v = value.value<double>();
-    if (!v || !is_non_negative(*v)) throw bad("a non-negative number");
-    if (cmd.count(n.flag) == 0) o.params->drift.*n.field = *v;
     return true;
   }
   return false;
@@ -153,21 +194,18 @@ void finish_tracking_options(TrackingOptions& o) {
   for (const std::string& setting : o.drift_settings) {
     const auto eq = setting.find('=');
     const std::string name = setting.substr(0, eq);
-    const DriftNumber* f = eq == std::string::npos ? nullptr : find_drift_number(name);
-    if (!f) {
+    const TrackerParam* p = eq == std::string::npos ? nullptr : find_drift_number(name);
+    if (!p) {
       throw UsageError("--drift: expected NAME=VALUE with NAME one of " + drift_number_names() +
                        ", got \"" + setting + "\"");
     }
-    if (const NumericOption* n = flag_for(*f)) {
-      throw UsageError("--drift: " + name + " has its own flag, " + n->flag);
+    if (const OwnFlag* f = flag_for(*p)) {
+      throw UsageError("--drift: " + name + " has its own flag, " + f->flag);
     }
-    const std::string text = setting.substr(eq + 1);
-    double v = 0;
-    if (!parse_non_negative(text, v)) {
-      throw UsageError("--drift: " + name + ": expected a number of 0 or more, got \"" + text +
-                       "\"");
-    }
-    o.params->drift.*(f->field) = v;
+    double value = 0;
+    if (const std::string why = why_not_value(*p, setting.substr(eq + 1), value); !why.empty())
+      throw UsageError("--drift: " + name + ": " + why);
+    p->value_in(*o.params) = value;
   }
   if (o.no_bias_learning) o.params->drift.estimate_bias = false;
 }

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "imutrack/tracker/tracker_param_table.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
 
 namespace imutrack::cli {
@@ -20,17 +21,25 @@ struct TrackingOptions {
   std::vector<std::string> drift_settings;  ///< --drift NAME=VALUE, applied by finish_…()
 };
 
-/// Adds --mode, --tau-accel, --tau-mag, --tau-bias, --accel-reject, --mag-reject,
-/// --mag-dip-reject, --no-bias-learning and --drift NAME=VALUE (every other number of
-/// DriftCorrectionParams) to cmd, with the defaults of DriftCorrectionParams.
+/// Adds --mode, the numbers of the parameter table that have a flag of their own (--tau-accel,
+/// --tau-mag, --tau-bias, --accel-reject, --mag-reject, --mag-dip-reject, --max-gap, --max-rate,
+/// --max-force, --max-field), --no-bias-learning and --drift NAME=VALUE (every other drift
+/// number) to cmd, with the table's help and ranges and the defaults options.params holds.
 void add_tracking_options(CLI::App& cmd, TrackingOptions& options);
 /// --integrator (first or second), the same for replay and run.
 CLI::Option* add_integrator_option(CLI::App& cmd, std::string& integrator);
-/// --max-gap, its default the value max_gap_s holds.
-CLI::Option* add_max_gap_option(CLI::App& cmd, double& max_gap_s);
 
-/// Config-file keys (the flags' long names with '_' for '-', and a [drift] table with the
-/// parameters' field names): sets what the command line did not.
+/// The command line's spelling of a parameter of the table (tracker_param_table.hpp): its own
+/// flag ("--tau-accel"), or "--drift NAME=VALUE" for the other drift numbers; empty for a
+/// parameter the tracking options do not set (mode, bias and matrices have flags of their
+/// own: --mode, --bias, --calibration, --init).
+std::string flag_of(const TrackerParam& param);
+/// The config file's key for it: the flag's name with '_' for '-', or "[drift] NAME".
+std::string config_key_of(const TrackerParam& param);
+
+/// Config-file keys of the tracking options that are not plain flags: mode, no_bias_learning
+/// and the [drift] table with the parameters' field names (the numbers with a flag of their own
+/// are keys like every flag, see config_values.hpp): sets what the command line did not.
 /// Returns false for a key that is not a tracking option; throws UsageError for a bad value.
 bool apply_tracking_config_key(std::string_view key, const toml::node& value, const CLI::App& cmd,
                                TrackingOptions& options, const std::string& file);

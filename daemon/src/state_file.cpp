@@ -15,7 +15,9 @@ namespace {
 
 using Json = nlohmann::json;
 
-Json vector_json(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+Json vector_json(const Eigen::Vector3d& v) {
+  return Json::array({v.x(), v.y(), v.z()});
+}
 
 // The field `key` of `object`, of the kind `is` tells; else an IoError naming it.
 template <typename Test>

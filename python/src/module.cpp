@@ -12,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "arrays.hpp"
 #include "imutrack/calibration/allan_report.hpp"
@@ -24,6 +25,7 @@
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/replay/replay.hpp"
 #include "imutrack/tracker/tracker.hpp"
+#include "imutrack/tracker/tracker_param_table.hpp"
 #include "imutrack/tracker/tracker_params_check.hpp"
 #include "imutrack/version.hpp"
 
@@ -152,54 +154,125 @@ auto checked_setter(Value Params::*field) {
   };
 }
 
-void bind_params(py::module_& m) {
-  py::class_<DriftCorrectionParams> drift(m, "DriftCorrectionParams",
-                                          "The 6D/9D correction's parameters (see "
-                                          "drift_correction_params.hpp for units and defaults)");
-  drift.def(py::init<>());
-  for (const DriftNumber& n : kDriftNumbers) {
-    drift.def_property(
-        n.name, [field = n.field](const DriftCorrectionParams& p) { return p.*field; },
-        checked_setter(n.field));
+// A property for each number of the parameter table (tracker_param_table.hpp) on `cls`, the
+// table's help as its docstring, refused out of its range by name.
+template <typename Params, typename Class>
+void bind_numbers(Class& cls, bool drift) {
+  for (const TrackerParam& entry : kTrackerParams) {
+    if (entry.kind != ParamKind::number || entry.is_drift() != drift) continue;
+    const std::string doc = std::string(entry.help) + (*entry.unit ? ", " : "") + entry.unit +
+                            "; " + entry.range_text() + ", default " + entry.default_value_text();
+    cls.def_property(
+        std::string(entry.field_name()).c_str(),
+        [&entry](const Params& p) {
+          if constexpr (std::is_same_v<Params, TrackerParams>)
+            return entry.value_in(p);
+          else
+            return p.*entry.drift_number;
+        },
+        [&entry](Params& p, double v) {
+          if (const std::string why = entry.why_not(v); !why.empty())
+            throw std::invalid_argument(why);
+          if constexpr (std::is_same_v<Params, TrackerParams>)
+            entry.value_in(p) = v;
+          else
+            p.*entry.drift_number = v;
+        },
+        doc.c_str());
   }
-  drift.def_readwrite("estimate_bias", &DriftCorrectionParams::estimate_bias);
-  py::class_<TrackerParams>(m, "TrackerParams", "The tracker's parameters (tracker_params.hpp)")
-      .def(py::init<>())
+}
+
+// A vector or matrix property, checked by validate() as a whole.
+template <typename Value>
+void bind_checked(py::class_<TrackerParams>& cls, const char* name, Value TrackerParams::*field) {
+  cls.def_property(
+      name, [field](const TrackerParams& p) { return p.*field; }, checked_setter(field),
+      find_tracker_param(name)->help);
+}
+
+py::dict parameter_entry(const TrackerParam& p) {
+  py::dict d;
+  d["name"] = p.name;
+  d["unit"] = p.unit;
+  d["help"] = p.help;
+  if (p.kind == ParamKind::number) {
+    d["default"] = p.value_in(TrackerParams{});
+    d["min"] = p.min;
+    d["max"] = p.max;
+    d["above_min"] = p.above_min;
+    d["infinity_allowed"] = p.infinity_allowed;
+  } else {
+    d["default"] = p.default_text;
+  }
+  return d;
+}
+
+void bind_params(py::module_& m) {
+  py::class_<DriftCorrectionParams> drift(
+      m, "DriftCorrectionParams",
+      "The 6D/9D correction's parameters (imutrack.parameters() "
+      "lists their units, ranges and defaults)");
+  drift.def(py::init<>());
+  bind_numbers<DriftCorrectionParams>(drift, true);
+  drift.def_readwrite("estimate_bias", &DriftCorrectionParams::estimate_bias,
+                      find_tracker_param("drift.estimate_bias")->help);
+  py::class_<TrackerParams> params(m, "TrackerParams",
+                                   "The tracker's parameters (imutrack.parameters() lists them)");
+  params.def(py::init<>())
       .def_property(
           "mode", [](const TrackerParams& p) { return std::string(tracking_mode_name(p.mode)); },
           [](TrackerParams& p, const std::string& name) { p.mode = mode_from_name(name); },
-          "\"gyro\", \"6d\", \"9d\" or \"auto\" (default)")
+          find_tracker_param("mode")->help)
+      .def_property(
+          "integrator",
+          [](const TrackerParams& p) {
+            return std::string(p.integrator == IntegratorOrder::second ? "second" : "first");
+          },
+          [](TrackerParams& p, const std::string& name) {
+            if (name != "first" && name != "second")
+              throw std::invalid_argument("integrator: expected first or second, got \"" + name +
+                                          "\"");
+            p.integrator = name == "second" ? IntegratorOrder::second : IntegratorOrder::first;
+          },
+          find_tracker_param("integrator")->help)
       .def_property(
           "drift", [](TrackerParams& p) -> DriftCorrectionParams& { return p.drift; },
-          checked_setter(&TrackerParams::drift), py::return_value_policy::reference_internal)
-      .def_property(
-          "gyro_bias_rad_s", [](const TrackerParams& p) { return p.gyro_bias_rad_s; },
-          checked_setter(&TrackerParams::gyro_bias_rad_s))
-      .def_property(
-          "gyro_matrix", [](const TrackerParams& p) { return p.gyro_matrix; },
-          checked_setter(&TrackerParams::gyro_matrix))
-      .def_property(
-          "max_gap_s", [](const TrackerParams& p) { return p.max_gap_s; },
-          checked_setter(&TrackerParams::max_gap_s))
-      .def_property(
-          "max_rate_rad_s", [](const TrackerParams& p) { return p.max_rate_rad_s; },
-          checked_setter(&TrackerParams::max_rate_rad_s))
-      .def_property(
-          "initial_orientation",
-          [](const TrackerParams& p) -> py::object {
-            if (!p.initial_orientation) return py::none();
-            return quaternion_wxyz(*p.initial_orientation);
-          },
-          [](TrackerParams& p, const Array& q) {
-            if (q.ndim() != 1 || q.shape(0) != 4)
-              throw std::invalid_argument("initial_orientation: expected w, x, y, z");
-            TrackerParams changed = p;
-            changed.initial_orientation = Eigen::Quaterniond(q.at(0), q.at(1), q.at(2), q.at(3));
-            validate(changed);
-            p = changed;
-          },
-          "w, x, y, z body → world, a unit quaternion; None: from the first accelerometer "
-          "reading");
+          checked_setter(&TrackerParams::drift), py::return_value_policy::reference_internal);
+  bind_numbers<TrackerParams>(params, false);
+  bind_checked(params, "gyro_bias_rad_s", &TrackerParams::gyro_bias_rad_s);
+  bind_checked(params, "gyro_matrix", &TrackerParams::gyro_matrix);
+  bind_checked(params, "accel_bias", &TrackerParams::accel_bias);
+  bind_checked(params, "accel_matrix", &TrackerParams::accel_matrix);
+  bind_checked(params, "mag_bias", &TrackerParams::mag_bias);
+  bind_checked(params, "mag_matrix", &TrackerParams::mag_matrix);
+  params.def_property(
+      "initial_orientation",
+      [](const TrackerParams& p) -> py::object {
+        if (!p.initial_orientation) return py::none();
+        return quaternion_wxyz(*p.initial_orientation);
+      },
+      [](TrackerParams& p, const std::optional<Array>& q) {
+        TrackerParams changed = p;
+        if (!q) {
+          changed.initial_orientation.reset();
+        } else if (q->ndim() != 1 || q->shape(0) != 4) {
+          throw std::invalid_argument("initial_orientation: expected w, x, y, z");
+        } else {
+          changed.initial_orientation = Eigen::Quaterniond(q->at(0), q->at(1), q->at(2), q->at(3));
+        }
+        validate(changed);
+        p = changed;
+      },
+      find_tracker_param("initial_orientation")->help);
+  m.def(
+      "parameters",
+      [] {
+        py::list list;
+        for (const TrackerParam& p : kTrackerParams) list.append(parameter_entry(p));
+        return list;
+      },
+      "The parameter table: each parameter's name (drift numbers as drift.NAME), unit, default, "
+      "range and help");
 }
 
 void bind_tracker(py::module_& m) {

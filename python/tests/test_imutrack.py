@@ -1,5 +1,6 @@
 """The Python module against the C++ library and the command line: same conventions, same
 numbers, same errors. Run by ctest (Python.PytestSuite) with PYTHONPATH at the built module."""
+import json
 import math
 import os
 import pathlib
@@ -188,7 +189,8 @@ def test_parameters_the_command_line_refuses_are_refused_by_name():
     params = imutrack.TrackerParams()
     with pytest.raises(ValueError, match="initial_orientation: expected a unit quaternion"):
         params.initial_orientation = np.array([np.nan, 0, 0, 0])
-    with pytest.raises(ValueError, match="max_gap_s: expected a time above 0 s, got -1"):
+    with pytest.raises(ValueError,
+                       match=r"max_gap_s: expected a number above 0 s \(inf: no limit\), got -1"):
         params.max_gap_s = -1
     for bad in (-1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="drift.tau_accel_s: expected a finite number"):
@@ -204,6 +206,38 @@ def test_parameters_the_command_line_refuses_are_refused_by_name():
         value = getattr(params.drift, name)
         setattr(params.drift, name, 2 * value)
         assert getattr(params.drift, name) == 2 * value
+
+
+def test_every_parameter_of_the_table_is_an_attribute_refused_out_of_its_range():
+    table = imutrack.parameters()
+    cli = {p["name"]: p for p in json.loads(subprocess.run(
+        [BINARY, "params", "--format", "json"], check=True, capture_output=True, text=True).stdout)}
+    assert [p["name"] for p in table] == list(cli)
+    attributes = set()
+    for p in table:
+        params = imutrack.TrackerParams()
+        owner, name = ((params.drift, p["name"][len("drift."):]) if p["name"].startswith("drift.")
+                       else (params, p["name"]))
+        attributes.add(p["name"])
+        assert hasattr(owner, name), p["name"]
+        if "min" not in p:
+            continue
+        assert getattr(owner, name) == p["default"] == cli[p["name"]]["default"], p["name"]
+        bad = [p["min"] if p["above_min"] else p["min"] - 1, float("nan"), -float("inf")]
+        if not p["infinity_allowed"]:
+            bad.append(float("inf"))
+        if math.isfinite(p["max"]):
+            bad.append(p["max"] * 2)
+        for value in bad:
+            with pytest.raises(ValueError, match=re.escape(p["name"]) + ": expected a "):
+                setattr(owner, name, value)
+            assert getattr(owner, name) == p["default"], p["name"]
+    # and every attribute is in the table
+    public = lambda o: {a for a in dir(o) if not a.startswith("_")}
+    assert public(imutrack.TrackerParams()) - {"drift"} == {
+        a for a in attributes if not a.startswith("drift.")}
+    assert public(imutrack.DriftCorrectionParams()) == {
+        a[len("drift."):] for a in attributes if a.startswith("drift.")}
 
 
 def test_logs_and_fits_refuse_what_they_could_not_give_back(tmp_path):

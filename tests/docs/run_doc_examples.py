@@ -20,6 +20,9 @@ and ELLIPSIS on ("..." in an output line is any text).
 A block preceded by <!-- example: skip REASON --> is not run; the summary counts it with its
 reason. A ``` block that starts with "$ " is refused (make it ```console), and so is a ```sh block
 that shows output after an imutrack command as "# ..." lines.
+Between <!-- output of: COMMAND --> and <!-- end of output --> a page holds what COMMAND prints,
+as Markdown (a table `imutrack params --format markdown` writes): it is run like a transcript's
+command and must print exactly those lines.
 A page has one H1 ("# " outside code blocks); another is refused.
 --update writes what the commands print into the file where a block differs and has no
 placeholder (review the diff)."""
@@ -89,6 +92,25 @@ def read_blocks(path):
         skip = None
         k += 1
     return blocks
+
+
+def read_generated(path):
+    """The page's generated sections, as console blocks of one command each (placeholders are
+    not expected in them: they are matched exactly, as Markdown)."""
+    lines, sections, k = path.read_text().splitlines(), [], 0
+    while k < len(lines):
+        m = re.fullmatch(r"<!-- output of: (.+) -->", lines[k].strip())
+        k += 1
+        if not m:
+            continue
+        start = k
+        while k < len(lines) and lines[k].strip() != "<!-- end of output -->":
+            k += 1
+        if k == len(lines):
+            raise SyntaxError(f"{path}:{start}: <!-- output of: --> without <!-- end of output -->")
+        # As for a fenced block, its line is the marker's (1-based), its body the lines after it.
+        sections.append(Block(path, start, "console", ["$ " + m.group(1)] + lines[start:k], None))
+    return sections
 
 
 def extra_titles(path):
@@ -211,6 +233,11 @@ def check_command(command, expected, status, printed):
 def update_block(path, block, results):
     """Writes the printed lines into the file for each command whose output has no placeholder."""
     lines = path.read_text().splitlines()
+    if lines[block.line - 1].strip().startswith("<!-- output of:"):
+        _, printed = results[0]
+        lines[block.line:block.line + len(block.lines) - 1] = printed
+        path.write_text("\n".join(lines) + "\n")
+        return
     new_body = []
     for (first, command, expected), (status, printed) in zip(block.commands, results):
         new_body += ["$ " + command.splitlines()[0]] + command.splitlines()[1:]
@@ -237,7 +264,8 @@ def main():
         for n in extra_titles(path):
             print(f"{path}:{n}: a second H1 heading: a page has one title (use ## below it)")
             failed += 1
-        blocks = read_blocks(path)
+        blocks = read_blocks(path) + read_generated(path)
+        blocks.sort(key=lambda b: b.line)
         for block in blocks[::-1] if args.update else blocks:
             why = misplaced_transcripts(block)
             if why:

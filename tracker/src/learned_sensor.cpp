@@ -34,10 +34,9 @@ std::string why_not_start_from(const LearnedSensor& learned, const TrackerParams
   if (!params.drift.estimate_bias)
     return "drift.estimate_bias: off, so the bias is the parameters' and nothing learned applies";
   if (!learned.gyro_bias_rad_s.allFinite()) return "gyro_bias_rad_s: expected finite values";
-  for (const auto& [field, value] :
-       {std::pair{"bias_sigma_rad_s", learned.bias_sigma_rad_s},
-        std::pair{"gyro_noise_rad_s", learned.gyro_noise_rad_s},
-        std::pair{"gyro_scale_sigma", learned.gyro_scale_sigma}}) {
+  for (const auto& [field, value] : {std::pair{"bias_sigma_rad_s", learned.bias_sigma_rad_s},
+                                     std::pair{"gyro_noise_rad_s", learned.gyro_noise_rad_s},
+                                     std::pair{"gyro_scale_sigma", learned.gyro_scale_sigma}}) {
     if (std::string why = not_a_sigma(field, value); !why.empty()) return why;
   }
   if (!std::isfinite(learned.gyro_scale_error)) return "gyro_scale_error: expected a finite value";
@@ -46,8 +45,9 @@ std::string why_not_start_from(const LearnedSensor& learned, const TrackerParams
   if (bias_offset(learned, params).cwiseAbs().maxCoeff() > limit) {
     char limit_text[32];
     std::snprintf(limit_text, sizeof limit_text, "%g", params.drift.bias_limit_rad_s);
-    return std::string("gyro_bias_rad_s: further from the parameters' bias than "
-                       "drift.bias_limit_rad_s (") +
+    return std::string(
+               "gyro_bias_rad_s: further from the parameters' bias than "
+               "drift.bias_limit_rad_s (") +
            limit_text + " rad/s) allows";
   }
   return {};

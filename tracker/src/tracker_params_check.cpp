@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "imutrack/tracker/tracker_param_table.hpp"
+
 namespace imutrack {
 
 namespace {
@@ -18,10 +20,6 @@ std::string number_text(double v) {
                          const std::string& got) {
   throw std::invalid_argument(std::string(field) + ": expected " + std::string(expected) +
                               ", got " + got);
-}
-
-void check_positive(std::string_view field, double v, std::string_view what) {
-  if (!(v > 0) || std::isnan(v)) refuse(field, what, number_text(v));
 }
 
 template <int N>
@@ -40,38 +38,20 @@ void check_matrix(std::string_view field, const Eigen::Matrix3d& m) {
 
 }  // namespace
 
-const DriftNumber* find_drift_number(std::string_view name) {
-  for (const auto& n : kDriftNumbers) {
-    if (name == n.name) return &n;
-  }
-  return nullptr;
-}
-
-std::string drift_number_names() {
-  std::string names;
-  for (const auto& n : kDriftNumbers) names += std::string(names.empty() ? "" : ", ") + n.name;
-  return names;
-}
-
-std::string why_not_drift_number(std::string_view name, double value) {
-  if (std::isfinite(value) && value >= 0) return {};
-  return std::string(name) + ": expected a finite number of 0 or more, got " + number_text(value);
-}
-
 void validate(const DriftCorrectionParams& params) {
-  for (const auto& n : kDriftNumbers) {
-    const std::string why = why_not_drift_number(n.name, params.*n.field);
-    if (!why.empty()) throw std::invalid_argument("drift." + why);
+  for (const TrackerParam& entry : kTrackerParams) {
+    if (!entry.drift_number) continue;
+    if (const std::string why = entry.why_not(params.*entry.drift_number); !why.empty())
+      throw std::invalid_argument(why);
   }
-  check_positive("drift.gravity_m_s2", params.gravity_m_s2, "a norm of gravity above 0 m/s²");
 }
 
 void validate(const TrackerParams& p) {
-  validate(p.drift);
-  check_positive("max_gap_s", p.max_gap_s, "a time above 0 s");
-  check_positive("max_rate_rad_s", p.max_rate_rad_s, "a rate above 0 rad/s");
-  check_positive("max_specific_force_m_s2", p.max_specific_force_m_s2, "a force above 0 m/s²");
-  check_positive("max_field_uT", p.max_field_uT, "a field above 0 µT");
+  for (const TrackerParam& entry : kTrackerParams) {
+    if (entry.kind != ParamKind::number) continue;
+    if (const std::string why = entry.why_not(entry.value_in(p)); !why.empty())
+      throw std::invalid_argument(why);
+  }
   check_finite<3>("gyro_bias_rad_s", p.gyro_bias_rad_s);
   check_finite<3>("accel_bias", p.accel_bias);
   check_finite<3>("mag_bias", p.mag_bias);
