@@ -14,6 +14,7 @@ imutrack_library(logs
   src/query_times_reader.cpp
   src/output_file.cpp
   src/output_paths.cpp
+  src/option_error.cpp
   src/csv_file_writer.cpp
   src/orientation_writer.cpp
   src/truth_writer.cpp

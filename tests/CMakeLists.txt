@@ -10,6 +10,7 @@ add_executable(imutrack_tests
   tracker_state_test.cpp
   state_file_test.cpp
   parameter_table_test.cpp
+  option_error_test.cpp
   sample_log_test.cpp
   column_layout_test.cpp
   foreign_csv_cli_test.cpp

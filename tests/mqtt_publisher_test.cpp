@@ -368,19 +368,19 @@ TEST(MqttPublisher, BadUrlsAndTopicsAreRefusedWithTheirReason) {
     c.topic_prefix = prefix;
     try {
       MqttPublisher p(c);
-    } catch (const IoError& e) {
+    } catch (const std::exception& e) {
       return e.what();
     }
     return "(no error)";
   };
   EXPECT_EQ(message_of("mqtts://broker", "a"),
-            "--mqtt: mqtts://broker: mqtts:// (TLS) is not supported; use mqtt://HOST[:PORT]");
+            "url: mqtts://broker: mqtts:// (TLS) is not supported; use mqtt://HOST[:PORT]");
   EXPECT_EQ(message_of("http://broker", "a"),
-            "--mqtt: http://broker: unknown scheme \"http\" (expected mqtt://HOST[:PORT])");
+            "url: http://broker: unknown scheme \"http\" (expected mqtt://HOST[:PORT])");
   EXPECT_EQ(message_of("mqtt://broker:99999", "a"),
-            "--mqtt: mqtt://broker:99999: port \"99999\" is not a number from 1 to 65535");
+            "url: mqtt://broker:99999: port \"99999\" is not a number from 1 to 65535");
   EXPECT_EQ(message_of("mqtt://:1883", "a"),
-            "--mqtt: mqtt://:1883: no host (expected mqtt://HOST[:PORT])");
+            "url: mqtt://:1883: no host (expected mqtt://HOST[:PORT])");
   // From the command line: refused before the daemon listens, exit 1.
   const auto run = testing::run_imutrack(
       "run --device /nonexistent --protocol mip --listen 127.0.0.1:0 --mqtt mqtts://broker");
@@ -389,13 +389,11 @@ TEST(MqttPublisher, BadUrlsAndTopicsAreRefusedWithTheirReason) {
             "imutrack run: error: --mqtt: mqtts://broker: mqtts:// (TLS) is not supported; use "
             "mqtt://HOST[:PORT]\n");
   EXPECT_EQ(message_of("mqtt://127.0.0.1:1", "fleet/\xff\xfe"),
-            "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics are "
-            "UTF-8 text)");
+            "topic_prefix: not valid UTF-8 of at most 65,519 bytes (MQTT topics are UTF-8 text)");
   EXPECT_EQ(message_of("mqtt://127.0.0.1:1", std::string("fleet/a\0b", 9)),
-            "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics are "
-            "UTF-8 text)");
+            "topic_prefix: not valid UTF-8 of at most 65,519 bytes (MQTT topics are UTF-8 text)");
   EXPECT_EQ(message_of("mqtt://127.0.0.1:1", "fleet/#"),
-            "--topic: \"fleet/#\" is not a topic prefix (expected a/b/c: no wildcards + or #, "
+            "topic_prefix: \"fleet/#\" is not a topic prefix (expected a/b/c: no wildcards + or #, "
             "no trailing /)");
 }
 

@@ -112,7 +112,7 @@ TEST(ReplayBatchCli, WhatCannotBeABatchIsAClearError) {
   const auto lone = dir.write("lone.csv", "t_s,gx,gy,gz\n0,0,0,0\n1,0,0,0\n");
   const auto no_truth = run_imutrack("replay --batch " + lone);
   EXPECT_EQ(no_truth.exit_code, 1);
-  EXPECT_NE(no_truth.err.find("lone.csv: --batch: no NAME_truth.csv[.gz] beside this log"),
+  EXPECT_NE(no_truth.err.find("lone.csv: no NAME_truth.csv[.gz] beside this log"),
             std::string::npos)
       << no_truth.err;
   std::filesystem::create_directory(dir.path() / "empty");

@@ -130,7 +130,7 @@ TEST(TumHandoff, TheTruthOutputNeedsATruthAndAFileOfItsOwn) {
       testing::run_imutrack("replay " + t + ".csv.gz --truth " + t + "_truth.csv.gz -o " +
                             dir.file("x") + " --truth-output " + dir.file("x"));
   EXPECT_EQ(same.exit_code, 2);
-  EXPECT_NE(same.err.find("--truth-output names the same file as -o"), std::string::npos)
+  EXPECT_NE(same.err.find("--truth-output: names the same file as -o"), std::string::npos)
       << same.err;
   // In csv, the truth log's own format: read back as the truth, it scores as the truth it came
   // from (9D: no alignment, every valid row).

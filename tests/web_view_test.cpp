@@ -175,31 +175,32 @@ TEST(LiveView, SaysWhatIsWrongAtStart) {
   auto message_of = [](const LiveViewConfig& c) -> std::string {
     try {
       LiveView view(c);
-    } catch (const IoError& e) {
+    } catch (const std::exception& e) {
       return e.what();
     }
     return "(no error)";
   };
   LiveViewConfig c = local_view();
   c.page_dir = "/nonexistent/page";
-  EXPECT_EQ(message_of(c), "--http: the page's files are missing: no /nonexistent/page/index.html");
+  EXPECT_EQ(message_of(c),
+            "the web view's page files are missing: no /nonexistent/page/index.html");
   c = local_view();
   c.three_js_path = "/nonexistent/three.min.js";
   EXPECT_EQ(message_of(c),
-            "--http: three.js is missing: no /nonexistent/three.min.js (Debian's package "
+            "the web view's three.js is missing: no /nonexistent/three.min.js (Debian's package "
             "libjs-three has it)");
   c = local_view();
   c.address = "unix:/tmp/view.sock";
   EXPECT_EQ(message_of(c),
-            "--http: unix:/tmp/view.sock: expected HOST:PORT (a web page needs TCP)");
+            "address: unix:/tmp/view.sock: expected HOST:PORT (a web page needs TCP)");
   c = local_view();
   c.address = "127.0.0.1:99999";
-  EXPECT_NE(message_of(c).find("--http: 127.0.0.1:99999: "), std::string::npos);
+  EXPECT_NE(message_of(c).find("address: 127.0.0.1:99999: "), std::string::npos);
 
   LiveView holder(local_view());
   c = local_view();
   c.address = "127.0.0.1:" + std::to_string(port_of(holder));
-  EXPECT_EQ(message_of(c), "--http: cannot listen on " + c.address +
+  EXPECT_EQ(message_of(c), "the web view cannot listen on " + c.address +
                                " (in use, or not an address of this machine)");
 }
 

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "number_validators.hpp"
 
 namespace imutrack::cli {
@@ -40,7 +42,17 @@ void add_mqtt_options(CLI::App& cmd, MqttOptions& o) {
 std::unique_ptr<mqtt::MqttPublisher> start_mqtt_publisher(MqttOptions& o) {
   if (o.config.url.empty()) return nullptr;
   if (o.config.topic_prefix.empty()) o.config.topic_prefix = default_topic_prefix();
-  return std::make_unique<mqtt::MqttPublisher>(o.config);
+  try {
+    return std::make_unique<mqtt::MqttPublisher>(o.config);
+  } catch (const OptionError& e) {
+    throw IoError(e.spelled([](std::string_view field) {
+      return std::string(field == "url"            ? "--mqtt"
+                         : field == "topic_prefix" ? "--topic"
+                         : field == "qos"          ? "--mqtt-qos"
+                         : field == "keepalive_s"  ? "--mqtt-keepalive"
+                                                   : field);
+    }));
+  }
 }
 
 }  // namespace imutrack::cli

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cli_values.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/replay/batch.hpp"
@@ -22,7 +23,12 @@ int run_batch_command(const ReplayOptions& options, const BatchArguments& batch)
         "--batch: each log's truth and segments are found beside it, and the output is the "
         "table: no -o, --at, --truth, --segments or --protocol (use --table FILE)");
   }
-  const std::vector<BatchEntry> entries = find_batch_entries(batch.paths);
+  std::vector<BatchEntry> entries;
+  try {
+    entries = find_batch_entries(batch.paths);
+  } catch (const OptionError& e) {
+    throw cli::UsageError(e.spelled([](std::string_view) { return std::string("--batch"); }));
+  }
   if (!batch.table.empty() && batch.table != "-") {
     for (const BatchEntry& e : entries) {
       refuse_output_over_input("--table", batch.table, {e.log_path, e.truth_path});

@@ -1,6 +1,7 @@
 #include "replay_command.hpp"
 
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -9,6 +10,7 @@
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/replay/replay.hpp"
 #include "number_validators.hpp"
 #include "replay_batch_command.hpp"
@@ -92,6 +94,30 @@ void print_report(std::FILE* out, const ReplayOptions& options, const ReplayRepo
   std::fprintf(out, "\n");
 }
 
+// ReplayOptions' fields as replay's flags spell them (OptionError names the fields).
+std::string replay_flag(std::string_view field) {
+  static const std::map<std::string_view, std::string_view> flags{
+      {"log_path", "LOG"},
+      {"output_path", "-o"},
+      {"svg_path", "--svg"},
+      {"truth_path", "--truth"},
+      {"segments_path", "--segments"},
+      {"truth_output_path", "--truth-output"},
+      {"at_path", "--at"},
+      {"rate_hz", "--rate"},
+      {"euler", "--euler"},
+      {"format", "--format"},
+      {"bias_window", "--bias-window"},
+      {"init_from_truth", "--init-from-truth"},
+      {"columns", "--columns"},
+      {"protocol", "--protocol"},
+      {"protocol_options", "--columns"},
+      {"tracker.mode", "--mode"},
+  };
+  const auto it = flags.find(field);
+  return std::string(it == flags.end() ? field : it->second);
+}
+
 // Runs the command as its arguments say; the options above only fill them in.
 int run_replay_command(ReplayArguments& args) {
   ReplayOptions& opt = args.options;
@@ -110,14 +136,9 @@ int run_replay_command(ReplayArguments& args) {
     }
     apply_calibration(c, opt.tracker);
   }
-  if (!args.columns.empty()) {
-    if (!opt.protocol.empty() && opt.protocol != "ascii") {
-      throw cli::UsageError("--columns: a " + opt.protocol +
-                            " capture has no columns (--columns is for sample logs and "
-                            "--protocol ascii)");
-    }
-    (opt.protocol.empty() ? opt.columns : opt.protocol_options.ascii_columns) = args.columns;
-  }
+  // An ascii capture's line layout is its protocol's option; any other capture has no columns,
+  // which validate() says.
+  (opt.protocol == "ascii" ? opt.protocol_options.ascii_columns : opt.columns) = args.columns;
   if (!args.init.empty())
     opt.tracker.initial_orientation = cli::parse_quaternion("--init", args.init);
   opt.tracker.integrator =
@@ -137,31 +158,22 @@ int run_replay_command(ReplayArguments& args) {
   opt.format = args.format == "jsonl" ? OrientationFormat::jsonl
                : args.format == "tum" ? OrientationFormat::tum
                                       : OrientationFormat::csv;
-  if (opt.euler && opt.format == OrientationFormat::tum) {
-    throw cli::UsageError("--euler: the tum format has no room for Euler angles (csv or jsonl)");
-  }
-  if ((opt.rate_hz > 0 || opt.euler) && opt.output_path.empty()) {
-    throw cli::UsageError("--rate and --euler shape the output: give -o FILE (or -o -)");
-  }
-  if (opt.format != OrientationFormat::csv && opt.output_path.empty() &&
-      opt.truth_output_path.empty()) {
-    throw cli::UsageError("--format shapes the outputs: give -o FILE (or -o -), or --truth-output");
-  }
-  if (!opt.at_path.empty() && opt.output_path.empty()) {
-    throw cli::UsageError("--at needs -o FILE (or -o - for stdout)");
-  }
   ReplayReport report;
   {
     // On a terminal: the samples read, then --offline's smoothing, done of total.
     cli::TerminalProgress line("reading " + opt.log_path + ":", 0);
     const char* stage_shown = "reading";
-    report = run_replay(opt, [&](const char* stage, std::uint64_t done, std::uint64_t total) {
-      if (std::string_view(stage) != stage_shown) {
-        stage_shown = stage;
-        line.restart(std::string(stage) + ":", total);
-      }
-      line.update(done);
-    });
+    try {
+      report = run_replay(opt, [&](const char* stage, std::uint64_t done, std::uint64_t total) {
+        if (std::string_view(stage) != stage_shown) {
+          stage_shown = stage;
+          line.restart(std::string(stage) + ":", total);
+        }
+        line.update(done);
+      });
+    } catch (const OptionError& e) {
+      throw cli::UsageError(e.spelled(replay_flag));
+    }
   }
   cli::warn(report.cut_last_row);
   // The report goes where the orientation CSV does not.

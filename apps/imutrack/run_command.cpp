@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <csignal>
 #include <memory>
+#include <optional>
 
 #include "cli_values.hpp"
 #include "config_values.hpp"
@@ -15,6 +16,7 @@
 #include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/daemon/service_manager.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "mqtt_options.hpp"
 #include "number_validators.hpp"
 #include "probe_command.hpp"
@@ -122,7 +124,14 @@ int run_daemon(RunArguments& a) {
   // outlive the daemon, which feeds them until it is destroyed.
   const auto view = cli::start_web_view(a.web);
   const auto publisher = cli::start_mqtt_publisher(a.mqtt);
-  daemon::Daemon d(a.config);
+  std::optional<daemon::Daemon> daemon_holder;
+  try {
+    daemon_holder.emplace(a.config);
+  } catch (const OptionError& e) {
+    throw cli::UsageError(
+        e.spelled([](std::string_view field) { return "--" + std::string(field); }));
+  }
+  daemon::Daemon& d = *daemon_holder;
   if (view) {
     d.add_live_sink(*view);
     spdlog::info("web view on {}", view->url());

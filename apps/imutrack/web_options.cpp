@@ -1,5 +1,7 @@
 #include "web_options.hpp"
 
+#include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "number_validators.hpp"
 #include "share_data.hpp"
 
@@ -24,7 +26,12 @@ std::unique_ptr<web::LiveView> start_web_view(const WebOptions& o) {
   config.page_dir = share_data_path("web/page");
   config.three_js_path = IMUTRACK_THREE_JS;
   config.rate_hz = o.rate_hz;
-  return std::make_unique<web::LiveView>(config);
+  try {
+    return std::make_unique<web::LiveView>(config);
+  } catch (const OptionError& e) {
+    // A bad address is refused as before the daemon listens: an error, as one it cannot bind.
+    throw IoError(e.spelled([](std::string_view) { return std::string("--http"); }));
+  }
 }
 
 }  // namespace imutrack::cli

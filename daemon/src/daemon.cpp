@@ -12,6 +12,7 @@
 #include "imutrack/daemon/state_file.hpp"
 #include "imutrack/drivers/serial/serial_port.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/tracker/learned_sensor.hpp"
 
@@ -37,7 +38,7 @@ std::string device_path(const std::string& spec) {
 Daemon::Daemon(DaemonConfig config)
     : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
-    throw IoError("--protocol: unknown protocol \"" + config_.protocol + "\"");
+    throw OptionError("protocol", "unknown protocol \"" + config_.protocol + "\"");
   }
   server_ = config_.listen_fd >= 0
                 ? std::make_unique<StreamServer>(config_.listen_fd, config_.max_clients)

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "imutrack/logs/option_error.hpp"
+
 namespace imutrack {
 
 namespace {
@@ -14,7 +16,7 @@ bool names_a_file(std::string_view path) {
 
 }  // namespace
 
-void refuse_output_over_input(std::string_view flag, const std::string& output,
+void refuse_output_over_input(std::string_view name, const std::string& output,
                               std::initializer_list<std::string_view> inputs) {
   if (!names_a_file(output)) return;
   for (const std::string_view input : inputs) {
@@ -23,9 +25,9 @@ void refuse_output_over_input(std::string_view flag, const std::string& output,
     // does not exist yet (the usual output) is no input.
     std::error_code ec;
     if (std::filesystem::equivalent(output, std::filesystem::path(input), ec) && !ec) {
-      throw std::invalid_argument(std::string(flag) + ": " + output + " is the input " +
-                                  std::string(input) +
-                                  ": writing it would destroy it; choose another output");
+      throw OptionError(std::string(name),
+                        output + " is the input " + std::string(input) +
+                            ": writing it would destroy it; choose another output");
     }
   }
 }

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/mqtt/broker_url.hpp"
 
 namespace imutrack::mqtt {
@@ -44,28 +45,30 @@ MqttPublisher::MqttPublisher(MqttConfig config)
   try {
     url = parse_broker_url(config_.url);
   } catch (const std::invalid_argument& e) {
-    throw IoError("--mqtt: " + config_.url + ": " + e.what());
+    throw OptionError("url", config_.url + ": " + e.what());
   }
   const std::string& prefix = config_.topic_prefix;
   // MQTT's rules for a topic (§4.7, §1.5.3): UTF-8 without U+0000, at most 65,535 bytes once
   // "/attitude" is added, no wildcards; a broker closes a connection that breaks them.
   if (prefix.size() > 65535 - 16 ||
       mosquitto_validate_utf8(prefix.data(), static_cast<int>(prefix.size())) != MOSQ_ERR_SUCCESS) {
-    throw IoError(
-        "--topic: the prefix is not valid UTF-8 of at most 65,519 bytes (MQTT topics "
-        "are UTF-8 text)");
+    throw OptionError("topic_prefix",
+                      "not valid UTF-8 of at most 65,519 bytes (MQTT topics are UTF-8 text)");
   }
   if (prefix.empty() || prefix.back() == '/' ||
       mosquitto_pub_topic_check2(prefix.data(), prefix.size()) != MOSQ_ERR_SUCCESS) {
-    throw IoError("--topic: \"" + prefix +
-                  "\" is not a topic prefix (expected a/b/c: no wildcards + or #, no trailing /)");
+    throw OptionError("topic_prefix",
+                      "\"" + prefix +
+                          "\" is not a topic prefix (expected a/b/c: no wildcards + or #, no "
+                          "trailing /)");
   }
   if (config_.qos < 0 || config_.qos > 2) {
-    throw IoError("--mqtt-qos: " + std::to_string(config_.qos) + " (expected 0, 1 or 2)");
+    throw OptionError("qos", std::to_string(config_.qos) + " (expected 0, 1 or 2)");
   }
   if (config_.keepalive_s < 5 || config_.keepalive_s > 65535) {
-    throw IoError("--mqtt-keepalive: " + std::to_string(config_.keepalive_s) +
-                  " (expected 5 to 65535 seconds: libmosquitto refuses less)");
+    throw OptionError("keepalive_s",
+                      std::to_string(config_.keepalive_s) +
+                          " (expected 5 to 65535 seconds: libmosquitto refuses less)");
   }
   topic_attitude_ = prefix + "/attitude";
   topic_device_ = prefix + "/device";

@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,7 @@
 #include "imutrack/calibration/gyro_bias_fit.hpp"
 #include "imutrack/calibration/median.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
 #include "imutrack/replay/replay.hpp"
@@ -92,6 +94,18 @@ std::optional<ColumnLayout> columns_layout(const std::string& columns) {
   }
 }
 
+// ReplayOptions' fields as replay()'s keywords spell them (OptionError names the fields).
+std::string replay_keyword(std::string_view field) {
+  static const std::map<std::string_view, std::string_view> keywords{
+      {"log_path", "log"},           {"output_path", "output"},
+      {"svg_path", "svg"},           {"truth_path", "truth"},
+      {"segments_path", "segments"}, {"truth_output_path", "truth_output"},
+      {"tracker.mode", "mode"},
+  };
+  const auto it = keywords.find(field);
+  return std::string(it == keywords.end() ? field : it->second);
+}
+
 py::dict replay(const std::string& log, const std::string& truth, const std::string& segments,
                 const std::string& mode, bool offline, const std::string& output,
                 const std::string& calibration, const std::string& columns,
@@ -119,9 +133,11 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
   o.tracker.mode = mode_from_name(mode);
   if (!calibration.empty()) apply_calibration(read_calibration_file(calibration), o.tracker);
   ReplayReport r;
-  {
+  try {
     py::gil_scoped_release unlocked;
     r = run_replay(o);
+  } catch (const OptionError& e) {
+    throw py::value_error(e.spelled(replay_keyword));
   }
   if (const std::string why = why_nothing_integrated(o, r); !why.empty()) {
     throw IoError::in_file(log, "nothing integrated: " + why);

@@ -135,7 +135,7 @@ def test_errors_are_exceptions_with_the_command_lines_messages(tmp_path):
         params.mode = "7d"
     gyro_only = tmp_path / "gyro_only.csv"
     gyro_only.write_text("t_s,gx,gy,gz\n0,0,0,0\n0.01,0,0,0\n")
-    with pytest.raises(ValueError, match=r"--mode 9d: .*gyro_only.csv has no accelerometer"):
+    with pytest.raises(ValueError, match=r"mode: 9d: .*gyro_only.csv has no accelerometer"):
         imutrack.replay(str(gyro_only), mode="9d")
 
 
@@ -307,7 +307,7 @@ def test_the_truth_output_is_the_command_lines(tmp_path):
     subprocess.run([BINARY, "replay", f"{trial}.csv.gz", "--truth", truth, "--format", "tum",
                     "--truth-output", str(tmp_path / "c")], check=True, capture_output=True)
     assert (tmp_path / "p").read_text() == (tmp_path / "c").read_text()
-    with pytest.raises(ValueError, match="--truth-output needs --truth"):
+    with pytest.raises(ValueError, match="truth_output: needs truth"):
         imutrack.replay(f"{trial}.csv.gz", truth_output=str(tmp_path / "x"))
 
 

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 
 namespace imutrack {
 
@@ -154,18 +155,16 @@ std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths
     } else if (fs::is_regular_file(status)) {
       BatchEntry e;
       if (!entry_for(p, e)) {
-        throw IoError::in_file(p,
-                               "--batch: no NAME_truth.csv[.gz] beside this log to score it "
-                               "against");
+        throw IoError::in_file(p, "no NAME_truth.csv[.gz] beside this log to score it against");
       }
       entries.push_back(e);
     } else {
-      throw IoError::in_file(p, "--batch: no such file or folder");
+      throw IoError::in_file(p, "no such file or folder");
     }
   }
   if (entries.empty()) {
-    throw std::invalid_argument(
-        "--batch: no sample log with its truth (NAME.csv[.gz] and NAME_truth.csv[.gz]) found");
+    throw OptionError("paths",
+                      "no sample log with its truth (NAME.csv[.gz] and NAME_truth.csv[.gz]) found");
   }
   std::sort(entries.begin(), entries.end(), [](const BatchEntry& a, const BatchEntry& b) {
     return a.name != b.name ? a.name < b.name : a.log_path < b.log_path;
@@ -177,7 +176,8 @@ std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
                                    const ReplayOptions& options, unsigned jobs,
                                    const std::function<void(std::size_t done)>& on_done) {
   if (!options.output_path.empty() || !options.at_path.empty()) {
-    throw std::invalid_argument("--batch writes a table, not orientation outputs: no -o or --at");
+    throw OptionError(options.output_path.empty() ? "at_path" : "output_path",
+                      "a batch writes a table, not orientation outputs");
   }
   std::vector<BatchResult> results(entries.size());
   std::atomic<std::size_t> next{0}, done{0};

@@ -12,6 +12,7 @@
 #include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/movement_segments.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
@@ -35,9 +36,9 @@ RestBiasAccumulator mean_gyro_over_window(const ReplayOptions& options, TimeWind
   ImuSample sample;
   while (!rest.past_window() && samples->next(sample)) rest.add(sample);
   if (rest.count() == 0) {
-    throw std::invalid_argument("--bias-window: no sample of " + options.log_path + " lies in " +
-                                std::to_string(window.begin_s) + ":" +
-                                std::to_string(window.end_s) + " s");
+    throw OptionError("bias_window", "no sample of " + options.log_path + " lies in " +
+                                         std::to_string(window.begin_s) + ":" +
+                                         std::to_string(window.end_s) + " s");
   }
   return rest;
 }
@@ -48,7 +49,7 @@ Eigen::Quaterniond first_valid_truth(const std::string& truth_path) {
   while (truth.next(row)) {
     if (row.valid) return row.q;
   }
-  throw IoError::in_file(truth_path, "--init-from-truth: no valid (non-nan) row in the truth log");
+  throw IoError::in_file(truth_path, "no valid (non-nan) row in the truth log to start from");
 }
 
 // Scores estimates against a truth log read alongside them: each truth row is compared with the
@@ -170,12 +171,12 @@ std::string plot_title(const ReplayOptions& options, const ReplayReport& report)
 void check_mode_has_readings(const ReplayOptions& options, const ImuSample& first) {
   const TrackingMode mode = options.tracker.mode;
   if ((mode == TrackingMode::six_d || mode == TrackingMode::nine_d) && !first.accel_m_s2) {
-    throw std::invalid_argument("--mode " + std::string(tracking_mode_name(mode)) + ": " +
-                                options.log_path + " has no accelerometer (ax,ay,az)");
+    throw OptionError("tracker.mode", std::string(tracking_mode_name(mode)) + ": " +
+                                          options.log_path + " has no accelerometer (ax,ay,az)");
   }
   if (mode == TrackingMode::nine_d && !first.mag_uT) {
-    throw std::invalid_argument("--mode 9d: " + options.log_path +
-                                " has no magnetometer (mx,my,mz)");
+    throw OptionError("tracker.mode",
+                      "9d: " + options.log_path + " has no magnetometer (mx,my,mz)");
   }
 }
 
@@ -189,7 +190,7 @@ std::string rate_beyond_bound(const ReplayOptions& options, const ReplayReport& 
                               std::uint64_t samples) {
   const double own_rate_hz =
       static_cast<double>(samples - 1) / std::max(t_s - report.first_t_s, 1e-9);
-  return "--rate: " + format_shortest(options.rate_hz) + " Hz is more than " +
+  return format_shortest(options.rate_hz) + " Hz is more than " +
          std::to_string(kMostRowsPerSample) + " times the log's own rate (about " +
          format_shortest(std::round(own_rate_hz)) + " Hz so far): at most " +
          format_shortest(static_cast<double>(kMostRowsPerSample) * std::round(own_rate_hz)) +
@@ -205,7 +206,7 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
     try {
       columns = parse_column_layout(options.columns);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--columns: ") + e.what());
+      throw OptionError("columns", e.what());
     }
     return std::make_unique<SampleLogReader>(options.log_path, &columns);
   }
@@ -213,10 +214,9 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
   try {
     decoder = make_decoder(options.protocol, options.protocol_options);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--columns: ") + e.what());
+    throw OptionError("protocol_options", e.what());
   }
-  if (!decoder)
-    throw std::invalid_argument("--protocol: unknown protocol \"" + options.protocol + "\"");
+  if (!decoder) throw OptionError("protocol", "unknown protocol \"" + options.protocol + "\"");
   auto bytes = std::make_unique<FileByteSource>(options.log_path);
   const bool timed = bytes->has_receive_times();
   const double line_rate_baud = bytes->line_rate_baud();
@@ -225,58 +225,17 @@ std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
   return source;
 }
 
-// The truth output needs a truth, and a file of its own.
-void refuse_truth_output(const ReplayOptions& options) {
-  const std::string& path = options.truth_output_path;
-  if (path.empty()) return;
-  if (options.truth_path.empty())
-    throw std::invalid_argument("--truth-output needs --truth: there is no truth to write");
-  refuse_output_over_input(
-      "--truth-output", path,
-      {options.log_path, options.truth_path, options.segments_path, options.at_path});
-  if (path == options.output_path || path == options.svg_path) {
-    throw std::invalid_argument("--truth-output names the same file as " +
-                                std::string(path == options.output_path ? "-o" : "--svg") + ": " +
-                                path);
-  }
-}
-
 ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& progress) {
-  refuse_output_over_input(
-      "--output", options.output_path,
-      {options.log_path, options.truth_path, options.segments_path, options.at_path});
-  refuse_output_over_input(
-      "--svg", options.svg_path,
-      {options.log_path, options.truth_path, options.segments_path, options.at_path});
-  if (!options.svg_path.empty() && options.svg_path == options.output_path) {
-    throw std::invalid_argument("--svg and -o name the same file: " + options.svg_path);
-  }
-  refuse_truth_output(options);
+  validate(options);
   ReplayReport report;
   TrackerParams params = options.tracker;
   if (options.bias_window) {
-    if (options.log_path == "-") {
-      throw std::invalid_argument(
-          "--bias-window reads the log twice and cannot be used with stdin");
-    }
     const RestBiasAccumulator rest = mean_gyro_over_window(options, *options.bias_window);
     params.gyro_bias_rad_s = rest.mean_rad_s();
     report.bias_window_samples = rest.count();
     report.bias_window_stddev_rad_s = rest.stddev_rad_s();
   }
-  if (options.init_from_truth) {
-    if (options.truth_path.empty()) throw std::invalid_argument("--init-from-truth needs --truth");
-    params.initial_orientation = first_valid_truth(options.truth_path);
-  }
-  if (!options.segments_path.empty() && options.truth_path.empty()) {
-    throw std::invalid_argument("--segments needs --truth");
-  }
-  if (!(options.rate_hz >= 0) || !std::isfinite(options.rate_hz)) {
-    throw std::invalid_argument("--rate: expected a rate above 0 Hz");
-  }
-  if (options.rate_hz > 0 && !options.at_path.empty()) {
-    throw std::invalid_argument("--rate and --at: give one or the other");
-  }
+  if (options.init_from_truth) params.initial_orientation = first_valid_truth(options.truth_path);
 
   // Inputs first, so that a missing or malformed input never truncates an existing output file.
   std::unique_ptr<SampleSource> reader = open_samples(options);
@@ -362,7 +321,7 @@ ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& prog
     if (gridded) {
       while (query_pending && query_t <= resampler.newest_t()) {
         if (report.rows_written >= kMostRowsPerSample * consumed + kRowsBeforeTheRateBound) {
-          throw std::invalid_argument(rate_beyond_bound(options, report, e.t_s, consumed));
+          throw OptionError("rate_hz", rate_beyond_bound(options, report, e.t_s, consumed));
         }
         if (writer) writer->write(resampler.at(query_t));
         ++report.rows_written;

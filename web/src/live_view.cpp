@@ -16,6 +16,7 @@
 #include "imutrack/daemon/tcp_listener.hpp"
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "page_files.hpp"
 
 namespace imutrack::web {
@@ -56,10 +57,10 @@ LiveView::LiveView(LiveViewConfig config) : config_(std::move(config)) {
   try {
     where = daemon::parse_listen_address(config_.address);
   } catch (const std::invalid_argument& e) {
-    throw IoError("--http: " + config_.address + ": " + e.what());
+    throw OptionError("address", config_.address + ": " + e.what());
   }
   if (where.kind != daemon::ListenAddress::Kind::tcp) {
-    throw IoError("--http: " + config_.address + ": expected HOST:PORT (a web page needs TCP)");
+    throw OptionError("address", config_.address + ": expected HOST:PORT (a web page needs TCP)");
   }
   files_ = std::make_unique<PageFiles>(config_.page_dir, config_.three_js_path);
   listen_on(where);
@@ -73,10 +74,10 @@ void LiveView::listen_on(const daemon::ListenAddress& where) {
   try {
     listen_fd_ = daemon::bind_tcp(where);
   } catch (const std::invalid_argument& e) {
-    throw IoError("--http: " + config_.address + ": " + e.what());
+    throw OptionError("address", config_.address + ": " + e.what());
   }
   if (listen_fd_ < 0 || ::listen(listen_fd_, SOMAXCONN) != 0) {
-    throw IoError("--http: cannot listen on " + config_.address +
+    throw IoError("the web view cannot listen on " + config_.address +
                   " (in use, or not an address of this machine)");
   }
   port_ = daemon::bound_port(listen_fd_);

@@ -19,7 +19,7 @@ std::string contents_of(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
-  if (!in) throw IoError("--http: cannot read " + file.string());
+  if (!in) throw IoError("the web view: cannot read " + file.string());
   return text.str();
 }
 
@@ -29,12 +29,12 @@ std::string page_file(const fs::path& folder, const char* name) {
   const fs::path file = folder / name;
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
-    throw IoError("--http: the page's files are missing: no " + file.string());
+    throw IoError("the web view's page files are missing: no " + file.string());
   }
   const fs::path real = fs::canonical(file, ec);
   const fs::path real_folder = fs::canonical(folder, ec);
   if (ec || real.parent_path() != real_folder) {
-    throw IoError("--http: " + file.string() + " leads out of the page's folder (a link to " +
+    throw IoError("the web view: " + file.string() + " leads out of the page's folder (a link to " +
                   real.string() + "): not served");
   }
   return contents_of(file);
@@ -60,7 +60,7 @@ PageFiles::PageFiles(const std::string& page_dir, const std::string& three_js_pa
   const std::string index = page_file(folder, "index.html");
   std::error_code ec;
   if (!fs::is_regular_file(three_js_path, ec)) {
-    throw IoError("--http: three.js is missing: no " + three_js_path +
+    throw IoError("the web view's three.js is missing: no " + three_js_path +
                   " (Debian's package libjs-three has it)");
   }
   files_["/"] = {"text/html; charset=utf-8", index};

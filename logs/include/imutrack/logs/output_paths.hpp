@@ -9,10 +9,10 @@
 
 namespace imutrack {
 
-/// Throws std::invalid_argument when `output` (given with `flag`) is the same file as one of
-/// `inputs`, by any spelling, symbolic or hard link. Empty paths and "-" (standard input or output)
-/// are no files.
-void refuse_output_over_input(std::string_view flag, const std::string& output,
+/// Throws OptionError (naming the output by `name`: a field, or a flag) when `output` is the same
+/// file as one of `inputs`, by any spelling, symbolic or hard link. Empty paths and "-" (standard
+/// input or output) are no files.
+void refuse_output_over_input(std::string_view name, const std::string& output,
                               std::initializer_list<std::string_view> inputs);
 
 }  // namespace imutrack

@@ -101,13 +101,17 @@ struct ReplayReport {
   std::string columns_note;          ///< how the log's columns were read (see SampleSource)
 };
 
+/// Throws OptionError naming the fields of `options` that contradict each other or would have an
+/// output destroy an input (std::invalid_argument for the tracker's parameters, by their names).
+/// run_replay() calls it before it reads or writes anything.
+void validate(const ReplayOptions& options);
+
 /// Why the replay integrated no sample ("the log has no sample rows", "every sample was refused:
 /// ..."), for an error; empty when it integrated some.
 std::string why_nothing_integrated(const ReplayOptions& options, const ReplayReport& report);
 
 /// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.
-/// Throws IoError, or std::invalid_argument (a usage error) for an unknown protocol or a bad ascii
-/// layout.
+/// Throws IoError, or OptionError for an unknown protocol or a bad column layout.
 std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options);
 
 /// How far a replay is, for a progress line: the stage ("reading": samples read, total 0 as a log
@@ -118,8 +122,9 @@ using ReplayProgress =
 inline constexpr std::uint64_t kReplayProgressEvery = 1u << 16;
 
 /// Runs the replay. Throws IoError for bad input or output (naming file, line and column) and
-/// std::invalid_argument (a usage error) for options that contradict the data; output rows written
-/// before an error stay complete and readable.
+/// OptionError for options that contradict each other or the data (validate(), a mode whose
+/// readings the log lacks, a rate grid far finer than the log); output rows written before an
+/// error stay complete and readable.
 ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& progress = {});
 
 }  // namespace imutrack

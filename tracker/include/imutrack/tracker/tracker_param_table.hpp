@@ -38,7 +38,7 @@ struct TrackerParam {
   double DriftCorrectionParams::*drift_number = nullptr;
   double min = 0;
   double max = kUnbounded;
-  bool above_min = false;  ///< the value must exceed min, not equal it
+  bool above_min = false;         ///< the value must exceed min, not equal it
   bool infinity_allowed = false;  ///< +∞ means "no limit" (a bound, a gap that never ends)
   /// The values of a choice, comma-separated; the default of what is not a number, as text.
   const char* choices = "";
@@ -64,8 +64,8 @@ struct TrackerParam {
 namespace detail {
 constexpr TrackerParam number(const char* name, double TrackerParams::*field, const char* unit,
                               double min, bool above_min, const char* help) {
-  return {name, ParamKind::number, unit, help, field, nullptr, min, TrackerParam::kUnbounded,
-          above_min, true};
+  return {name, ParamKind::number,        unit,      help, field, nullptr,
+          min,  TrackerParam::kUnbounded, above_min, true};
 }
 constexpr TrackerParam drift(const char* name, double DriftCorrectionParams::*field,
                              const char* unit, const char* help,
@@ -75,8 +75,8 @@ constexpr TrackerParam drift(const char* name, double DriftCorrectionParams::*fi
 }
 constexpr TrackerParam other(const char* name, ParamKind kind, const char* unit,
                              const char* default_text, const char* help, const char* choices = "") {
-  return {name, kind, unit, help, nullptr, nullptr, 0, TrackerParam::kUnbounded, false, false,
-          choices, default_text};
+  return {name,  kind,  unit,    help,        nullptr, nullptr, 0, TrackerParam::kUnbounded,
+          false, false, choices, default_text};
 }
 }  // namespace detail
 
