@@ -217,7 +217,7 @@ TEST(AllanKalibr, AnUnfittedFigureIsYamlsNanAndNamed) {
 }
 
 TEST(AllanCli, RefusesACorruptedSampleAndWritesNothing) {
-  // One NaN used to give NaN noise figures with exit 0; one huge value, absurd ones.
+  // One NaN would give NaN noise figures, one huge value absurd ones: both are refused.
   for (const char* bad : {"nan", "1e200"}) {
     testing::TempDir dir;
     std::string text = "t_s,gx,gy,gz\n";

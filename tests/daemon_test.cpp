@@ -267,8 +267,7 @@ TEST(Daemon, MalformedRequestsAndFloodsAreAnsweredAndContained) {
   Rig rig(e, coning(100.0, 1.0));
   ProtocolClient client(rig.address(), 0);
   client.line();  // VERSION
-  // Bytes that are not UTF-8 among them (they used to make the reply's serialiser throw and stop
-  // the daemon).
+  // Bytes that are not UTF-8 among them (a serialiser that throws on them would stop the daemon).
   client.send("hello\n?WATCH={\"enable\":\"yes\"};\n?WATCH={\"rate\":-1}\n?POLL=1;\n" +
               std::string(10000, 'x') + "\n?NOPE;\n?\xff\n?PO\xc3LL=\xfe;\n");
   for (int i = 0; i < 8; ++i) {

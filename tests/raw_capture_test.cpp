@@ -233,8 +233,8 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
             std::string::npos);
 }
 
-// A sensor without a clock, behind a bursty adapter: capture then decode keeps every sample (they
-// used to share their chunk's arrival time, and all but one of each chunk were dropped).
+// A sensor without a clock, behind a bursty adapter: capture then decode keeps every sample (timed
+// by their chunk's arrival alone, all but one of each chunk would share a time and be dropped).
 TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
   TempDir dir;
   const auto log = write_steady_log(dir.file("steady.csv"), 570, 285.0);  // 2 s

@@ -42,7 +42,8 @@ struct LineWriter {
       text("null");
     }
   }
-  // Integers as integers, whatever their size: a double's 9e+09 once stood for a seq.
+  // Integers as integers, whatever their size: written as a double, a seq of 9000000000 would
+  // read 9e+09.
   void integer(std::uint64_t v) { p = std::to_chars(p, p + 20, v).ptr; }
   void array3(const Eigen::Vector3d& v, int decimals) {
     text("[");

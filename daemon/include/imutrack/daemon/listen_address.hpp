@@ -4,7 +4,7 @@
 //   [IPV6]:PORT   a numeric IPv6 address in brackets ("[::1]:2948")
 //   unix:PATH     a Unix stream socket
 // Parsed before anything is opened, so a bad value is a usage error that names what was wrong
-// (`atoi` once turned ":abc" into a random port and ":70000" into 4464).
+// (":abc" and ":70000" are refused, not taken for a random port or 70000 mod 65536).
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
-// Outputs that would destroy an input. `replay -o LOG LOG` used to truncate the log it was about
-// to read and exit 0; every command that writes files checks its outputs against its inputs
-// before it opens anything.
+// Outputs that would destroy an input (`replay -o LOG LOG` would truncate the log it is about to
+// read): every command that writes files checks its outputs against its inputs before it opens
+// anything.
 #pragma once
 
 #include <initializer_list>

@@ -44,8 +44,8 @@ struct DriftCorrectionParams {
   /// shortest time constant the correction runs (tau_mag_test_s, 0.3 s), so each of its
   /// low-passes moves by under 13% of its input per correction, and a remaining bias of 0.1°/s
   /// drifts by 0.004° between two corrections, far below the estimate's noise; the estimate is
-  /// then the same as with a correction at every sample (tested). Half of the per-sample cost at
-  /// 20 ms was the correction's.
+  /// then the same as with a correction at every sample (tested), at a fraction of the cost
+  /// (docs/replay.md, "Speed of the modes").
   double correction_period_s = 0.04;
 
   /// |g|, m/s², the norm the accelerometer should read when not accelerating. Default 9.81.
