@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
+# -O2, not -O3 and not -march=native: GCC 12.2 miscompiles Eigen::Quaternionf::normalize() in loops
+# with AVX-512 on the CI CPU, and the shipped flags are the ones the tests run under. Set in the
+# cache before project() fills it, so -DCMAKE_CXX_FLAGS_RELEASE=... still overrides it.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of a Release build (C++)")
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of a Release build (C)")
 project(imutrack VERSION 0.2.0 LANGUAGES CXX)
 
 # One library per top-level folder, each depending only downwards (docs/README.md has the tour):
@@ -15,15 +20,23 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2, not -O3 and not -march=native: GCC 12.2 miscompiles Eigen::Quaternionf::normalize() in loops
-# with AVX-512 on the CI CPU, and the shipped flags are the ones the tests run under.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
-
 # Only the Eigen-only tracker (no logs, devices, Ceres, daemon, command line, tests or benchmarks):
 # for a project that wants the filter and nothing else.
 option(IMUTRACK_TRACKER_ONLY "Build and install only imutrack::tracker" OFF)
 option(IMUTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(IMUTRACK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The optional features, each with what it needs; off, its commands, flags and tests are left out
+# and `imutrack --help` says so. The core (tracker, logs, drivers, replay, daemon, the command
+# line) needs Eigen, zlib, libserialport, CLI11, toml++, spdlog and nlohmann-json.
+option(IMUTRACK_CALIBRATION "The calibration fits, with Ceres: imutrack calibrate bias|multipos|mag"
+       ON)
+option(IMUTRACK_WEB "The live 3D view in a browser, with cpp-httplib and libjs-three: --http" ON)
+option(IMUTRACK_MQTT "Publishing to an MQTT broker, with libmosquitto: run --mqtt" ON)
+option(IMUTRACK_SYSTEMD "Readiness, watchdog and socket activation under systemd, with libsystemd"
+       ON)
+option(IMUTRACK_PYTHON "The Python module, with pybind11 (needs IMUTRACK_CALIBRATION)" ON)
+# The benchmarks are for the developers: built when Google Benchmark is there.
+find_package(benchmark QUIET)
+option(IMUTRACK_BENCHMARKS "The Google Benchmark programs of bench/" ${benchmark_FOUND})
 option(IMUTRACK_WERROR "Treat warnings as errors" OFF)
 option(IMUTRACK_FUZZ "Build the libFuzzer targets (clang only; scripts/fuzz)" OFF)
 set(IMUTRACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
@@ -84,27 +97,53 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport>=0.1.1)
 pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus>=3)
-pkg_check_modules(libsystemd REQUIRED IMPORTED_TARGET libsystemd)
+if(IMUTRACK_SYSTEMD)
+  pkg_check_modules(libsystemd REQUIRED IMPORTED_TARGET libsystemd)
+endif()
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Ceres 2.1 REQUIRED)
+if(IMUTRACK_CALIBRATION)
+  find_package(Ceres 2.1 REQUIRED)
+endif()
+if(IMUTRACK_PYTHON AND NOT IMUTRACK_CALIBRATION)
+  message(FATAL_ERROR "IMUTRACK_PYTHON needs IMUTRACK_CALIBRATION (the module has the fits): "
+                      "-DIMUTRACK_PYTHON=OFF, or IMUTRACK_CALIBRATION=ON")
+endif()
+# What the code is told of the features (the command line, the tests).
+add_library(imutrack_features INTERFACE)
+foreach(feature CALIBRATION WEB MQTT SYSTEMD)
+  if(IMUTRACK_${feature})
+    target_compile_definitions(imutrack_features INTERFACE IMUTRACK_WITH_${feature}=1)
+  else()
+    target_compile_definitions(imutrack_features INTERFACE IMUTRACK_WITH_${feature}=0)
+  endif()
+endforeach()
 
 add_subdirectory(logs)
 add_subdirectory(drivers)
 add_subdirectory(calibration)
 add_subdirectory(replay)
 add_subdirectory(daemon)
-add_subdirectory(web)
-add_subdirectory(mqtt)
+if(IMUTRACK_WEB)
+  add_subdirectory(web)
+endif()
+if(IMUTRACK_MQTT)
+  add_subdirectory(mqtt)
+endif()
 add_subdirectory(apps/imutrack)
 include(cmake/install.cmake)
 
+if(IMUTRACK_BUILD_TESTS OR IMUTRACK_BENCHMARKS)
+  add_subdirectory(tests/support)
+endif()
 if(IMUTRACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(python)
-if(IMUTRACK_BUILD_BENCH)
+if(IMUTRACK_PYTHON)
+  add_subdirectory(python)
+endif()
+if(IMUTRACK_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 include(cmake/package.cmake)

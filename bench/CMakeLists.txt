@@ -1,4 +1,4 @@
-find_package(benchmark REQUIRED)
+find_package(benchmark REQUIRED)  # IMUTRACK_BENCHMARKS
 
 add_executable(integrator_bench integrator_bench.cpp)
 target_link_libraries(integrator_bench PRIVATE imutrack::tracker benchmark::benchmark imutrack_warnings)
@@ -45,22 +45,23 @@ add_executable(decode_bench decode_bench.cpp)
 target_link_libraries(decode_bench PRIVATE imutrack::drivers benchmark::benchmark imutrack_warnings)
 target_compile_definitions(decode_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(daemon_latency daemon_latency.cpp ../tests/support/mosquitto_broker.cpp
-               ../tests/support/temp_dir.cpp)
-target_include_directories(daemon_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(daemon_latency PRIVATE imutrack::daemon imutrack::web imutrack::mqtt
-                      PkgConfig::cpp_httplib spdlog::spdlog imutrack_warnings)
-target_compile_definitions(daemon_latency PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
+# The daemon's latency, plain and with the web view and MQTT on (so only with both built).
+if(IMUTRACK_WEB AND IMUTRACK_MQTT)
+  add_executable(daemon_latency daemon_latency.cpp)
+  target_link_libraries(daemon_latency PRIVATE imutrack_test_support imutrack::web imutrack::mqtt
+                        PkgConfig::cpp_httplib spdlog::spdlog)
+endif()
 
 add_executable(json_protocol_bench json_protocol_bench.cpp)
 target_link_libraries(json_protocol_bench PRIVATE imutrack::daemon benchmark::benchmark
                                                   imutrack_warnings)
 
-add_executable(calibration_bench calibration_bench.cpp)
-target_link_libraries(calibration_bench PRIVATE imutrack::calibration benchmark::benchmark
-                                                imutrack_warnings)
-target_compile_definitions(calibration_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(IMUTRACK_CALIBRATION)
+  add_executable(calibration_bench calibration_bench.cpp)
+  target_link_libraries(calibration_bench PRIVATE imutrack::calibration benchmark::benchmark
+                                                  imutrack_warnings)
+  target_compile_definitions(calibration_bench PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 add_executable(allan_bench allan_bench.cpp)
 target_link_libraries(allan_bench PRIVATE imutrack::calibration benchmark::benchmark imutrack_warnings)
@@ -82,8 +83,5 @@ if(IMUTRACK_BUILD_TESTS)
            COMMAND tracker_modes_bench --benchmark_min_time=0.001)
 endif()
 
-add_executable(clockless_timing_bench clockless_timing_bench.cpp ../tests/support/serial_delivery.cpp
-               ../tests/support/synthetic_motion.cpp ../tests/support/clockless_stream.cpp)
-target_include_directories(clockless_timing_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(clockless_timing_bench PRIVATE imutrack::drivers benchmark::benchmark
-                                                     imutrack_warnings)
+add_executable(clockless_timing_bench clockless_timing_bench.cpp)
+target_link_libraries(clockless_timing_bench PRIVATE imutrack_test_support benchmark::benchmark)

@@ -1,5 +1,12 @@
 # The daemon: one poll() loop from the serial device through the tracker to the clients of its
 # JSON line protocol, with recordings, stream health warnings, and the client class of the protocol.
+# Under systemd the daemon talks to it through libsystemd; without IMUTRACK_SYSTEMD it runs as it
+# does outside systemd.
+if(IMUTRACK_SYSTEMD)
+  set(service_manager_source src/service_manager.cpp)
+else()
+  set(service_manager_source src/service_manager_absent.cpp)
+endif()
 imutrack_library(daemon
   src/json_protocol.cpp
   src/estimate_message.cpp
@@ -10,9 +17,12 @@ imutrack_library(daemon
   src/recorder.cpp
   src/stream_health.cpp
   src/protocol_client.cpp
-  src/service_manager.cpp
+  ${service_manager_source}
   src/state_file.cpp
   src/daemon.cpp)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json
-                      PRIVATE spdlog::spdlog PkgConfig::libsystemd)
+                      PRIVATE spdlog::spdlog)
+if(IMUTRACK_SYSTEMD)
+  target_link_libraries(imutrack_daemon PRIVATE PkgConfig::libsystemd)
+endif()

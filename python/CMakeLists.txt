@@ -1,10 +1,8 @@
 # The Python module `imutrack`: a thin layer over tracker/, logs/, calibration/ and replay/ with
-# pybind11 (Debian's python3-pybind11) and numpy arrays in and out. Built when pybind11 and the
-# Python development files are found (IMUTRACK_PYTHON=AUTO), required with ON, skipped with OFF.
-set(IMUTRACK_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
+# pybind11 (Debian's python3-pybind11) and numpy arrays in and out (IMUTRACK_PYTHON).
 # Not in a sanitizer or fuzzing build: the interpreter would have to preload the sanitizers'
 # runtime before the module.
-if(IMUTRACK_PYTHON STREQUAL "OFF" OR IMUTRACK_SANITIZE OR IMUTRACK_FUZZ)
+if(IMUTRACK_SANITIZE OR IMUTRACK_FUZZ)
   return()
 endif()
 # Debian's interpreter, not another one earlier on PATH: the module is built for its headers.
@@ -12,15 +10,7 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
-if(IMUTRACK_PYTHON STREQUAL "ON")
-  find_package(pybind11 2.10 CONFIG REQUIRED)
-else()
-  find_package(pybind11 2.10 CONFIG QUIET)
-  if(NOT pybind11_FOUND)
-    message(STATUS "imutrack: no pybind11, the Python module is not built")
-    return()
-  endif()
-endif()
+find_package(pybind11 2.10 CONFIG REQUIRED)
 
 pybind11_add_module(imutrack_python NO_EXTRAS src/module.cpp src/arrays.cpp)
 set_target_properties(imutrack_python PROPERTIES OUTPUT_NAME imutrack)
@@ -36,6 +26,6 @@ install(TARGETS imutrack_python
 if(IMUTRACK_BUILD_TESTS)
   add_test(NAME Python.PytestSuite
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(Python.PytestSuite PROPERTIES ENVIRONMENT
+  set_tests_properties(Python.PytestSuite PROPERTIES LABELS python ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:imutrack_python>;IMUTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMUTRACK_BINARY=$<TARGET_FILE:imutrack>")
 endif()

@@ -1,76 +1,92 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(imutrack_tests
-  support/synthetic_motion.cpp
-  support/serial_delivery.cpp
-  support/clockless_stream.cpp
+
+# One test binary per library, its tests labelled: `unit` (the library's own, in memory, and a
+# few runs of the executable), `e2e` (daemons, sockets and the command line end to end).
+# ctest -L unit runs the first kind alone.
+function(imutrack_test_binary name label)
+  add_executable(${name}_tests ${ARGN})
+  target_link_libraries(${name}_tests PRIVATE imutrack_test_support GTest::gtest_main)
+  add_dependencies(${name}_tests imutrack)
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+imutrack_test_binary(tracker unit
   s3_test.cpp
   gyro_integrator_test.cpp
   tracker_test.cpp
   tracker_state_test.cpp
-  state_file_test.cpp
-  parameter_table_test.cpp
-  option_error_test.cpp
+  drift_correction_test.cpp
+  heading_filter_test.cpp
+  correction_block_test.cpp
+  estimate_resampler_test.cpp)
+target_link_libraries(tracker_tests PRIVATE imutrack::replay)
+
+imutrack_test_binary(logs unit
   sample_log_test.cpp
   column_layout_test.cpp
-  foreign_csv_cli_test.cpp
-  replay_batch_cli_test.cpp
-  replay_formats_cli_test.cpp
-  replay_plot_test.cpp
-  prefetching_sample_source_test.cpp
-  watch_cli_test.cpp
-  replay_test.cpp
-  replay_cli_test.cpp
+  output_file_test.cpp
+  option_error_test.cpp)
+target_link_libraries(logs_tests PRIVATE imutrack::replay ZLIB::ZLIB)
+
+imutrack_test_binary(drivers unit
   xsens_decoder_test.cpp
   mip_decoder_test.cpp
   vectornav_decoder_test.cpp
   witmotion_decoder_test.cpp
   ascii_decoder_test.cpp
   protocol_round_trip_test.cpp
-  raw_capture_test.cpp
-  daemon_test.cpp
-  daemon_limits_test.cpp
-  allan_deviation_test.cpp
-  calibration_test.cpp
-  multi_position_calibration_test.cpp
-  drift_correction_test.cpp
-  heading_filter_test.cpp
-  broad_trials_test.cpp
-  output_safety_test.cpp
-  output_file_test.cpp
   sample_clock_test.cpp
   clockless_timing_test.cpp
-  stream_health_test.cpp
-  device_timeline_test.cpp
-  client_connection_test.cpp
+  device_timeline_test.cpp)
+
+imutrack_test_binary(replay unit
+  replay_test.cpp
+  replay_plot_test.cpp
+  prefetching_sample_source_test.cpp
+  broad_trials_test.cpp)
+target_link_libraries(replay_tests PRIVATE imutrack::replay)
+
+imutrack_test_binary(calibration unit
+  allan_deviation_test.cpp
   rest_check_test.cpp
-  web_view_hardening_test.cpp
-  probe_cli_test.cpp
-  mag_fit_test.cpp
-  calibration_handoff_test.cpp
-  tum_handoff_test.cpp
-  progress_cli_test.cpp
-  estimate_resampler_test.cpp
+  $<$<BOOL:${IMUTRACK_CALIBRATION}>:calibration_test.cpp>
+  $<$<BOOL:${IMUTRACK_CALIBRATION}>:multi_position_calibration_test.cpp>
+  $<$<BOOL:${IMUTRACK_CALIBRATION}>:mag_fit_test.cpp>)
+target_link_libraries(calibration_tests PRIVATE imutrack::calibration imutrack::replay)
+
+imutrack_test_binary(daemon e2e
+  daemon_test.cpp
+  daemon_limits_test.cpp
+  client_connection_test.cpp
   json_protocol_test.cpp
-  service_manager_test.cpp
-  correction_block_test.cpp
-  web_view_test.cpp
-  mqtt_publisher_test.cpp
-  support/daemon_rig.cpp
-  support/mosquitto_broker.cpp
-  support/decoder_harness.cpp
-  support/run_command.cpp
-  support/temp_dir.cpp)
-target_include_directories(imutrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imutrack_tests PRIVATE imutrack::replay imutrack::daemon imutrack::web imutrack::mqtt
-                      imutrack::calibration GTest::gtest_main ZLIB::ZLIB PkgConfig::cpp_httplib PkgConfig::libmosquitto
-                      spdlog::spdlog util
-                      imutrack_warnings)
-target_compile_definitions(imutrack_tests PRIVATE
-  IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  IMUTRACK_BINARY="$<TARGET_FILE:imutrack>"
-  IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
-gtest_discover_tests(imutrack_tests DISCOVERY_TIMEOUT 60)
+  stream_health_test.cpp
+  $<$<BOOL:${IMUTRACK_SYSTEMD}>:service_manager_test.cpp>
+  state_file_test.cpp
+  probe_cli_test.cpp)
+
+imutrack_test_binary(cli e2e
+  replay_cli_test.cpp
+  replay_batch_cli_test.cpp
+  replay_formats_cli_test.cpp
+  foreign_csv_cli_test.cpp
+  raw_capture_test.cpp
+  output_safety_test.cpp
+  progress_cli_test.cpp
+  watch_cli_test.cpp
+  tum_handoff_test.cpp
+  parameter_table_test.cpp
+  $<$<BOOL:${IMUTRACK_CALIBRATION}>:calibration_handoff_test.cpp>)
+target_link_libraries(cli_tests PRIVATE imutrack::replay imutrack::calibration ZLIB::ZLIB)
+
+if(IMUTRACK_WEB)
+  imutrack_test_binary(web e2e web_view_test.cpp web_view_hardening_test.cpp)
+  target_link_libraries(web_tests PRIVATE imutrack::web PkgConfig::cpp_httplib)
+endif()
+if(IMUTRACK_MQTT)
+  imutrack_test_binary(mqtt e2e mqtt_publisher_test.cpp)
+  target_link_libraries(mqtt_tests PRIVATE imutrack::mqtt)
+endif()
 
 # End-to-end tests through pseudo-terminals, with the test-only shim that lets libserialport open
 # ptys preloaded. The shim is plain C and built without sanitizers: it is loaded before everything.
@@ -80,14 +96,9 @@ target_compile_options(libserialport_pty_shim PRIVATE -fno-sanitize=all)
 target_link_options(libserialport_pty_shim PRIVATE -fno-sanitize=all)
 target_link_libraries(libserialport_pty_shim PRIVATE dl)
 
-add_executable(imutrack_serial_tests
-  serial_pty_test.cpp
-  support/decoder_harness.cpp
-  support/temp_dir.cpp)
-target_include_directories(imutrack_serial_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imutrack_serial_tests PRIVATE imutrack::drivers GTest::gtest_main ZLIB::ZLIB
-                                                    imutrack_warnings)
-target_compile_definitions(imutrack_serial_tests PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(imutrack_serial_tests serial_pty_test.cpp)
+target_link_libraries(imutrack_serial_tests PRIVATE imutrack_test_support GTest::gtest_main
+                                                    ZLIB::ZLIB)
 add_dependencies(imutrack_serial_tests libserialport_pty_shim)
 # Under AddressSanitizer its runtime must be the first library loaded: preload it before the shim.
 set(serial_tests_preload "$<TARGET_FILE:libserialport_pty_shim>")
@@ -97,13 +108,14 @@ if(IMUTRACK_SANITIZE MATCHES "address")
   set(serial_tests_preload "${asan_runtime}:${serial_tests_preload}")
 endif()
 gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}")
+  PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}" LABELS e2e)
 
 # The tracker built from another project with nothing but Eigen (the standalone project's own
 # configure finds Eigen, and nothing else of imutrack's top level exists there), then run.
 add_test(NAME StandaloneTracker.BuildsWithEigenAlone
   COMMAND ${CMAKE_COMMAND} -E env --unset=CXXFLAGS --unset=LDFLAGS
           sh -c "${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/standalone_tracker -B standalone_tracker -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUTRACK_TRACKER_DIR=${PROJECT_SOURCE_DIR}/tracker -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} >/dev/null && ${CMAKE_COMMAND} --build standalone_tracker && standalone_tracker/spin")
+set_tests_properties(StandaloneTracker.BuildsWithEigenAlone PROPERTIES LABELS package)
 
 # The package as another project finds it: the build installed into a scratch prefix, then
 # examples/ configured against it with find_package(imutrack), built, and run. (Not in a sanitizer
@@ -112,28 +124,32 @@ if(NOT IMUTRACK_SANITIZE)
 add_test(NAME InstalledPackage.ExamplesBuildAndRunAgainstIt
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/installed_package_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
-set_tests_properties(InstalledPackage.ExamplesBuildAndRunAgainstIt PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(InstalledPackage.ExamplesBuildAndRunAgainstIt PROPERTIES RUN_SERIAL TRUE
+                     LABELS package)
 # The Debian packages (cmake/package.cmake) built with cpack, unpacked and run; lintian on them.
-# Needs the man pages, so help2man (scripts/setup installs it).
-if(TARGET imutrack_man_pages)
+# Needs the man pages, so help2man (scripts/setup installs it), and the features the packages hold.
+if(TARGET imutrack_man_pages AND IMUTRACK_PYTHON AND IMUTRACK_WEB AND IMUTRACK_MQTT)
 add_test(NAME DebianPackage.BuildsUnpacksAndRunsTheDemo
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/debian_package_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(DebianPackage.BuildsUnpacksAndRunsTheDemo PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(DebianPackage.BuildsUnpacksAndRunsTheDemo PROPERTIES RUN_SERIAL TRUE
+                     LABELS package)
 endif()
 endif()
 
 # The web view in headless Chromium (python3-selenium): the page against the daemon's stream,
 # and through a restart of the daemon. Writes the screenshot docs/images/web_view.png came from.
-if(NOT IMUTRACK_SANITIZE)
+if(NOT IMUTRACK_SANITIZE AND IMUTRACK_WEB)
 add_test(NAME WebView.BrowserFollowsTheStreamAndARestart
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_view_test.py
           $<TARGET_FILE:imutrack> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web_view)
+set_tests_properties(WebView.BrowserFollowsTheStreamAndARestart PROPERTIES LABELS browser)
 endif()
 
 # The docs are tests: each ```console transcript in README.md and docs/*.md run against this build,
 # its printed lines compared with the page's (tests/docs/run_doc_examples.py; docs/development.md).
-# Not in a sanitizer build: the pages show the release build's output, and its speed.
-if(NOT IMUTRACK_SANITIZE)
+# Not in a sanitizer build: the pages show the release build's output, and its speed; and only in
+# a build with every feature the pages show.
+if(NOT IMUTRACK_SANITIZE AND IMUTRACK_CALIBRATION AND IMUTRACK_WEB AND IMUTRACK_MQTT)
   file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
   foreach(page ${PROJECT_SOURCE_DIR}/README.md ${doc_pages})
     file(RELATIVE_PATH page_name ${PROJECT_SOURCE_DIR} ${page})
@@ -145,7 +161,11 @@ if(NOT IMUTRACK_SANITIZE)
   endforeach()
 endif()
 
-# The bash completion, read from the commands' --help: subcommands, options, option values.
+# The bash completion, read from the commands' --help: subcommands, options, option values (the
+# cases name calibrate's subcommands).
+if(IMUTRACK_CALIBRATION)
 add_test(NAME BashCompletion.CompletesFromTheHelp
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bash_completion_test.sh
           ${PROJECT_SOURCE_DIR}/apps/imutrack/imutrack.bash-completion $<TARGET_FILE:imutrack>)
+set_tests_properties(BashCompletion.CompletesFromTheHelp PROPERTIES LABELS e2e)
+endif()

@@ -215,11 +215,13 @@ TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
   for (int k = 0; k < 200; ++k) log += std::to_string(k * 0.01) + ",0.1,0,0\n";
   dir.write("log.csv", log);
   const std::string bin = IMUTRACK_BINARY, link = dir.file("imu");
-  const std::string start =
-      bin + " emulate --protocol mip --loop --from " + dir.file("log.csv") + " --link " + link +
-      " >/dev/null 2>&1 & echo $! >" + dir.file("emulator.pid") + "; sleep 0.3; " + bin +
-      " run --device " + link + " --protocol mip --listen unix:" + dir.file("first.sock") + " 2>" +
-      dir.file("first.err") + " & echo $! >" + dir.file("first.pid") + "; sleep 0.5";
+  const std::string start = bin + " emulate --protocol mip --loop --from " + dir.file("log.csv") +
+                            " --link " + link + " >/dev/null 2>&1 & echo $! >" +
+                            dir.file("emulator.pid") + "; " + testing::shell_wait_for_file(link) +
+                            bin + " run --device " + link +
+                            " --protocol mip --listen unix:" + dir.file("first.sock") + " 2>" +
+                            dir.file("first.err") + " & echo $! >" + dir.file("first.pid") + "; " +
+                            testing::shell_wait_for_file(dir.file("first.sock"));
   ASSERT_EQ(std::system(start.c_str()), 0);
   const auto second = testing::run_imutrack(
       "run --device " + link + " --protocol mip --listen unix:" + dir.file("second.sock"));

@@ -455,8 +455,8 @@ TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
   const std::string bin = IMUTRACK_BINARY;
   const std::string script =
       bin + " emulate --protocol mip --from " + log + " --link " + link +
-      " >/dev/null 2>&1 & E=$!; " + "sleep 0.3; " + bin + " run --config " + config + " 2>" +
-      dir.file("run.err") +
+      " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) + bin + " run --config " +
+      config + " 2>" + dir.file("run.err") +
       " & D=$!; sleep 1.2; kill -TERM $D; wait $D; S=$?; kill $E; wait $E; exit $S";
   ASSERT_EQ(std::system(script.c_str()), 0) << testing::read_file(dir.file("run.err"));
   // Every row whole and readable, in order.
@@ -556,7 +556,7 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
       std::string(IMUTRACK_BINARY) + " run --config " + example +
       " --listen 127.0.0.1:0 --record '' --capture '' --state-file '' --device "
       "/dev/imutrack-absent 2>" +
-      err + " & sleep 0.5; kill -TERM $!; wait $!";
+      err + " & D=$!; " + testing::shell_wait_for_text(err, "retrying") + "kill -TERM $D; wait $D";
   EXPECT_EQ(std::system(script.c_str()), 0);  // SIGTERM: a clean exit 0
   const std::string log = testing::read_file(err);
   EXPECT_NE(log.find("/dev/imutrack-absent: no such serial port"), std::string::npos) << log;

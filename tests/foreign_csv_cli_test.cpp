@@ -85,6 +85,7 @@ TEST(ForeignCsvCli, APhoneStyleTrialScoresAsTheOriginalInEveryMode) {
 }
 
 TEST(ForeignCsvCli, CalibrateAndAllanTakeTheSameColumns) {
+  if (!IMUTRACK_WITH_CALIBRATION) GTEST_SKIP() << "built without calibrate (IMUTRACK_CALIBRATION)";
   TempDir dir;
   const std::string unnamed = write_phone_csv(dir, "bare.csv", false);
   const std::string columns = " --columns t:ms,gx:dps,gy:dps,gz:dps,_,ax:g,ay:g,az:g";

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
@@ -31,11 +32,15 @@ TEST(OutputSafety, NoCommandWritesOverItsInput) {
   std::filesystem::create_symlink(log, link);
   const std::string respelled = dir.file(".") + "/log.csv";
   for (const std::string& output : {log, link, respelled}) {
-    for (const std::string& command :
-         {"replay " + log + " -o " + output, "calibrate bias " + log + " -o " + output,
-          "calibrate multipos " + log + " -o " + output, "allan " + log + " -o " + output,
-          "allan " + log + " --svg " + output, "allan " + log + " --kalibr " + output,
-          "decode " + log + " --protocol ascii -o " + output}) {
+    std::vector<std::string> commands{
+        "replay " + log + " -o " + output, "allan " + log + " -o " + output,
+        "allan " + log + " --svg " + output, "allan " + log + " --kalibr " + output,
+        "decode " + log + " --protocol ascii -o " + output};
+    if (IMUTRACK_WITH_CALIBRATION) {
+      commands.push_back("calibrate bias " + log + " -o " + output);
+      commands.push_back("calibrate multipos " + log + " -o " + output);
+    }
+    for (const std::string& command : commands) {
       const auto r = testing::run_imutrack(command);
       EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.err;
       EXPECT_NE(r.err.find(output + " is the input " + log), std::string::npos) << r.err;

@@ -31,10 +31,11 @@ TEST(ProbeCli, FindsEveryProtocolAndItsRateOnAnEmulatedDevice) {
   const std::string bin = IMUTRACK_BINARY;
   for (const std::string protocol : {"xsens", "mip", "vectornav", "witmotion", "ascii"}) {
     const std::string link = dir.file(protocol);
-    const std::string script =
-        bin + " emulate --loop --protocol " + protocol + " --from " + dir.file("log.csv") +
-        " --link " + link + " >/dev/null 2>&1 & E=$!; sleep 0.3; " + bin + " probe --seconds 0.8 " +
-        link + " >" + dir.file("out") + " 2>&1; S=$?; kill $E; wait $E; exit $S";
+    const std::string script = bin + " emulate --loop --protocol " + protocol + " --from " +
+                               dir.file("log.csv") + " --link " + link +
+                               " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) +
+                               bin + " probe --seconds 0.8 " + link + " >" + dir.file("out") +
+                               " 2>&1; S=$?; kill $E; wait $E; exit $S";
     EXPECT_EQ(std::system(script.c_str()) >> 8, 0) << protocol;
     const std::string out = testing::read_file(dir.file("out"));
     EXPECT_NE(out.find(link + ": " + protocol + " at 115200 baud"), std::string::npos) << out;

@@ -28,6 +28,7 @@ const Case kCases[] = {
 
 TEST(ProgressCli, ShownOnATerminalAndClearedWhenDone) {
   for (const Case& c : kCases) {
+    if (c.args.starts_with("calibrate") && !IMUTRACK_WITH_CALIBRATION) continue;
     const auto r = testing::run_imutrack_on_terminal(c.args);
     EXPECT_EQ(r.exit_code, 0) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.progress), std::string::npos) << c.args << "\n" << r.err;
@@ -37,6 +38,7 @@ TEST(ProgressCli, ShownOnATerminalAndClearedWhenDone) {
 
 TEST(ProgressCli, NothingOfItIntoAPipe) {
   for (const Case& c : kCases) {
+    if (c.args.starts_with("calibrate") && !IMUTRACK_WITH_CALIBRATION) continue;
     const auto r = testing::run_imutrack(c.args);
     EXPECT_EQ(r.exit_code, 0) << c.args << "\n" << r.err;
     EXPECT_EQ(r.err.find(c.progress), std::string::npos) << c.args << "\n" << r.err;

@@ -219,9 +219,9 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
   // The emulator in the background on a pty behind `link`, then capture reading that link.
   const std::string script =
       std::string(IMUTRACK_BINARY) + " emulate --protocol xsens --from " + log + " --link " + link +
-      " --speed 2 >/dev/null 2>" + dir.file("emulate.err") + " & sleep 0.3; " + IMUTRACK_BINARY +
-      " capture --device " + link + " -o " + capture + " --duration 1.0 --protocol xsens 2>" +
-      dir.file("capture.err") + "; wait";
+      " --speed 2 >/dev/null 2>" + dir.file("emulate.err") + " & " +
+      testing::shell_wait_for_file(link) + IMUTRACK_BINARY + " capture --device " + link + " -o " +
+      capture + " --duration 1.0 --protocol xsens 2>" + dir.file("capture.err") + "; wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
   const auto d =
       testing::run_imutrack("decode --protocol xsens " + capture + " -o " + dir.file("back.csv"));

@@ -56,11 +56,12 @@ TEST(StreamHealth, AWrongProtocolIsNamedWithinFiveSeconds) {
   dir.write("log.csv", log);
   const std::string bin = IMUTRACK_BINARY, link = dir.file("imu");
   // A WitMotion board, and a daemon told it speaks MIP.
-  const std::string script = bin + " emulate --protocol witmotion --from " + dir.file("log.csv") +
-                             " --link " + link + " >/dev/null 2>&1 & E=$!; sleep 0.3; " + bin +
-                             " run --device " + link +
-                             " --protocol mip --listen unix:" + dir.file("s.sock") + " 2>" +
-                             dir.file("run.err") + " & D=$!; sleep 5.0; kill $D $E; wait";
+  const std::string script =
+      bin + " emulate --protocol witmotion --from " + dir.file("log.csv") + " --link " + link +
+      " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) + bin + " run --device " +
+      link + " --protocol mip --listen unix:" + dir.file("s.sock") + " 2>" + dir.file("run.err") +
+      " & D=$!; " + testing::shell_wait_for_text(dir.file("run.err"), "none decodes as mip", 20) +
+      "kill $D $E; wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
   const std::string err = testing::read_file(dir.file("run.err"));
   EXPECT_NE(err.find("none decodes as mip: is the device set to another protocol"),

@@ -18,18 +18,29 @@ add_executable(imutrack
   run_command.cpp
   demo_command.cpp
   allan_command.cpp
-  calibrate_command.cpp
-  calibrate_multipos_command.cpp
-  calibrate_mag_command.cpp
   watch_command.cpp
-  web_options.cpp
-  mqtt_options.cpp)
+  started_sink.cpp
+  $<IF:$<BOOL:${IMUTRACK_WEB}>,web_options.cpp,web_options_absent.cpp>
+  $<IF:$<BOOL:${IMUTRACK_MQTT}>,mqtt_options.cpp,mqtt_options_absent.cpp>)
+# The calibration fits' commands, with IMUTRACK_CALIBRATION (the calibration file and allan need
+# no Ceres and are always there).
+if(IMUTRACK_CALIBRATION)
+  target_sources(imutrack PRIVATE calibrate_command.cpp calibrate_multipos_command.cpp
+                                  calibrate_mag_command.cpp)
+endif()
 # The demo plays a bundled recording: installed under share/imutrack, else from the source tree.
 target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
 target_link_libraries(imutrack PRIVATE
   imutrack::tracker imutrack::logs imutrack::drivers imutrack::calibration imutrack::replay
-  imutrack::daemon imutrack::web imutrack::mqtt CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_warnings)
+  imutrack::daemon CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_features
+  imutrack_warnings)
+if(IMUTRACK_WEB)
+  target_link_libraries(imutrack PRIVATE imutrack::web)
+endif()
+if(IMUTRACK_MQTT)
+  target_link_libraries(imutrack PRIVATE imutrack::mqtt)
+endif()
 
 # Man pages from the commands' --help (help2man), built with the executable when help2man is
 # there: build/man/imutrack.1.gz, imutrack-replay.1.gz, ... (cmake/man_pages.cmake).

@@ -73,7 +73,7 @@ int run_demo(DemoArguments& a) {
   config.listen = a.listen;
   const auto view = cli::start_web_view(a.web);  // outlives the daemon, which feeds it
   daemon::Daemon d(config);
-  if (view) d.add_live_sink(*view);
+  if (view) d.add_live_sink(*view.sink);
   // With the web view open the demo runs until Ctrl-C, unless --seconds says otherwise.
   const bool until_interrupted = view && a.seconds_option->count() == 0;
   std::signal(SIGINT, on_interrupt);
@@ -87,7 +87,7 @@ int run_demo(DemoArguments& a) {
   std::printf("daemon on %s; client: ?WATCH={\"enable\":true,\"rate\":4};\n",
               d.listen_address().c_str());
   if (view) {
-    std::printf("web view on %s%s\n", view->url().c_str(),
+    std::printf("web view on %s%s\n", view.where.c_str(),
                 until_interrupted ? " (Ctrl-C ends the demo)" : "");
   }
   std::printf("\n");

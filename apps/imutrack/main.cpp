@@ -6,9 +6,12 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "allan_command.hpp"
+#if IMUTRACK_WITH_CALIBRATION
 #include "calibrate_command.hpp"
+#endif
 #include "capture_command.hpp"
 #include "cli_values.hpp"
 #include "decode_command.hpp"
@@ -36,6 +39,25 @@ void remove_temporaries_and_end(int signal_number) {
 
 }  // namespace
 
+namespace imutrack {
+
+// The optional features this executable was built without, for --help's last line.
+std::string features_not_built() {
+  const std::pair<bool, const char*> features[] = {
+      {IMUTRACK_WITH_CALIBRATION, "calibrate (IMUTRACK_CALIBRATION=OFF)"},
+      {IMUTRACK_WITH_WEB, "the web view, --http (IMUTRACK_WEB=OFF)"},
+      {IMUTRACK_WITH_MQTT, "MQTT, --mqtt (IMUTRACK_MQTT=OFF)"},
+      {IMUTRACK_WITH_SYSTEMD, "systemd readiness and socket activation (IMUTRACK_SYSTEMD=OFF)"},
+  };
+  std::string missing;
+  for (const auto& [built, what] : features) {
+    if (!built) missing += (missing.empty() ? "" : ", ") + std::string(what);
+  }
+  return missing;
+}
+
+}  // namespace imutrack
+
 int main(int argc, char** argv) {
   std::signal(SIGINT, remove_temporaries_and_end);
   std::signal(SIGTERM, remove_temporaries_and_end);
@@ -54,7 +76,11 @@ int main(int argc, char** argv) {
   actions["demo"] = imutrack::add_demo_command(app);
   actions["watch"] = imutrack::add_watch_command(app);
   actions["allan"] = imutrack::add_allan_command(app);
+#if IMUTRACK_WITH_CALIBRATION
   actions["calibrate"] = imutrack::add_calibrate_command(app);
+#endif
+  if (const std::string missing = imutrack::features_not_built(); !missing.empty())
+    app.footer("Not built in this imutrack: " + missing + ".");
 
   try {
     app.parse(argc, argv);

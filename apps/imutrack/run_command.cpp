@@ -133,12 +133,12 @@ int run_daemon(RunArguments& a) {
   }
   daemon::Daemon& d = *daemon_holder;
   if (view) {
-    d.add_live_sink(*view);
-    spdlog::info("web view on {}", view->url());
+    d.add_live_sink(*view.sink);
+    spdlog::info("web view on {}", view.where);
   }
   if (publisher) {
-    d.add_live_sink(*publisher);
-    spdlog::info("publishing to {} under {}/", a.mqtt.config.url, a.mqtt.config.topic_prefix);
+    d.add_live_sink(*publisher.sink);
+    spdlog::info("publishing to {}", publisher.where);
   }
   g_daemon = &d;
   std::signal(SIGINT, on_stop_signal);

@@ -2,6 +2,7 @@
 
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/option_error.hpp"
+#include "imutrack/web/live_view.hpp"
 #include "number_validators.hpp"
 #include "share_data.hpp"
 
@@ -19,15 +20,17 @@ void add_web_options(CLI::App& cmd, WebOptions& o, const std::string& default_ad
       ->check(positive_number);
 }
 
-std::unique_ptr<web::LiveView> start_web_view(const WebOptions& o) {
-  if (o.http == nullptr || o.http->count() == 0) return nullptr;
+StartedSink start_web_view(const WebOptions& o) {
+  if (o.http == nullptr || o.http->count() == 0) return {};
   web::LiveViewConfig config;
   config.address = o.address.empty() ? o.default_address : o.address;
   config.page_dir = share_data_path("web/page");
   config.three_js_path = IMUTRACK_THREE_JS;
   config.rate_hz = o.rate_hz;
   try {
-    return std::make_unique<web::LiveView>(config);
+    auto view = std::make_unique<web::LiveView>(config);
+    std::string url = view->url();
+    return {std::move(view), std::move(url)};
   } catch (const OptionError& e) {
     // A bad address is refused as before the daemon listens: an error, as one it cannot bind.
     throw IoError(e.spelled([](std::string_view) { return std::string("--http"); }));

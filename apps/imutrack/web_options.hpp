@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "imutrack/web/live_view.hpp"
+#include "started_sink.hpp"
 
 namespace imutrack::cli {
 
@@ -20,6 +20,7 @@ struct WebOptions {
 void add_web_options(CLI::App& cmd, WebOptions& options, const std::string& default_address);
 
 /// The web view the options ask for (nullptr: none). Throws IoError (port in use, files missing).
-std::unique_ptr<web::LiveView> start_web_view(const WebOptions& options);
+/// The web view, when --http was given; where = its URL.
+StartedSink start_web_view(const WebOptions& options);
 
 }  // namespace imutrack::cli

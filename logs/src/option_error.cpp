@@ -15,7 +15,7 @@ bool is_field_name(std::string_view text) {
 }
 
 std::string spell_fields(std::string_view field, std::string_view problem,
-                 const OptionError::Spelling& spell) {
+                         const OptionError::Spelling& spell) {
   std::string text = spell(field) + ": ";
   std::size_t at = 0;
   for (std::size_t open = problem.find('{'); open != std::string_view::npos;

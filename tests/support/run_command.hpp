@@ -22,6 +22,13 @@ CommandResult run_command(const std::string& shell_text);
 /// it (standard output to a file): err holds what the terminal received.
 CommandResult run_imutrack_on_terminal(const std::string& args);
 
+/// Shell text that waits until `path` exists (a pty link, a socket, a file a process writes), at
+/// most timeout_s: the event, not a guess at how long it takes.
+std::string shell_wait_for_file(const std::string& path, double timeout_s = 10);
+/// Shell text that waits until the file at `path` holds `text` (a log line), at most timeout_s.
+std::string shell_wait_for_text(const std::string& path, const std::string& text,
+                                double timeout_s = 10);
+
 /// Starts `imutrack ARGS` (each a whole argument, no shell) in the background, its standard
 /// output and error to `log_path`; returns its pid.
 pid_t start_imutrack(const std::vector<std::string>& args,
