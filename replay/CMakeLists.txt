@@ -3,6 +3,7 @@
 imutrack_library(replay
   src/orientation_error.cpp
   src/replay.cpp
+  src/replay_outputs.cpp
   src/replay_options_check.cpp
   src/batch.cpp
   src/replay_plot.cpp

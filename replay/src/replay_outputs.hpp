@@ -1,0 +1,57 @@
+// The writing stage of a replay: where its estimates go, in order. Each one is resampled, scored
+// (truth_scorer.hpp), drawn, and written: at every sample, at the query times of --at, or on the
+// grid of --rate. finish() completes the outputs, or abandons them when nothing was integrated.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "imutrack/logs/orientation_writer.hpp"
+#include "imutrack/logs/query_times_reader.hpp"
+#include "imutrack/logs/truth_writer.hpp"
+#include "imutrack/replay/replay.hpp"
+#include "imutrack/replay/replay_plot.hpp"
+#include "imutrack/tracker/estimate_resampler.hpp"
+#include "truth_scorer.hpp"
+
+namespace imutrack {
+
+class ReplayOutputs {
+ public:
+  /// Opens the outputs the options name (after the inputs are open: a bad input never truncates
+  /// an output). scorer and queries may be null.
+  ReplayOutputs(const ReplayOptions& options, ReplayReport& report,
+                std::unique_ptr<TruthScorer> scorer, std::unique_ptr<QueryTimesReader> queries);
+
+  /// One estimate, in time order; a refused sample's is skipped. Throws OptionError (rate_hz)
+  /// when the --rate grid outgrows the log.
+  void consume(const Estimate& e, TrackingMode mode);
+
+  /// After the last estimate: query times past it are answered out of range, the outputs are
+  /// completed (or abandoned when nothing was integrated), and the score goes into the report.
+  void finish();
+
+ private:
+  void start(const Estimate& e, TrackingMode mode);
+  void plot_attitude(const Estimate& e);
+  void write_rows(const Estimate& e);
+  /// Grid time k / rate_hz: computed from k, not summed, so the grid does not drift.
+  double grid_time(std::int64_t k) const { return static_cast<double>(k) / options_.rate_hz; }
+
+  const ReplayOptions& options_;
+  ReplayReport& report_;
+  std::unique_ptr<TruthScorer> scorer_;
+  std::unique_ptr<QueryTimesReader> queries_;
+  std::unique_ptr<OrientationWriter> writer_;
+  std::unique_ptr<TruthWriter> truth_out_;
+  std::unique_ptr<ReplayPlot> plot_;
+  EstimateResampler resampler_;
+  double query_t_ = 0.0;
+  bool query_pending_ = false;
+  const bool gridded_;  ///< --rate
+  std::int64_t grid_k_ = 0;
+  bool first_ = true;
+  std::uint64_t consumed_ = 0;  ///< estimates
+};
+
+}  // namespace imutrack
