@@ -44,16 +44,73 @@ void on_interrupt(int) {
   g_interrupted.store(true);
 }
 
-// Runs the command as its arguments say; the options above only fill them in.
-int run_demo(DemoArguments& a) {
-  spdlog::set_level(spdlog::level::warn);
+// The recording from --start on, to play.
+std::vector<ImuSample> samples_to_play(const DemoArguments& a) {
   std::vector<ImuSample> samples;
   SampleLogReader reader(a.from);
   for (ImuSample s; reader.next(s);) {
     if (s.t_s >= a.start_s) samples.push_back(s);
   }
   if (samples.size() < 2) throw cli::UsageError("--start: " + a.from + " ends before that");
+  return samples;
+}
 
+// One estimate as a line: time, the daemon's measured rate ("--" until its first whole second),
+// roll, pitch, yaw, bias and status.
+void print_estimate(const daemon::EstimateMessage& att, double rate_hz) {
+  char rate[16];
+  if (rate_hz > 0) {
+    std::snprintf(rate, sizeof rate, "%6.1f", rate_hz);
+  } else {
+    std::snprintf(rate, sizeof rate, "    --");
+  }
+  const Eigen::Vector3d bias_deg_s = att.bias_rad_s * cli::kDegPerRad;
+  std::printf(
+      "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %6.3f %6.3f "
+      "%6.3f deg/s  status %s\n",
+      att.time_s, rate, att.roll_deg, att.pitch_deg, att.yaw_deg, bias_deg_s.x(), bias_deg_s.y(),
+      bias_deg_s.z(), status_names(att.status).c_str());
+  std::fflush(stdout);
+}
+
+// A client of the daemon, as any program would be: watches at 4 Hz and asks for the device once
+// a second (for its rate), until `seconds` (or ^C). Returns the exit status: 1 if no estimate came.
+int watch_the_daemon(const std::string& address, double seconds, bool until_interrupted) {
+  daemon::ProtocolClient client(address);
+  client.send("?WATCH={\"enable\":true,\"rate\":4};\n");
+  double rate_hz = 0.0, next_device_poll = 0.0;
+  int shown = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (g_interrupted.load() || (!until_interrupted && elapsed >= seconds)) break;
+    if (elapsed >= next_device_poll) {
+      client.send("?DEVICE;\n");
+      next_device_poll = elapsed + 1.0;
+    }
+    const std::string line = client.line(0.2);
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("class") && j["class"] == "DEVICE") {
+      const double rate = daemon::number_field(j, "rate_hz");
+      rate_hz = std::isnan(rate) ? 0.0 : rate;
+    }
+    if (const auto att = daemon::read_estimate_message(j)) {
+      print_estimate(*att, rate_hz);
+      ++shown;
+    }
+  }
+  if (shown > 0) return 0;
+  std::fprintf(stderr, "imutrack demo: no estimate arrived\n");
+  return 1;
+}
+
+// Runs the command as its arguments say; the options above only fill them in: an emulated IMU on
+// a pty, the daemon on it, and a client of the daemon printing what it gets.
+int run_demo(DemoArguments& a) {
+  spdlog::set_level(spdlog::level::warn);
+  std::vector<ImuSample> samples = samples_to_play(a);
   const auto dir =
       std::filesystem::temp_directory_path() / ("imutrack-demo-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -95,49 +152,7 @@ int run_demo(DemoArguments& a) {
 
   int status = 0;
   try {
-    daemon::ProtocolClient client(d.listen_address());
-    client.send("?WATCH={\"enable\":true,\"rate\":4};\n");
-    double rate_hz = 0.0;
-    int shown = 0;
-    const auto start = std::chrono::steady_clock::now();
-    double next_device_poll = 0.0;
-    for (;;) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (g_interrupted.load() || (!until_interrupted && elapsed >= a.seconds)) break;
-      if (elapsed >= next_device_poll) {
-        client.send("?DEVICE;\n");
-        next_device_poll = elapsed + 1.0;
-      }
-      const std::string line = client.line(0.2);
-      if (line.empty()) continue;
-      const auto j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_object() && j.contains("class") && j["class"] == "DEVICE") {
-        const double rate = daemon::number_field(j, "rate_hz");
-        rate_hz = std::isnan(rate) ? 0.0 : rate;
-      }
-      const std::optional<daemon::EstimateMessage> att = daemon::read_estimate_message(j);
-      if (!att) continue;
-      // The daemon measures its rate over whole seconds: "--" until the first one is done.
-      char rate[16];
-      if (rate_hz > 0) {
-        std::snprintf(rate, sizeof rate, "%6.1f", rate_hz);
-      } else {
-        std::snprintf(rate, sizeof rate, "    --");
-      }
-      const Eigen::Vector3d bias_deg_s = att->bias_rad_s * cli::kDegPerRad;
-      std::printf(
-          "t %7.2f s  %s Hz  roll %7.2f  pitch %7.2f  yaw %7.2f deg  bias %6.3f %6.3f "
-          "%6.3f deg/s  status %s\n",
-          att->time_s, rate, att->roll_deg, att->pitch_deg, att->yaw_deg, bias_deg_s.x(),
-          bias_deg_s.y(), bias_deg_s.z(), status_names(att->status).c_str());
-      std::fflush(stdout);
-      ++shown;
-    }
-    if (shown == 0) {
-      std::fprintf(stderr, "imutrack demo: no estimate arrived\n");
-      status = 1;
-    }
+    status = watch_the_daemon(d.listen_address(), a.seconds, until_interrupted);
   } catch (const IoError& e) {
     std::fprintf(stderr, "imutrack demo: %s\n", e.what());
     status = 1;

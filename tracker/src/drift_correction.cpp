@@ -171,7 +171,6 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
   const double psi = small_angle_atan2(m.x(), m.y());
   auto& s = state_;
   s.heading_error_rad = psi;
-  const auto& c = coefficients_;
   if (!s.mag_reference_valid) {
     s.mag_norm_reference = norm;
     s.mag_sin_dip_reference = sin_dip;
@@ -179,21 +178,36 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     // The first heading (align_heading) comes from a single reading: the filter starts as if
     // from one second's worth of field (variance r), so that the heading is the mean of the
     // readings so far until it settles at r / τ_m.
-    s.heading_variance_rad2 = c.heading_noise_density;
+    s.heading_variance_rad2 = coefficients_.heading_noise_density;
   }
-  // Prediction. A gyro reading (1 + ŝ) times the true rate has turned the estimate by ŝ θ too
-  // far about the vertical over a block that turned it by θ, which moves the field's heading ψ
-  // by h ŝ, h = −θ (ψ is measured from +y towards +x, against the turn): that is what ψ should
-  // show now, and the correction turns it back whatever the field does. The heading's error e
-  // and ŝ evolve as e ← e + h ŝ, ŝ ← ŝ: P ← F P Fᵀ + Q with F = [1 h; 0 1].
+  const double expected_psi = predict_heading(body_to_world, gyro_mean, dt);
+  // A rejected block is corrected by what the scale error explains alone.
+  if (!field_usable(norm, sin_dip, gyro_mean, dt, events)) return {0, 0, expected_psi};
+  return {0, 0, update_heading(psi, expected_psi, dt)};
+}
+
+double DriftCorrection::predict_heading(const Eigen::Matrix3d& body_to_world,
+                                        const Eigen::Vector3d& gyro_mean, double dt) {
+  // A gyro reading (1 + ŝ) times the true rate has turned the estimate by ŝ θ too far about the
+  // vertical over a block that turned it by θ, which moves the field's heading ψ by h ŝ, h = −θ
+  // (ψ is measured from +y towards +x, against the turn): that is what ψ should show now, and
+  // the correction turns it back whatever the field does. The heading's error e and ŝ evolve as
+  // e ← e + h ŝ, ŝ ← ŝ: P ← F P Fᵀ + Q with F = [1 h; 0 1].
+  auto& s = state_;
   const double h = -(body_to_world(2, 0) * gyro_mean.x() + body_to_world(2, 1) * gyro_mean.y() +
                      body_to_world(2, 2) * gyro_mean.z()) *
                    dt;  // rad: −θ, θ = (R ω)_z dt the angle turned about the vertical (eq. 2.4)
   const double expected_psi = h * s.heading_scale_error;
-  s.heading_variance_rad2 +=
-      h * (2 * s.heading_scale_covariance + h * s.heading_scale_variance) + c.heading_walk(dt);
+  s.heading_variance_rad2 += h * (2 * s.heading_scale_covariance + h * s.heading_scale_variance) +
+                             coefficients_.heading_walk(dt);
   s.heading_scale_covariance += h * s.heading_scale_variance;
-  const Eigen::Vector3d held(0, 0, expected_psi);  // what a rejected block is corrected by
+  return expected_psi;
+}
+
+bool DriftCorrection::field_usable(double norm, double sin_dip, const Eigen::Vector3d& gyro_mean,
+                                   double dt, std::uint32_t& events) {
+  auto& s = state_;
+  const auto& c = coefficients_;
   // The tests see the norm and dip low-passed over tau_mag_test_s: the noise of single
   // readings (and the scatter a lagging magnetometer shows while turning fast) averages out, a
   // disturbance lasts.
@@ -208,24 +222,10 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
   if (!agrees_with(s.mag_norm_reference, s.mag_sin_dip_reference, s.mag_norm_lowpass,
                    s.mag_sin_dip_lowpass)) {
     s.mag_undisturbed_s = 0;
-    // A field that differs from the reference but agrees with itself while the sensor turns (so
-    // that a magnet carried along, whose field's norm changes as the sensor turns, cannot pass)
-    // is the field here now: the sensor has moved. Checked against a candidate learned like the
-    // reference.
-    if (agrees_with(s.mag_candidate_norm, s.mag_candidate_sin_dip, s.mag_norm_lowpass,
-                    s.mag_sin_dip_lowpass)) {
-      if (gyro_mean.squaredNorm() > rest_gyro2_) s.mag_candidate_s += dt;
-      s.mag_candidate_norm += c.mag_reference_gain * (norm - s.mag_candidate_norm);
-      s.mag_candidate_sin_dip += c.mag_reference_gain * (sin_dip - s.mag_candidate_sin_dip);
-    } else {
-      s.mag_candidate_norm = norm;
-      s.mag_candidate_sin_dip = sin_dip;
-      s.mag_candidate_s = 0;
-    }
-    if (s.mag_candidate_s < params_.mag_reject_max_s) {
+    if (!field_moved_here(norm, sin_dip, gyro_mean, dt)) {
       s.mag_rejected_s += dt;
       s.flags |= kStatusMagRejected;
-      return held;
+      return false;
     }
     s.mag_norm_reference = s.mag_candidate_norm;
     s.mag_sin_dip_reference = s.mag_candidate_sin_dip;
@@ -237,16 +237,42 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
     s.mag_undisturbed_s += dt;
     s.mag_rejected_s += dt;
     s.flags |= kStatusMagRejected;
-    return held;
+    return false;
   }
   s.mag_rejected_s = 0;
   s.mag_candidate_s = 0;
   const double k_ref = c.mag_reference_gain;
   s.mag_norm_reference += k_ref * (norm - s.mag_norm_reference);
   s.mag_sin_dip_reference += k_ref * (sin_dip - s.mag_sin_dip_reference);
-  // Update, with the field's disagreement beyond what the scale error explains.
+  return true;
+}
+
+bool DriftCorrection::field_moved_here(double norm, double sin_dip,
+                                       const Eigen::Vector3d& gyro_mean, double dt) {
+  // A field that differs from the reference but agrees with itself while the sensor turns (so
+  // that a magnet carried along, whose field's norm changes as the sensor turns, cannot pass)
+  // is the field here now: the sensor has moved. Checked against a candidate learned like the
+  // reference.
+  auto& s = state_;
+  const double k = coefficients_.mag_reference_gain;
+  if (agrees_with(s.mag_candidate_norm, s.mag_candidate_sin_dip, s.mag_norm_lowpass,
+                  s.mag_sin_dip_lowpass)) {
+    if (gyro_mean.squaredNorm() > rest_gyro2_) s.mag_candidate_s += dt;
+    s.mag_candidate_norm += k * (norm - s.mag_candidate_norm);
+    s.mag_candidate_sin_dip += k * (sin_dip - s.mag_candidate_sin_dip);
+  } else {
+    s.mag_candidate_norm = norm;
+    s.mag_candidate_sin_dip = sin_dip;
+    s.mag_candidate_s = 0;
+  }
+  return s.mag_candidate_s >= params_.mag_reject_max_s;
+}
+
+double DriftCorrection::update_heading(double psi, double expected_psi, double dt) {
+  // The field's disagreement beyond what the scale error explains updates both states.
+  auto& s = state_;
   const double innovation = psi - expected_psi;
-  const double k = c.heading_gain(s.heading_variance_rad2, dt);
+  const double k = coefficients_.heading_gain(s.heading_variance_rad2, dt);
   // (0 / 0 only with tau_mag_s = 0, a heading taken whole from every reading, not turning)
   const double k_scale =
       s.heading_variance_rad2 > 0 ? k * s.heading_scale_covariance / s.heading_variance_rad2 : 0.0;
@@ -256,7 +282,7 @@ Eigen::Vector3d DriftCorrection::mag_correction(const Eigen::Matrix3d& body_to_w
   s.heading_scale_variance -= k_scale * s.heading_scale_covariance;
   s.heading_scale_covariance *= 1 - k;
   s.heading_variance_rad2 *= 1 - k;
-  return Eigen::Vector3d(0, 0, expected_psi + k * innovation);
+  return expected_psi + k * innovation;
 }
 
 bool DriftCorrection::agrees_with(double norm_reference, double sin_dip_reference, double norm,

@@ -204,6 +204,20 @@ class DriftCorrection {
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
                                  const Eigen::Vector3d& gyro_mean, double dt,
                                  std::uint32_t& events);
+  /// The heading filter's prediction over a block that turned by gyro_mean dt: returns the
+  /// heading ψ the learned scale error makes the field show, rad.
+  double predict_heading(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& gyro_mean,
+                         double dt);
+  /// Whether the block's field (norm, sine of its dip) may correct the heading: it agrees with the
+  /// reference, and has for mag_undisturbed_min_s after a disturbance, or it has become the
+  /// reference (events gets kStatusMagReferenceReset). Learns the reference from it; sets
+  /// kStatusMagRejected when not.
+  bool field_usable(double norm, double sin_dip, const Eigen::Vector3d& gyro_mean, double dt,
+                    std::uint32_t& events);
+  /// A field unlike the reference has agreed with itself for mag_reject_max_s of turning.
+  bool field_moved_here(double norm, double sin_dip, const Eigen::Vector3d& gyro_mean, double dt);
+  /// The heading filter's update with the field's heading psi (rad); returns the correction, rad.
+  double update_heading(double psi, double expected_psi, double dt);
   /// A field of this norm and dip's sine is within the rejection limits of the reference given.
   bool agrees_with(double norm_reference, double sin_dip_reference, double norm,
                    double sin_dip) const;
