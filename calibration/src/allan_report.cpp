@@ -163,90 +163,114 @@ KalibrNoiseModel kalibr_imu_yaml(const RestLogAllan& allan, const std::string& s
   return model;
 }
 
-std::string allan_svg(const std::vector<AllanAxis>& axes, const std::string& title) {
-  const char* colours[] = {"#d62728", "#2ca02c", "#1f77b4", "#ff7f0e", "#9467bd", "#8c564b"};
-  double tmin = 1e300, tmax = 0, amin = 1e300, amax = 0;
-  for (const auto& a : axes) {
-    for (std::size_t i = 0; i < a.curve.tau_s.size(); ++i) {
-      tmin = std::min(tmin, a.curve.tau_s[i]), tmax = std::max(tmax, a.curve.tau_s[i]);
-      if (a.curve.adev[i] > 0)
-        amin = std::min(amin, a.curve.adev[i]), amax = std::max(amax, a.curve.adev[i]);
+namespace {
+
+constexpr const char* kAxisColours[] = {"#d62728", "#2ca02c", "#1f77b4",
+                                        "#ff7f0e", "#9467bd", "#8c564b"};
+
+// The log-log plot's frame: the decades the curves span and the canvas, px.
+struct AllanFrame {
+  static constexpr double W = 820, H = 520, L = 90, R = 170, T = 40, B = 60;
+  double lx0, lx1, ly0, ly1;  ///< log10 of the τ and deviation ranges, whole decades
+
+  explicit AllanFrame(const std::vector<AllanAxis>& axes) {
+    double tmin = 1e300, tmax = 0, amin = 1e300, amax = 0;
+    for (const auto& a : axes) {
+      for (std::size_t i = 0; i < a.curve.tau_s.size(); ++i) {
+        tmin = std::min(tmin, a.curve.tau_s[i]), tmax = std::max(tmax, a.curve.tau_s[i]);
+        if (a.curve.adev[i] > 0)
+          amin = std::min(amin, a.curve.adev[i]), amax = std::max(amax, a.curve.adev[i]);
+      }
     }
+    lx0 = std::floor(std::log10(tmin)), lx1 = std::ceil(std::log10(tmax));
+    ly0 = std::floor(std::log10(amin)), ly1 = std::ceil(std::log10(amax));
   }
-  const double lx0 = std::floor(std::log10(tmin)), lx1 = std::ceil(std::log10(tmax));
-  const double ly0 = std::floor(std::log10(amin)), ly1 = std::ceil(std::log10(amax));
-  constexpr double W = 820, H = 520, L = 90, R = 170, T = 40, B = 60;
-  const auto px = [&](double tau) {
-    return L + (std::log10(tau) - lx0) / (lx1 - lx0) * (W - L - R);
-  };
-  const auto py = [&](double v) {
-    return H - B - (std::log10(v) - ly0) / (ly1 - ly0) * (H - T - B);
-  };
+  double px(double tau) const { return L + (std::log10(tau) - lx0) / (lx1 - lx0) * (W - L - R); }
+  double py(double v) const { return H - B - (std::log10(v) - ly0) / (ly1 - ly0) * (H - T - B); }
+};
+
+// The decades' grid lines with their labels, and the axes' names.
+std::string allan_grid(const AllanFrame& f) {
+  using F = AllanFrame;
   char buf[256];
-  std::string s =
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"820\" height=\"520\" "
-      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" "
-      "height=\"100%\" fill=\"white\"/>\n";
-  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"24\" font-size=\"15\">%s</text>\n", L,
-                title.c_str());
-  s += buf;
-  for (double d = lx0; d <= lx1; ++d) {
+  std::string s;
+  for (double d = f.lx0; d <= f.lx1; ++d) {
     std::snprintf(buf, sizeof buf,
                   "<line x1=\"%.1f\" y1=\"%g\" x2=\"%.1f\" y2=\"%g\" stroke=\"#ddd\"/><text "
                   "x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">1e%g</text>\n",
-                  px(std::pow(10, d)), T, px(std::pow(10, d)), H - B, px(std::pow(10, d)),
-                  H - B + 18, d);
+                  f.px(std::pow(10, d)), F::T, f.px(std::pow(10, d)), F::H - F::B,
+                  f.px(std::pow(10, d)), F::H - F::B + 18, d);
     s += buf;
   }
-  for (double d = ly0; d <= ly1; ++d) {
+  for (double d = f.ly0; d <= f.ly1; ++d) {
     std::snprintf(buf, sizeof buf,
                   "<line x1=\"%g\" y1=\"%.1f\" x2=\"%g\" y2=\"%.1f\" stroke=\"#ddd\"/><text "
                   "x=\"%g\" y=\"%.1f\" text-anchor=\"end\">1e%g</text>\n",
-                  L, py(std::pow(10, d)), W - R, py(std::pow(10, d)), L - 6,
-                  py(std::pow(10, d)) + 4, d);
+                  F::L, f.py(std::pow(10, d)), F::W - F::R, f.py(std::pow(10, d)), F::L - 6,
+                  f.py(std::pow(10, d)) + 4, d);
     s += buf;
   }
   std::snprintf(buf, sizeof buf,
                 "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">τ (s)</text><text x=\"20\" "
                 "y=\"%g\" transform=\"rotate(-90 20 %g)\" text-anchor=\"middle\">Allan deviation "
                 "(rad/s; m/s²)</text>\n",
-                (L + W - R) / 2, H - 16, (T + H - B) / 2, (T + H - B) / 2);
-  s += buf;
-  for (std::size_t k = 0; k < axes.size(); ++k) {
-    const auto& a = axes[k];
-    s += std::string("<polyline fill=\"none\" stroke=\"") + colours[k % 6] + "\" points=\"";
-    for (std::size_t i = 0; i < a.curve.tau_s.size(); ++i) {
-      if (a.curve.adev[i] <= 0) continue;
-      std::snprintf(buf, sizeof buf, "%.1f,%.1f ", px(a.curve.tau_s[i]), py(a.curve.adev[i]));
-      s += buf;
-    }
-    s += "\"/>\n";
-    const auto dashed = [&](double a0, double exponent, double scale) {
-      // σ = scale · τ^exponent across the plot
-      const double t0 = std::pow(10, lx0), t1 = std::pow(10, lx1);
-      std::snprintf(buf, sizeof buf,
-                    "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                    "stroke-dasharray=\"5,4\" opacity=\"0.6\"/>\n",
-                    px(t0), py(scale * std::pow(t0, exponent)), px(t1),
-                    py(scale * std::pow(t1, exponent)), colours[k % 6]);
-      (void)a0;
-      s += buf;
-    };
-    if (std::isfinite(a.noise.angle_random_walk)) dashed(0, -0.5, a.noise.angle_random_walk);
-    if (std::isfinite(a.noise.rate_random_walk))
-      dashed(0, 0.5, a.noise.rate_random_walk / std::sqrt(3.0));
-    std::snprintf(
-        buf, sizeof buf,
-        "<line x1=\"%g\" y1=\"%zu\" x2=\"%g\" y2=\"%zu\" stroke=\"%s\" stroke-width=\"2\"/>"
-        "<text x=\"%g\" y=\"%zu\">%s</text>\n",
-        W - R + 15, 64 + 20 * k, W - R + 40, 64 + 20 * k, colours[k % 6], W - R + 46, 68 + 20 * k,
-        a.name.c_str());
+                (F::L + F::W - F::R) / 2, F::H - 16, (F::T + F::H - F::B) / 2,
+                (F::T + F::H - F::B) / 2);
+  return s + buf;
+}
+
+// One axis: its curve, the fitted slopes dashed (σ = N τ^−½, σ = K/√3 τ^½), its legend entry.
+std::string allan_axis(const AllanFrame& f, const AllanAxis& a, std::size_t k) {
+  using F = AllanFrame;
+  const char* colour = kAxisColours[k % 6];
+  char buf[256];
+  std::string s = std::string("<polyline fill=\"none\" stroke=\"") + colour + "\" points=\"";
+  for (std::size_t i = 0; i < a.curve.tau_s.size(); ++i) {
+    if (a.curve.adev[i] <= 0) continue;
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f ", f.px(a.curve.tau_s[i]), f.py(a.curve.adev[i]));
     s += buf;
   }
+  s += "\"/>\n";
+  const auto dashed = [&](double exponent, double scale) {
+    const double t0 = std::pow(10, f.lx0), t1 = std::pow(10, f.lx1);
+    std::snprintf(buf, sizeof buf,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                  "stroke-dasharray=\"5,4\" opacity=\"0.6\"/>\n",
+                  f.px(t0), f.py(scale * std::pow(t0, exponent)), f.px(t1),
+                  f.py(scale * std::pow(t1, exponent)), colour);
+    s += buf;
+  };
+  if (std::isfinite(a.noise.angle_random_walk)) dashed(-0.5, a.noise.angle_random_walk);
+  if (std::isfinite(a.noise.rate_random_walk))
+    dashed(0.5, a.noise.rate_random_walk / std::sqrt(3.0));
+  std::snprintf(buf, sizeof buf,
+                "<line x1=\"%g\" y1=\"%zu\" x2=\"%g\" y2=\"%zu\" stroke=\"%s\" "
+                "stroke-width=\"2\"/><text x=\"%g\" y=\"%zu\">%s</text>\n",
+                F::W - F::R + 15, 64 + 20 * k, F::W - F::R + 40, 64 + 20 * k, colour,
+                F::W - F::R + 46, 68 + 20 * k, a.name.c_str());
+  return s + buf;
+}
+
+}  // namespace
+
+std::string allan_svg(const std::vector<AllanAxis>& axes, const std::string& title) {
+  using F = AllanFrame;
+  const AllanFrame frame(axes);
+  char buf[256];
+  std::string s =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"820\" height=\"520\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" "
+      "height=\"100%\" fill=\"white\"/>\n";
+  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"24\" font-size=\"15\">%s</text>\n", F::L,
+                title.c_str());
+  s += buf;
+  s += allan_grid(frame);
+  for (std::size_t k = 0; k < axes.size(); ++k) s += allan_axis(frame, axes[k], k);
   // The note in the legend's column, a line at a time, so it stays inside the canvas.
   const char* note[] = {"dashed: the fitted", "slopes −½ (N)", "and +½ (K)"};
   for (std::size_t line = 0; line < std::size(note); ++line) {
-    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" fill=\"#555\">%s</text>\n", W - R + 15,
+    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" fill=\"#555\">%s</text>\n",
+                  F::W - F::R + 15,
                   74 + 20.0 * static_cast<double>(axes.size()) + 16.0 * static_cast<double>(line),
                   note[line]);
     s += buf;
