@@ -27,17 +27,18 @@ struct WindowMeanResidual {
 
 }  // namespace
 
-GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) {
-  GyroBiasFit fit;
-  fit.samples = samples.size();
-  if (samples.size() < 20) {
-    fit.warnings.push_back("only " + std::to_string(samples.size()) + " samples at rest");
-    return fit;
-  }
-  // Window means and the spread within each window.
+namespace {
+
+// The rest cut into windows of kWindowS: each one's mean rate and sample count, and the spread of
+// the rates within it per axis (windows of fewer than 4 samples are left out).
+struct RestWindows {
   std::vector<Eigen::Vector3d> means;
   std::vector<std::size_t> counts;
   std::vector<double> spreads[3];
+};
+
+RestWindows rest_windows(const std::vector<ImuSample>& samples) {
+  RestWindows w;
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
@@ -48,31 +49,29 @@ GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) 
     }
     const auto n = static_cast<double>(j - i);
     if (j - i >= 4) {
-      means.push_back(sum / n);
-      counts.push_back(j - i);
+      w.means.push_back(sum / n);
+      w.counts.push_back(j - i);
       const Eigen::Vector3d var = (sum2 / n - (sum / n).cwiseProduct(sum / n)) * (n / (n - 1));
-      for (int k = 0; k < 3; ++k) spreads[k].push_back(std::sqrt(std::max(var[k], 0.0)));
+      for (int k = 0; k < 3; ++k) w.spreads[k].push_back(std::sqrt(std::max(var[k], 0.0)));
     }
     i = j;
   }
-  if (means.size() < 3) {
-    fit.warnings.push_back("too short: fewer than 3 windows of 0.1 s");
-    return fit;
-  }
-  // The sensor's noise: the median spread within windows (a bump moves only a few windows).
-  for (int k = 0; k < 3; ++k) fit.noise_stddev_rad_s[k] = std::max(median(spreads[k]), 1e-12);
-  fit.noise_density_rad_s_sqrt_hz = fit.noise_stddev_rad_s * std::sqrt(tau0_s);
+  return w;
+}
 
+// The bias that fits the window means under a Cauchy loss (a bump in the rest moves few windows),
+// with its standard error; warnings when the solve or the covariance failed.
+void solve_bias(const RestWindows& w, GyroBiasFit& fit) {
   double bias[3] = {0, 0, 0};
-  for (const auto& m : means) {
-    for (int k = 0; k < 3; ++k) bias[k] += m[k] / static_cast<double>(means.size());
+  for (const auto& m : w.means) {
+    for (int k = 0; k < 3; ++k) bias[k] += m[k] / static_cast<double>(w.means.size());
   }
   ceres::Problem problem;
-  for (std::size_t w = 0; w < means.size(); ++w) {
+  for (std::size_t i = 0; i < w.means.size(); ++i) {
     const Eigen::Vector3d inverse_error =
-        fit.noise_stddev_rad_s.cwiseInverse() * std::sqrt(static_cast<double>(counts[w]));
+        fit.noise_stddev_rad_s.cwiseInverse() * std::sqrt(static_cast<double>(w.counts[i]));
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowMeanResidual, 3, 3>(
-                                 new WindowMeanResidual{means[w], inverse_error}),
+                                 new WindowMeanResidual{w.means[i], inverse_error}),
                              new ceres::CauchyLoss(kCauchyScale), bias);
   }
   ceres::Solver::Options options;
@@ -83,7 +82,6 @@ GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) 
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) fit.warnings.push_back("the fit did not converge");
   fit.bias_rad_s = Eigen::Vector3d(bias[0], bias[1], bias[2]);
-  fit.windows = means.size();
 
   ceres::Covariance::Options covariance_options;
   ceres::Covariance covariance(covariance_options);
@@ -94,9 +92,13 @@ GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) 
   } else {
     fit.warnings.push_back("the standard error could not be computed");
   }
-  for (std::size_t w = 0; w < means.size(); ++w) {
-    const Eigen::Vector3d r = (means[w] - fit.bias_rad_s).cwiseQuotient(fit.noise_stddev_rad_s) *
-                              std::sqrt(static_cast<double>(counts[w]));
+}
+
+// Windows the fit sets aside (beyond the Cauchy scale): a rest that is not static shows there.
+void count_downweighted(const RestWindows& w, GyroBiasFit& fit) {
+  for (std::size_t i = 0; i < w.means.size(); ++i) {
+    const Eigen::Vector3d r = (w.means[i] - fit.bias_rad_s).cwiseQuotient(fit.noise_stddev_rad_s) *
+                              std::sqrt(static_cast<double>(w.counts[i]));
     if (r.cwiseAbs().maxCoeff() > kCauchyScale) ++fit.windows_downweighted;
   }
   if (fit.windows_downweighted * 5 > fit.windows) {
@@ -104,6 +106,29 @@ GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) 
                            std::to_string(fit.windows) +
                            " windows are far from the fit: the data is not static enough to trust");
   }
+}
+
+}  // namespace
+
+GyroBiasFit fit_gyro_bias(const std::vector<ImuSample>& samples, double tau0_s) {
+  GyroBiasFit fit;
+  fit.samples = samples.size();
+  if (samples.size() < 20) {
+    fit.warnings.push_back("only " + std::to_string(samples.size()) + " samples at rest");
+    return fit;
+  }
+  const RestWindows windows = rest_windows(samples);
+  if (windows.means.size() < 3) {
+    fit.warnings.push_back("too short: fewer than 3 windows of 0.1 s");
+    return fit;
+  }
+  // The sensor's noise: the median spread within windows (a bump moves only a few windows).
+  for (int k = 0; k < 3; ++k)
+    fit.noise_stddev_rad_s[k] = std::max(median(windows.spreads[k]), 1e-12);
+  fit.noise_density_rad_s_sqrt_hz = fit.noise_stddev_rad_s * std::sqrt(tau0_s);
+  solve_bias(windows, fit);
+  fit.windows = windows.means.size();
+  count_downweighted(windows, fit);
   if (samples.back().t_s - samples.front().t_s < 10.0) {
     fit.warnings.push_back("less than 10 s at rest: record longer for a precise bias");
   }
