@@ -5,6 +5,11 @@ cmake_minimum_required(VERSION 3.25)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of a Release build (C++)")
 set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of a Release build (C)")
 project(imutrack VERSION 0.2.0 LANGUAGES CXX)
+if(CMAKE_CXX_FLAGS_RELEASE MATCHES "-O3")
+  message(WARNING "CMAKE_CXX_FLAGS_RELEASE is \"${CMAKE_CXX_FLAGS_RELEASE}\": GCC 12.2 miscompiles "
+                  "Eigen at -O3 with AVX-512 and the tests run at -O2 (a build folder whose cache "
+                  "holds CMake's default: -DCMAKE_CXX_FLAGS_RELEASE=\"-O2 -DNDEBUG\")")
+endif()
 
 # One library per top-level folder, each depending only downwards (docs/README.md has the tour):
 #   tracker (Eigen only)  <-  logs (zlib)  <-  drivers (libserialport)  <-  replay, daemon
