@@ -110,6 +110,9 @@ TEST(StateFile, ADamagedFileIsRefusedByTheFieldItLacks) {
             std::string::npos);
   EXPECT_NE(refusal("\"protocol\": \"mip\"", "\"protocol\": 3").find("protocol: expected a string"),
             std::string::npos);
+  EXPECT_NE(
+      refusal("\"samples\": 1234", "\"samples\": -1").find("samples: expected a whole number"),
+      std::string::npos);
   EXPECT_NE(refusal("{", "[").find("bad.json"), std::string::npos);
 }
 

@@ -113,7 +113,10 @@ SavedState read_state_file(const std::string& path) {
   s.saved_utc = text(path, j, "saved");
   s.device = text(path, j, "device");
   s.protocol = text(path, j, "protocol");
-  s.samples = static_cast<std::uint64_t>(number(path, j, "", "samples"));
+  s.samples = field(
+                  path, j, "", "samples", [](const Json& v) { return v.is_number_unsigned(); },
+                  "a whole number of 0 or more")
+                  .get<std::uint64_t>();
   const Json& c = field(
       path, j, "", "calibration", [](const Json& v) { return v.is_object(); }, "an object");
   s.calibration_bias_rad_s = vector3(path, c, "calibration.", "gyro_bias_rad_s");
