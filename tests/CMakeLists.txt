@@ -3,12 +3,15 @@ include(GoogleTest)
 
 # One test binary per library, its tests labelled: `unit` (the library's own, in memory, and a
 # few runs of the executable), `e2e` (daemons, sockets and the command line end to end).
-# ctest -L unit runs the first kind alone.
+# ctest -L unit runs the first kind alone. Each test has at most imutrack_test_timeout_s seconds (the slowest
+# takes about 15 under the sanitizers): one that hangs fails by name instead of holding the run.
+set(imutrack_test_timeout_s 300)
 function(imutrack_test_binary name label)
   add_executable(${name}_tests ${ARGN})
   target_link_libraries(${name}_tests PRIVATE imutrack_test_support GTest::gtest_main)
   add_dependencies(${name}_tests imutrack)
-  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${label} TIMEOUT ${imutrack_test_timeout_s})
 endfunction()
 
 imutrack_test_binary(tracker unit
@@ -108,7 +111,8 @@ if(IMUTRACK_SANITIZE MATCHES "address")
   set(serial_tests_preload "${asan_runtime}:${serial_tests_preload}")
 endif()
 gtest_discover_tests(imutrack_serial_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}" LABELS e2e)
+  PROPERTIES ENVIRONMENT "LD_PRELOAD=${serial_tests_preload}" LABELS e2e
+             TIMEOUT ${imutrack_test_timeout_s})
 
 # The tracker built from another project with nothing but Eigen (the standalone project's own
 # configure finds Eigen, and nothing else of imutrack's top level exists there), then run.

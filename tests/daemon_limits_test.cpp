@@ -188,7 +188,7 @@ TEST(DaemonClients, RunningOutOfDescriptorsNeitherSpinsNorStopsTheDaemon) {
                              " run --device /dev/imutrack-absent --protocol mip --listen " +
                              socket + " 2>" + dir.file("run.err") + " & echo $! >" +
                              dir.file("pid");
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(testing::run_command(script).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const pid_t pid = std::stoi(testing::read_file(dir.file("pid")));
   std::vector<std::unique_ptr<ProtocolClient>> clients;
@@ -222,7 +222,7 @@ TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
                             " --protocol mip --listen unix:" + dir.file("first.sock") + " 2>" +
                             dir.file("first.err") + " & echo $! >" + dir.file("first.pid") + "; " +
                             testing::shell_wait_for_file(dir.file("first.sock"));
-  ASSERT_EQ(std::system(start.c_str()), 0);
+  ASSERT_EQ(testing::run_command(start).exit_code, 0);
   const auto second = testing::run_imutrack(
       "run --device " + link + " --protocol mip --listen unix:" + dir.file("second.sock"));
   const pid_t first_pid = std::stoi(testing::read_file(dir.file("first.pid")));

@@ -458,7 +458,7 @@ TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
       " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) + bin + " run --config " +
       config + " 2>" + dir.file("run.err") +
       " & D=$!; sleep 1.2; kill -TERM $D; wait $D; S=$?; kill $E; wait $E; exit $S";
-  ASSERT_EQ(std::system(script.c_str()), 0) << testing::read_file(dir.file("run.err"));
+  ASSERT_EQ(testing::run_command(script).exit_code, 0) << testing::read_file(dir.file("run.err"));
   // Every row whole and readable, in order.
   SampleLogReader reader(record);
   ImuSample s;
@@ -557,7 +557,7 @@ TEST(DaemonCli, ConfigFilesAreCheckedAndTheExampleParses) {
       " --listen 127.0.0.1:0 --record '' --capture '' --state-file '' --device "
       "/dev/imutrack-absent 2>" +
       err + " & D=$!; " + testing::shell_wait_for_text(err, "retrying") + "kill -TERM $D; wait $D";
-  EXPECT_EQ(std::system(script.c_str()), 0);  // SIGTERM: a clean exit 0
+  EXPECT_EQ(testing::run_command(script).exit_code, 0);  // SIGTERM: a clean exit 0
   const std::string log = testing::read_file(err);
   EXPECT_NE(log.find("/dev/imutrack-absent: no such serial port"), std::string::npos) << log;
   EXPECT_NE(log.find("retrying"), std::string::npos) << log;

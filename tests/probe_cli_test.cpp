@@ -36,7 +36,7 @@ TEST(ProbeCli, FindsEveryProtocolAndItsRateOnAnEmulatedDevice) {
                                " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) +
                                bin + " probe --seconds 0.8 " + link + " >" + dir.file("out") +
                                " 2>&1; S=$?; kill $E; wait $E; exit $S";
-    EXPECT_EQ(std::system(script.c_str()) >> 8, 0) << protocol;
+    EXPECT_EQ(testing::run_command(script).exit_code, 0) << protocol;
     const std::string out = testing::read_file(dir.file("out"));
     EXPECT_NE(out.find(link + ": " + protocol + " at 115200 baud"), std::string::npos) << out;
     const auto at = out.find(" samples/s");
@@ -110,7 +110,7 @@ TEST(ProbeCli, RunWithoutAProtocolProbesTheDeviceOnce) {
   ASSERT_NE(std::fgets(first_line, sizeof first_line, emulator), nullptr);
   const std::string script = "exec " + bin + " run --device " + link + " --listen unix:" + socket +
                              " 2>" + dir.file("run.err") + " & echo $! >" + dir.file("pid");
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(testing::run_command(script).exit_code, 0);
   {
     daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // listens once the probe is done
     client.send("?DEVICE;\n");
@@ -119,7 +119,7 @@ TEST(ProbeCli, RunWithoutAProtocolProbesTheDeviceOnce) {
     EXPECT_EQ((*device)["protocol"], "witmotion");
   }
   ::kill(std::stoi(testing::read_file(dir.file("pid"))), SIGTERM);
-  std::system(("pkill -f -- '--link " + link + "'").c_str());
+  testing::run_command("pkill -f -- '--link " + link + "'");
   ::pclose(emulator);
   const std::string err = testing::read_file(dir.file("run.err"));
   EXPECT_NE(err.find("no --protocol given; probed " + link + ": witmotion at 115200 baud"),

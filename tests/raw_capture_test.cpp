@@ -222,7 +222,7 @@ TEST(EmulateCli, PlaysALogThroughAPtyThatCaptureRecords) {
       " --speed 2 >/dev/null 2>" + dir.file("emulate.err") + " & " +
       testing::shell_wait_for_file(link) + IMUTRACK_BINARY + " capture --device " + link + " -o " +
       capture + " --duration 1.0 --protocol xsens 2>" + dir.file("capture.err") + "; wait";
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(testing::run_command(script).exit_code, 0);
   const auto d =
       testing::run_imutrack("decode --protocol xsens " + capture + " -o " + dir.file("back.csv"));
   EXPECT_EQ(d.exit_code, 0) << d.err;
@@ -248,7 +248,7 @@ TEST(EmulateCli, ACaptureOfAClocklessSensorDecodesEverySample) {
       ">/dev/null 2>" + dir.file("emulate.err") + " & while [ ! -e " + link +
       " ]; do sleep 0.01; done; " + IMUTRACK_BINARY + " capture --device " + link + " -o " +
       capture + " --duration 3.0 --protocol witmotion 2>" + dir.file("capture.err") + "; wait";
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(testing::run_command(script).exit_code, 0);
   const auto d = testing::run_imutrack("decode --protocol witmotion " + capture + " -o " +
                                        dir.file("back.csv"));
   EXPECT_EQ(d.exit_code, 0) << d.err;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "imutrack/daemon/protocol_client.hpp"
+#include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {
@@ -46,13 +47,6 @@ pid_t start_daemon(const std::vector<std::string>& env, int listening_fd,
     ::_exit(127);
   }
   return pid;
-}
-
-int stop_daemon(pid_t pid) {
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // The datagrams on a NOTIFY_SOCKET, each a message such as "READY=1\nSTATUS=...".
@@ -103,7 +97,7 @@ TEST(ServiceManager, ReadinessWatchdogAndStoppingReachTheNotifySocket) {
     if (m == "STOPPING=1") break;
   }
   EXPECT_EQ(last, "STOPPING=1");
-  EXPECT_EQ(stop_daemon(pid), 0);
+  EXPECT_EQ(testing::stop_process(pid), 0);
 }
 
 TEST(ServiceManager, ASocketPassedByLISTEN_FDSIsServedInsteadOfListen) {
@@ -128,7 +122,7 @@ TEST(ServiceManager, ASocketPassedByLISTEN_FDSIsServedInsteadOfListen) {
     ASSERT_TRUE(device);
     EXPECT_EQ((*device)["connected"], false);
   }
-  EXPECT_EQ(stop_daemon(pid), 0);
+  EXPECT_EQ(testing::stop_process(pid), 0);
 }
 
 }  // namespace

@@ -186,10 +186,13 @@ TEST_F(StateFileDaemon, ARestartedDaemonReportsTheBiasItLearnedBefore) {
 
 TEST_F(StateFileDaemon, AFileSavedForAnotherDeviceIsNotAppliedAndIsReplacedAtStop) {
   auto other = config_for("/dev/another-imu");
-  daemon::write_state_file(dir.file("state.json"), learned_on(other, Eigen::Vector3d(0.03, 0, 0)));
+  const Eigen::Vector3d saved_bias(0.03, 0, 0);
+  daemon::write_state_file(dir.file("state.json"), learned_on(other, saved_bias));
   const pid_t d = start_daemon("daemon.log");
+  // Not the saved bias: the daemon learns from zero toward the emulated one, which is 0.0197 rad/s
+  // from the saved one at its nearest (the client may connect after the first estimates).
   const auto first = watch_until([](const daemon::EstimateMessage&) { return true; });
-  EXPECT_EQ(first.bias_rad_s, Eigen::Vector3d::Zero());
+  EXPECT_GT((first.bias_rad_s - saved_bias).norm(), 0.015) << first.bias_rad_s.transpose();
   EXPECT_EQ(testing::stop_process(d), 0);
   const std::string log = testing::read_file(dir.file("daemon.log"));
   EXPECT_NE(log.find("saved for device /dev/another-imu"), std::string::npos) << log;

@@ -62,7 +62,7 @@ TEST(StreamHealth, AWrongProtocolIsNamedWithinFiveSeconds) {
       link + " --protocol mip --listen unix:" + dir.file("s.sock") + " 2>" + dir.file("run.err") +
       " & D=$!; " + testing::shell_wait_for_text(dir.file("run.err"), "none decodes as mip", 20) +
       "kill $D $E; wait";
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(testing::run_command(script).exit_code, 0);
   const std::string err = testing::read_file(dir.file("run.err"));
   EXPECT_NE(err.find("none decodes as mip: is the device set to another protocol"),
             std::string::npos)

@@ -1,6 +1,8 @@
 #include "support/run_command.hpp"
 
+#include <poll.h>
 #include <pty.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,15 +18,21 @@ CommandResult run_imutrack(const std::string& args) {
   return run_command(std::string(IMUTRACK_BINARY) + " " + args);
 }
 
-CommandResult run_command(const std::string& shell_text) {
+CommandResult run_command(const std::string& shell_text, double timeout_s) {
   TempDir dir;
   const std::string out = dir.file("stdout"), err = dir.file("stderr");
-  const std::string command = "( " + shell_text + " ) </dev/null >" + out + " 2>" + err;
+  const std::string script = dir.write("script.sh", shell_text + "\n");
+  // timeout(1) runs the script in a process group of its own and signals the whole group.
+  const std::string command = "timeout -k 5 " + std::to_string(timeout_s) + " /bin/sh " + script +
+                              " </dev/null >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(out);
   r.err = read_file(err);
+  if (r.exit_code == 124 || r.exit_code == 137) {
+    r.err += "\n(still running after " + std::to_string(timeout_s) + " s: killed)\n";
+  }
   return r;
 }
 
@@ -86,10 +94,18 @@ pid_t start_imutrack(const std::vector<std::string>& args, const std::string& lo
   return pid;
 }
 
-int stop_process(pid_t pid) {
+int stop_process(pid_t pid, double timeout_s) {
+  // The process's end as an event: a pidfd is readable once it has exited.
+  // (Through syscall(): glibc 2.36's <sys/pidfd.h> declares pidfd_open without C linkage.)
+  const int ended = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
   ::kill(pid, SIGTERM);
+  pollfd p{ended, POLLIN, 0};
+  const bool in_time = ended < 0 || ::poll(&p, 1, static_cast<int>(timeout_s * 1000)) > 0;
+  if (ended >= 0) ::close(ended);
+  if (!in_time) ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
+  if (!in_time) return -2;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

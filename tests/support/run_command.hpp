@@ -16,8 +16,10 @@ struct CommandResult {
 
 /// Runs `imutrack ARGS` through the shell (ARGS is shell text) with stdin from /dev/null.
 CommandResult run_imutrack(const std::string& args);
-/// Runs any shell text the same way (a checker such as python3 -c '...').
-CommandResult run_command(const std::string& shell_text);
+/// Runs any shell text the same way (a checker such as python3 -c '...'). What is still running
+/// after timeout_s, background jobs included, is killed, and the result says so (exit 124): a
+/// test that hangs fails with its output instead of holding the suite.
+CommandResult run_command(const std::string& shell_text, double timeout_s = 120);
 /// Runs `imutrack ARGS` with standard error on a pseudo-terminal, as a user at a terminal sees
 /// it (standard output to a file): err holds what the terminal received.
 CommandResult run_imutrack_on_terminal(const std::string& args);
@@ -34,7 +36,7 @@ std::string shell_wait_for_text(const std::string& path, const std::string& text
 pid_t start_imutrack(const std::vector<std::string>& args,
                      const std::string& log_path = "/dev/null");
 /// Stops a process started so (SIGTERM) and waits for it; returns its exit status (-1 if a signal
-/// ended it).
-int stop_process(pid_t pid);
+/// ended it). One that has not ended timeout_s after the SIGTERM is killed, and -2 returned.
+int stop_process(pid_t pid, double timeout_s = 30);
 
 }  // namespace imutrack::testing
