@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -10,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "imutrack/logs/csv_numbers.hpp"
 #include "imutrack/tracker/tracker_param_table.hpp"
 #include "tracking_options.hpp"
 
@@ -17,17 +17,12 @@ namespace imutrack {
 
 namespace {
 
-std::string number_text(double v) {
-  char text[32];
-  return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
-}
-
 // What a parameter may be: a number's range, a choice's values, or its kind.
 std::string allowed(const TrackerParam& p) {
   switch (p.kind) {
     case ParamKind::number: {
-      const std::string min = number_text(p.min);
-      if (std::isfinite(p.max)) return min + " to " + number_text(p.max);
+      const std::string min = format_shortest(p.min);
+      if (std::isfinite(p.max)) return min + " to " + format_shortest(p.max);
       return (p.above_min ? "> " : ">= ") + min;
     }
     case ParamKind::choice:

@@ -51,7 +51,6 @@ DriftCorrectionCoefficients::DriftCorrectionCoefficients(const DriftCorrectionPa
                                          : 0.0) {}
 
 void DriftCorrectionCoefficients::set_interval(const DriftCorrectionParams& p, double interval_s) {
-  dt_s = interval_s;
   rest_filter_gain = detail::lowpass_gain(interval_s, p.tau_rest_filter_s);
   mag_reference_gain = detail::lowpass_gain(interval_s, p.tau_mag_reference_s);
   mag_test_gain = detail::lowpass_gain(interval_s, p.tau_mag_test_s);
@@ -349,7 +348,7 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   auto& s = state_;
   const CorrectionBlock& block = s.block;
   const double dt = block.duration_s;
-  if (!coefficients_.fits(dt)) [[unlikely]] {
+  if (!DriftCorrectionCoefficients::interval_fits(dt, s.gains_interval_s)) [[unlikely]] {
     coefficients_.set_interval(params_, dt);
     s.accel_world.set_interval(dt, params_.tau_accel_s);
     s.gains_interval_s = dt;

@@ -124,7 +124,7 @@ struct DriftCorrectionCoefficients {
   /// an uncalibrated consumer gyro (1–3%), so that no long disturbance can run it away.
   static constexpr double kMaxHeadingScaleError = 0.1;
 
-  double dt_s = 0;                ///< the interval the gains below are for, s (0: none yet)
+  // The gains below are for DriftCorrectionState::gains_interval_s.
   double rest_filter_gain = 0;    ///< first-order gain over tau_rest_filter_s
   double mag_reference_gain = 0;  ///< ... over tau_mag_reference_s
   double mag_test_gain = 0;       ///< ... over tau_mag_test_s
@@ -145,8 +145,9 @@ struct DriftCorrectionCoefficients {
     if (!(heading_walk_per_s > 0)) return 1.0;
     return variance * seconds / (variance * seconds + heading_noise_density);
   }
-  bool fits(double interval_s) const {
-    return std::abs(interval_s - dt_s) <= kIntervalTolerance * dt_s;
+  /// Gains made for made_for_s (s; 0: none yet) serve interval_s as they are.
+  static bool interval_fits(double interval_s, double made_for_s) {
+    return std::abs(interval_s - made_for_s) <= kIntervalTolerance * made_for_s;
   }
 };
 
