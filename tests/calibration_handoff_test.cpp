@@ -45,18 +45,18 @@ std::string run_daemon_with(const std::string& calibration, const testing::TempD
   dir.write("play.csv", play);
   const std::string link = dir.file("imu"), socket = dir.file("imu.sock"),
                     record = dir.file("recorded.csv");
-  const pid_t emulator = testing::start_imutrack(
-      {"emulate", "--protocol", "mip", "--loop", "--from", dir.file("play.csv"), "--link", link});
-  const pid_t daemon =
-      testing::start_imutrack({"run", "--device", link, "--protocol", "mip", "--listen",
-                               "unix:" + socket, "--record", record, "--calibration", calibration});
+  testing::ScopedProcess emulator(testing::start_imutrack(
+      {"emulate", "--protocol", "mip", "--loop", "--from", dir.file("play.csv"), "--link", link}));
+  testing::ScopedProcess daemon(testing::start_imutrack(
+      {"run", "--device", link, "--protocol", "mip", "--listen", "unix:" + socket, "--record",
+       record, "--calibration", calibration}));
   {
     daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // waits for the daemon to listen
     client.send("?WATCH={\"enable\":true};\n");
     EXPECT_TRUE(client.wait_for("ATT", 10.0)) << "no estimate from the daemon";
   }
-  EXPECT_EQ(testing::stop_process(daemon), 0);
-  testing::stop_process(emulator);
+  EXPECT_EQ(daemon.stop(), 0);
+  emulator.stop();
   std::ifstream in(record);
   std::string line, metadata;
   while (std::getline(in, line) && line.starts_with("#")) metadata += line + "\n";

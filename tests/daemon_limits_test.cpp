@@ -184,26 +184,26 @@ double cpu_seconds_of(pid_t pid) {
 TEST(DaemonClients, RunningOutOfDescriptorsNeitherSpinsNorStopsTheDaemon) {
   testing::TempDir dir;
   const std::string socket = "unix:" + dir.file("imutrack.sock");
+  const std::string err = dir.file("run.err");
   const std::string script = "ulimit -n 48; exec " + std::string(IMUTRACK_BINARY) +
                              " run --device /dev/imutrack-absent --protocol mip --listen " +
-                             socket + " 2>" + dir.file("run.err") + " & echo $! >" +
-                             dir.file("pid");
+                             socket + " 2>" + err + " & echo $! >" + dir.file("pid") + "; " +
+                             testing::shell_wait_for_file(dir.file("imutrack.sock"));
   ASSERT_EQ(testing::run_command(script).exit_code, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const pid_t pid = std::stoi(testing::read_file(dir.file("pid")));
+  testing::ScopedProcess daemon(std::stoi(testing::read_file(dir.file("pid"))));
   std::vector<std::unique_ptr<ProtocolClient>> clients;
   for (int k = 0; k < 60; ++k) clients.push_back(std::make_unique<ProtocolClient>(socket));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const double cpu_start_s = cpu_seconds_of(pid);
+  testing::run_command(testing::shell_wait_for_text(err, "cannot accept clients"));
+  // A spinning loop would take the whole of the next second.
+  const double cpu_start_s = cpu_seconds_of(daemon.pid());
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  const double cpu_s = cpu_seconds_of(pid) - cpu_start_s;
-  EXPECT_LT(cpu_s, 0.25);  // a spinning loop takes the whole second
+  const double cpu_s = cpu_seconds_of(daemon.pid()) - cpu_start_s;
+  EXPECT_LT(cpu_s, 0.25);
   clients.clear();
   ProtocolClient after(socket);
   EXPECT_EQ(json::parse(after.line(3.0))["class"], "VERSION");
-  ::kill(pid, SIGTERM);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const std::string log = testing::read_file(dir.file("run.err"));
+  EXPECT_EQ(daemon.stop(), 0);
+  const std::string log = testing::read_file(err);
   EXPECT_NE(log.find("cannot accept clients: Too many open files"), std::string::npos) << log;
 }
 
@@ -223,9 +223,11 @@ TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
                             dir.file("first.err") + " & echo $! >" + dir.file("first.pid") + "; " +
                             testing::shell_wait_for_file(dir.file("first.sock"));
   ASSERT_EQ(testing::run_command(start).exit_code, 0);
+  testing::ScopedProcess emulator(std::stoi(testing::read_file(dir.file("emulator.pid"))));
+  testing::ScopedProcess first(std::stoi(testing::read_file(dir.file("first.pid"))));
   const auto second = testing::run_imutrack(
       "run --device " + link + " --protocol mip --listen unix:" + dir.file("second.sock"));
-  const pid_t first_pid = std::stoi(testing::read_file(dir.file("first.pid")));
+  const pid_t first_pid = first.pid();
   EXPECT_EQ(second.exit_code, 1) << second.err;
   // (The emulator holds its end of the pty too, so it is named as well.)
   EXPECT_NE(second.err.find(link + ": in use by another program (held by "), std::string::npos)
@@ -237,9 +239,7 @@ TEST(DaemonDevice, ASecondDaemonOnAHeldDeviceExitsNamingTheHolder) {
   client.line();
   client.send("?DEVICE;\n");
   EXPECT_EQ(json::parse(client.line())["connected"], true);
-  ::kill(first_pid, SIGTERM);
-  ::kill(std::stoi(testing::read_file(dir.file("emulator.pid"))), SIGTERM);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(first.stop(), 0);
 }
 
 }  // namespace

@@ -100,27 +100,23 @@ TEST(ProbeCli, RunWithoutAProtocolProbesTheDeviceOnce) {
   for (int k = 0; k < 400; ++k) log += std::to_string(k / 100.0) + ",0.1,0,0,0,0,9.8\n";
   dir.write("log.csv", log);
   const std::string bin = IMUTRACK_BINARY, link = dir.file("imu"), socket = dir.file("s");
-  // The emulator's first line is its pty's path: once read, the link is there.
-  FILE* emulator = ::popen((bin + " emulate --loop --protocol witmotion --from " +
-                            dir.file("log.csv") + " --link " + link + " 2>/dev/null")
-                               .c_str(),
-                           "r");
-  ASSERT_NE(emulator, nullptr);
-  char first_line[256];
-  ASSERT_NE(std::fgets(first_line, sizeof first_line, emulator), nullptr);
-  const std::string script = "exec " + bin + " run --device " + link + " --listen unix:" + socket +
-                             " 2>" + dir.file("run.err") + " & echo $! >" + dir.file("pid");
+  testing::ScopedProcess emulator(
+      testing::start_imutrack({"emulate", "--loop", "--protocol", "witmotion", "--from",
+                               dir.file("log.csv"), "--link", link}));
+  const std::string script = testing::shell_wait_for_file(link) + "exec " + bin + " run --device " +
+                             link + " --listen unix:" + socket + " 2>" + dir.file("run.err") +
+                             " & echo $! >" + dir.file("pid");
   ASSERT_EQ(testing::run_command(script).exit_code, 0);
   {
+    testing::ScopedProcess run(std::stoi(testing::read_file(dir.file("pid"))));
     daemon::ProtocolClient client("unix:" + socket, 0, 10.0);  // listens once the probe is done
     client.send("?DEVICE;\n");
     const auto device = client.wait_for("DEVICE", 5.0);
     ASSERT_TRUE(device);
     EXPECT_EQ((*device)["protocol"], "witmotion");
+    EXPECT_EQ(run.stop(), 0);
   }
-  ::kill(std::stoi(testing::read_file(dir.file("pid"))), SIGTERM);
-  testing::run_command("pkill -f -- '--link " + link + "'");
-  ::pclose(emulator);
+  emulator.stop();
   const std::string err = testing::read_file(dir.file("run.err"));
   EXPECT_NE(err.find("no --protocol given; probed " + link + ": witmotion at 115200 baud"),
             std::string::npos)

@@ -78,8 +78,8 @@ TEST(ServiceManager, ReadinessWatchdogAndStoppingReachTheNotifySocket) {
   testing::TempDir dir;
   const std::string path = dir.file("notify");
   NotifySocket notify(path);
-  const pid_t pid =
-      start_daemon({"NOTIFY_SOCKET=" + path, "WATCHDOG_USEC=200000"}, -1, "127.0.0.1:0");
+  testing::ScopedProcess daemon(
+      start_daemon({"NOTIFY_SOCKET=" + path, "WATCHDOG_USEC=200000"}, -1, "127.0.0.1:0"));
   const std::string ready = notify.next(10.0);
   EXPECT_EQ(ready.rfind("READY=1\n", 0), 0u) << ready;
   EXPECT_NE(ready.find("STATUS=listening on 127.0.0.1:"), std::string::npos) << ready;
@@ -90,14 +90,14 @@ TEST(ServiceManager, ReadinessWatchdogAndStoppingReachTheNotifySocket) {
     if (notify.next(0.5) == "WATCHDOG=1") ++pings;
   }
   EXPECT_GE(pings, 3);
-  ::kill(pid, SIGTERM);
+  ::kill(daemon.pid(), SIGTERM);
   std::string last;
   for (std::string m; !(m = notify.next(5.0)).empty();) {
     last = m;
     if (m == "STOPPING=1") break;
   }
   EXPECT_EQ(last, "STOPPING=1");
-  EXPECT_EQ(testing::stop_process(pid), 0);
+  EXPECT_EQ(daemon.stop(), 0);
 }
 
 TEST(ServiceManager, ASocketPassedByLISTEN_FDSIsServedInsteadOfListen) {
@@ -111,7 +111,7 @@ TEST(ServiceManager, ASocketPassedByLISTEN_FDSIsServedInsteadOfListen) {
   ::getsockname(listener, reinterpret_cast<sockaddr*>(&sa), &len);
   const std::string address = "127.0.0.1:" + std::to_string(ntohs(sa.sin_port));
   // A --listen that cannot be bound: only the passed socket can serve.
-  const pid_t pid = start_daemon({}, listener, "unix:/nonexistent-dir/imutrack.sock");
+  testing::ScopedProcess daemon(start_daemon({}, listener, "unix:/nonexistent-dir/imutrack.sock"));
   ::close(listener);
   {
     daemon::ProtocolClient client(address, 0, 5.0);
@@ -122,7 +122,7 @@ TEST(ServiceManager, ASocketPassedByLISTEN_FDSIsServedInsteadOfListen) {
     ASSERT_TRUE(device);
     EXPECT_EQ((*device)["connected"], false);
   }
-  EXPECT_EQ(testing::stop_process(pid), 0);
+  EXPECT_EQ(daemon.stop(), 0);
 }
 
 }  // namespace

@@ -160,18 +160,18 @@ class StateFileDaemon : public ::testing::Test {
 
 TEST_F(StateFileDaemon, ARestartedDaemonReportsTheBiasItLearnedBefore) {
   const Eigen::Vector3d truth(kBiasX, kBiasY, kBiasZ);
-  const pid_t first = start_daemon("first.log");
+  testing::ScopedProcess first(start_daemon("first.log"));
   const auto learned = watch_until(
       [&](const daemon::EstimateMessage& e) { return (e.bias_rad_s - truth).norm() < 2e-4; });
   ASSERT_LT((learned.bias_rad_s - truth).norm(), 2e-4) << "the first daemon learned no bias";
-  ASSERT_EQ(testing::stop_process(first), 0);
+  ASSERT_EQ(first.stop(), 0);
   const SavedState saved = daemon::read_state_file(dir.file("state.json"));
   EXPECT_LT((saved.learned.gyro_bias_rad_s - truth).norm(), 2e-4);
   EXPECT_GT(saved.samples, 0u);
 
   // The second starts from it: its first estimates, within one correction period (0.04 s of
   // stream time), already report that bias, where a daemon without the file reports none.
-  const pid_t second = start_daemon("second.log");
+  testing::ScopedProcess second(start_daemon("second.log"));
   double first_time = NAN;
   const auto early = watch_until([&](const daemon::EstimateMessage& e) {
     if (std::isnan(first_time)) first_time = e.time_s;
@@ -179,7 +179,7 @@ TEST_F(StateFileDaemon, ARestartedDaemonReportsTheBiasItLearnedBefore) {
     return e.time_s - first_time > 0.04;
   });
   EXPECT_GT(early.time_s - first_time, 0.04);
-  EXPECT_EQ(testing::stop_process(second), 0);
+  EXPECT_EQ(second.stop(), 0);
   EXPECT_NE(testing::read_file(dir.file("second.log")).find("state: starting from"),
             std::string::npos);
 }
@@ -188,12 +188,12 @@ TEST_F(StateFileDaemon, AFileSavedForAnotherDeviceIsNotAppliedAndIsReplacedAtSto
   auto other = config_for("/dev/another-imu");
   const Eigen::Vector3d saved_bias(0.03, 0, 0);
   daemon::write_state_file(dir.file("state.json"), learned_on(other, saved_bias));
-  const pid_t d = start_daemon("daemon.log");
+  testing::ScopedProcess d(start_daemon("daemon.log"));
   // Not the saved bias: the daemon learns from zero toward the emulated one, which is 0.0197 rad/s
   // from the saved one at its nearest (the client may connect after the first estimates).
   const auto first = watch_until([](const daemon::EstimateMessage&) { return true; });
   EXPECT_GT((first.bias_rad_s - saved_bias).norm(), 0.015) << first.bias_rad_s.transpose();
-  EXPECT_EQ(testing::stop_process(d), 0);
+  EXPECT_EQ(d.stop(), 0);
   const std::string log = testing::read_file(dir.file("daemon.log"));
   EXPECT_NE(log.find("saved for device /dev/another-imu"), std::string::npos) << log;
   EXPECT_EQ(daemon::read_state_file(dir.file("state.json")).device, dir.file("imu"));

@@ -104,8 +104,9 @@ int stop_process(pid_t pid, double timeout_s) {
   if (ended >= 0) ::close(ended);
   if (!in_time) ::kill(pid, SIGKILL);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  const bool child = ::waitpid(pid, &status, 0) == pid;
   if (!in_time) return -2;
+  if (!child) return 0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

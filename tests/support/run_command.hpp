@@ -35,8 +35,29 @@ std::string shell_wait_for_text(const std::string& path, const std::string& text
 /// output and error to `log_path`; returns its pid.
 pid_t start_imutrack(const std::vector<std::string>& args,
                      const std::string& log_path = "/dev/null");
-/// Stops a process started so (SIGTERM) and waits for it; returns its exit status (-1 if a signal
-/// ended it). One that has not ended timeout_s after the SIGTERM is killed, and -2 returned.
+/// Stops a process (SIGTERM) and waits for its end; returns its exit status (-1 if a signal ended
+/// it; 0 for one that is not this process's child, once it has ended). One that has not ended
+/// timeout_s after the SIGTERM is killed, and -2 returned.
 int stop_process(pid_t pid, double timeout_s = 30);
+
+/// A process stopped (stop_process) when this goes out of scope, however the test ends: a failed
+/// assertion leaves no daemon or emulator behind.
+class ScopedProcess {
+ public:
+  explicit ScopedProcess(pid_t pid) : pid_(pid) {}
+  ScopedProcess(const ScopedProcess&) = delete;
+  ScopedProcess& operator=(const ScopedProcess&) = delete;
+  ~ScopedProcess() { stop(); }
+  pid_t pid() const { return pid_; }
+  /// Stops it now: its exit status, as stop_process's (0 if it was stopped already).
+  int stop() {
+    const int status = pid_ > 0 ? stop_process(pid_) : 0;
+    pid_ = -1;
+    return status;
+  }
+
+ private:
+  pid_t pid_;
+};
 
 }  // namespace imutrack::testing
