@@ -10,6 +10,7 @@ endif()
 imutrack_library(daemon
   src/json_protocol.cpp
   src/estimate_message.cpp
+  src/device_message.cpp
   src/client_connection.cpp
   src/listen_address.cpp
   src/tcp_listener.cpp

@@ -1,5 +1,6 @@
 // The daemon end to end on pseudo-terminals with the emulated IMU, no mocks of the loop.
 #include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/device_message.hpp"
 
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
@@ -145,18 +146,19 @@ TEST(Daemon, SurvivesCorruptionAndAReplugWithCountersThatMatch) {
     if (j["status"].get<unsigned>() & kStatusResumed) ++resumed;
   }
   client.send("?DEVICE;\n");
-  const json device = wait_for(client, "DEVICE");
-  ASSERT_FALSE(device.is_null());
+  const auto device = daemon::read_device_message(wait_for(client, "DEVICE"));
+  ASSERT_TRUE(device);
   const auto& c = rig.imu->counters();
   EXPECT_EQ(c.disconnects, 1u);
-  EXPECT_EQ(device["reconnects"], 1);
-  EXPECT_EQ(device["connected"], true);
+  EXPECT_EQ(device->reconnects, 1u);
+  EXPECT_TRUE(device->connected);
+  EXPECT_EQ(device->protocol, "mip");
   EXPECT_EQ(resumed, 1);
-  EXPECT_GT(device["decoder"]["checksum_errors"].get<std::uint64_t>(), 0u);
+  EXPECT_GT(device->checksum_errors, 0u);
   // Every corrupted byte costs at most its frame; the unplug costs at most what was in flight.
   EXPECT_GE(received + c.bytes_corrupted + 20, samples.size());
-  EXPECT_EQ(device["samples"].get<std::size_t>(), received);
-  EXPECT_EQ(device["tracker"]["mode"], "6d");  // auto, resolved by MIP's gyro and accel
+  EXPECT_EQ(device->samples, received);
+  EXPECT_EQ(device->mode, "6d");  // auto, resolved by MIP's gyro and accel
 }
 
 // A device clock that restarts at 0 (a brown-out) or leaps a day ahead once: every sample is
@@ -249,15 +251,15 @@ TEST(Daemon, AClientThatReadsNothingForTheStallLimitIsClosed) {
   ProtocolClient& reader = clients.reader;
   ASSERT_FALSE(wait_for(reader, "WATCH").is_null());
   rig.play();
-  json device;
+  daemon::DeviceMessage device;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (std::chrono::steady_clock::now() < deadline) {
     reader.send("?DEVICE;\n");
-    device = wait_for(reader, "DEVICE");
-    if (device.value("stalled_clients", 0) == 1) break;
+    device = daemon::read_device_message(wait_for(reader, "DEVICE")).value_or(device);
+    if (device.stalled_clients == 1) break;
   }
-  EXPECT_EQ(device["stalled_clients"], 1) << device.dump();
-  EXPECT_EQ(device["clients"], 1);  // the reader, which kept up, is still served
+  EXPECT_EQ(device.stalled_clients, 1u);
+  EXPECT_EQ(device.clients, 1u);  // the reader, which kept up, is still served
   EXPECT_FALSE(wait_for(reader, "ATT").is_null());
 }
 

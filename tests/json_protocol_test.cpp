@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "imutrack/daemon/device_message.hpp"
 #include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/listen_address.hpp"
@@ -144,6 +145,57 @@ TEST(EstimateMessage, ReadsBackWhatTheDaemonWritesAndNullsAsNan) {
   EXPECT_FALSE(daemon::read_estimate_message(json::parse(R"({"class":"DEVICE"})")));
   EXPECT_FALSE(daemon::read_estimate_message(json::parse("[1,2]")));
   EXPECT_FALSE(daemon::read_estimate_message(json::parse(R"({"class":3})")));
+}
+
+// A DEVICE report as the daemon writes it (docs/protocol.md's example) reads into its fields;
+// nulls and fields of another type read as 0, false, NaN or "", never as an exception.
+TEST(DeviceMessage, ReadsTheReportsFieldsAndNullsAsNothing) {
+  const auto d = daemon::read_device_message(json::parse(
+      R"({"class":"DEVICE","path":"/tmp/imu3","protocol":"mip","connected":true,)"
+      R"("backend":"/tmp/imu3 at 115200 baud","rate_hz":99.98,"samples":332,"reconnects":2,)"
+      R"("out_of_order":1,"decoder":{"frames":331,"checksum_errors":3,"bytes_skipped":40,)"
+      R"("unknown_messages":5,"truncated_frames":6},"tracker":{"mode":"9d"},"clients":7,)"
+      R"("refused_clients":8,"stalled_clients":9,"dropped_lines":10,)"
+      R"("recording":{"record":"/tmp/r.csv","capture":null,"rows":300},)"
+      R"("timing":{"from":"device clock"},"error":"busy"})"));
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->path, "/tmp/imu3");
+  EXPECT_EQ(d->protocol, "mip");
+  EXPECT_TRUE(d->connected);
+  EXPECT_EQ(d->backend, "/tmp/imu3 at 115200 baud");
+  EXPECT_DOUBLE_EQ(d->rate_hz, 99.98);
+  EXPECT_EQ(d->samples, 332u);
+  EXPECT_EQ(d->reconnects, 2u);
+  EXPECT_EQ(d->out_of_order, 1u);
+  EXPECT_EQ(d->frames, 331u);
+  EXPECT_EQ(d->checksum_errors, 3u);
+  EXPECT_EQ(d->bytes_skipped, 40u);
+  EXPECT_EQ(d->unknown_messages, 5u);
+  EXPECT_EQ(d->truncated_frames, 6u);
+  EXPECT_EQ(d->mode, "9d");
+  EXPECT_EQ(d->clients, 7u);
+  EXPECT_EQ(d->refused_clients, 8u);
+  EXPECT_EQ(d->stalled_clients, 9u);
+  EXPECT_EQ(d->dropped_lines, 10u);
+  EXPECT_EQ(d->record, "/tmp/r.csv");
+  EXPECT_EQ(d->capture, "");
+  EXPECT_EQ(d->recorded_rows, 300u);
+  EXPECT_EQ(d->timing_from, "device clock");
+  EXPECT_EQ(d->error, "busy");
+
+  const auto blank = daemon::read_device_message(
+      json::parse(R"({"class":"DEVICE","path":null,"connected":"yes","rate_hz":null,)"
+                  R"("samples":-4,"decoder":[1],"tracker":null,"recording":{"record":3}})"));
+  ASSERT_TRUE(blank);
+  EXPECT_EQ(blank->path, "");
+  EXPECT_FALSE(blank->connected);
+  EXPECT_TRUE(std::isnan(blank->rate_hz));
+  EXPECT_EQ(blank->samples, 0u);
+  EXPECT_EQ(blank->frames, 0u);
+  EXPECT_EQ(blank->mode, "");
+  EXPECT_EQ(blank->record, "");
+  EXPECT_FALSE(daemon::read_device_message(json::parse(R"({"class":"ATT"})")));
+  EXPECT_FALSE(daemon::read_device_message(json::parse("[1,2]")));
 }
 
 TEST(JsonProtocol, RepliesWriteNonFiniteNumbersAsNullAndBadBytesAsReplacements) {

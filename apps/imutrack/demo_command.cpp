@@ -14,6 +14,7 @@
 
 #include "cli_values.hpp"
 #include "imutrack/daemon/daemon.hpp"
+#include "imutrack/daemon/device_message.hpp"
 #include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/drivers/serial/emulated_imu.hpp"
@@ -92,9 +93,8 @@ int watch_the_daemon(const std::string& address, double seconds, bool until_inte
     const std::string line = client.line(0.2);
     if (line.empty()) continue;
     const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_object() && j.contains("class") && j["class"] == "DEVICE") {
-      const double rate = daemon::number_field(j, "rate_hz");
-      rate_hz = std::isnan(rate) ? 0.0 : rate;
+    if (const auto device = daemon::read_device_message(j)) {
+      rate_hz = std::isnan(device->rate_hz) ? 0.0 : device->rate_hz;
     }
     if (const auto att = daemon::read_estimate_message(j)) {
       print_estimate(*att, rate_hz);

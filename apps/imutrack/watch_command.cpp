@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli_values.hpp"
+#include "imutrack/daemon/device_message.hpp"
 #include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/protocol_client.hpp"
 #include "imutrack/logs/io_error.hpp"
@@ -34,7 +35,7 @@ struct WatchArguments {
 
 // One screen: the estimate (ATT) and what the daemon last said of its device (DEVICE).
 std::string render(const std::string& address, const daemon::EstimateMessage& att,
-                   const nlohmann::json& device) {
+                   const std::optional<daemon::DeviceMessage>& device) {
   char text[2048];
   std::string s;
   const auto line = [&](const char* format, auto... values) {
@@ -42,17 +43,15 @@ std::string render(const std::string& address, const daemon::EstimateMessage& at
     s += text;
     s += '\n';
   };
+  const auto or_unknown = [](const std::string& v) { return v.empty() ? std::string("?") : v; };
   std::string where = "device ?";
-  if (device.is_object()) {
-    where = "device " + device.value("path", std::string("?")) + " (" +
-            device.value("protocol", std::string("?")) + "), " +
-            (device.value("connected", false) ? "connected" : "not connected");
+  if (device) {
+    where = "device " + or_unknown(device->path) + " (" + or_unknown(device->protocol) + "), " +
+            (device->connected ? "connected" : "not connected");
   }
   line("imutrack watch %s    %s", address.c_str(), where.c_str());
-  const std::string mode =
-      device.is_object() && device.contains("tracker") ? device["tracker"].value("mode", "?") : "?";
-  line("time    %12.3f s     rate %8.2f Hz    mode %s", att.time_s,
-       daemon::number_field(device, "rate_hz"), mode.c_str());
+  line("time    %12.3f s     rate %8.2f Hz    mode %s", att.time_s, device ? device->rate_hz : NAN,
+       device ? or_unknown(device->mode).c_str() : "?");
   line("roll    %9.2f deg    pitch %8.2f deg    yaw %8.2f deg", att.roll_deg, att.pitch_deg,
        att.yaw_deg);
   line("q       w %9.6f  x %9.6f  y %9.6f  z %9.6f", att.q.w(), att.q.x(), att.q.y(), att.q.z());
@@ -65,20 +64,15 @@ std::string render(const std::string& address, const daemon::EstimateMessage& at
        att.inclination_error_deg, att.heading_error_deg);
   line("gyro scale error learned about the vertical   %+7.3f %%", 100 * att.scale_error);
   line("status  %u: %s", att.status, status_names(att.status).c_str());
-  if (device.is_object()) {
-    const nlohmann::json& decoder =
-        device.contains("decoder") ? device["decoder"] : nlohmann::json{};
+  if (device) {
+    const auto n = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     line(
         "samples %llu   reconnects %llu   out of order %llu   frames %llu   checksum errors "
         "%llu   bytes skipped %llu",
-        device.value("samples", 0ull), device.value("reconnects", 0ull),
-        device.value("out_of_order", 0ull), decoder.value("frames", 0ull),
-        decoder.value("checksum_errors", 0ull), decoder.value("bytes_skipped", 0ull));
-    const bool recording = device.contains("recording") && device["recording"].is_object() &&
-                           device["recording"].value("record", nlohmann::json()).is_string();
-    line("clients %llu   dropped lines %llu   recording %s", device.value("clients", 0ull),
-         device.value("dropped_lines", 0ull),
-         recording ? device["recording"]["record"].get<std::string>().c_str() : "off");
+        n(device->samples), n(device->reconnects), n(device->out_of_order), n(device->frames),
+        n(device->checksum_errors), n(device->bytes_skipped));
+    line("clients %llu   dropped lines %llu   recording %s", n(device->clients),
+         n(device->dropped_lines), device->record.empty() ? "off" : device->record.c_str());
   }
   return s;
 }
@@ -107,7 +101,7 @@ int run_watch(const WatchArguments& a) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       continue;
     }
-    nlohmann::json device;
+    std::optional<daemon::DeviceMessage> device;
     double next_device_poll = 0;
     double last_line = elapsed();
     try {
@@ -116,7 +110,7 @@ int run_watch(const WatchArguments& a) {
           client->send("?DEVICE;\n");
           // Every second; every tenth of one while the report has no sample yet (a daemon that
           // just started knows its mode and rate only from the first samples).
-          const bool has_samples = device.is_object() && device.value("samples", 0) > 0;
+          const bool has_samples = device && device->samples > 0;
           next_device_poll = elapsed() + (has_samples ? 1.0 : 0.1);
         }
         const std::string text = client->line(0.2);
@@ -133,11 +127,9 @@ int run_watch(const WatchArguments& a) {
           continue;
         }
         const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-        if (!j.is_object()) continue;
-        const auto klass = j.find("class");
-        if (klass != j.end() && *klass == "DEVICE") device = j;
+        if (auto report = daemon::read_device_message(j)) device = std::move(report);
         const std::optional<daemon::EstimateMessage> att = daemon::read_estimate_message(j);
-        if (!att || *klass != "ATT") continue;
+        if (!att || j["class"] != "ATT") continue;
         const std::string screen = render(a.address, *att, device);
         // On a terminal, home the cursor and clear below: the block is redrawn in place.
         std::printf("%s%s%s", terminal ? "\x1b[H\x1b[J" : "", screen.c_str(), terminal ? "" : "\n");
