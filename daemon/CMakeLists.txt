@@ -20,6 +20,8 @@ imutrack_library(daemon
   src/protocol_client.cpp
   ${service_manager_source}
   src/state_file.cpp
+  src/reconnect_schedule.cpp
+  src/bias_request.cpp
   src/daemon.cpp)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       nlohmann_json::nlohmann_json

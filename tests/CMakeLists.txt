@@ -58,6 +58,12 @@ imutrack_test_binary(calibration unit
   $<$<BOOL:${IMUTRACK_CALIBRATION}>:mag_fit_test.cpp>)
 target_link_libraries(calibration_tests PRIVATE imutrack::calibration imutrack::replay)
 
+# The daemon's parts in memory: the reconnection schedule, the rate meter, ?BIAS.
+imutrack_test_binary(daemon_parts unit
+  reconnect_schedule_test.cpp
+  rate_meter_test.cpp
+  bias_request_test.cpp)
+
 imutrack_test_binary(daemon e2e
   daemon_test.cpp
   daemon_limits_test.cpp

@@ -36,7 +36,11 @@ std::string device_path(const std::string& spec) {
 }  // namespace
 
 Daemon::Daemon(DaemonConfig config)
-    : config_(std::move(config)), tracker_(config_.tracker), chunk_(4096) {
+    : config_(std::move(config)),
+      tracker_(config_.tracker),
+      chunk_(4096),
+      reconnect_(config_.reconnect_max_s),
+      bias_(config_.bias_rest_s, config_.bias_rest_max_stddev_rad_s) {
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw OptionError("protocol", "unknown protocol \"" + config_.protocol + "\"");
   }
@@ -129,7 +133,7 @@ void Daemon::open_device() {
     decoder_ = make_decoder(config_.protocol, config_.protocol_options);
   } catch (const IoError& e) {
     device_.reset();
-    if (dynamic_cast<const SerialPortBusy*>(&e) && !ever_connected_) {
+    if (dynamic_cast<const SerialPortBusy*>(&e) && !reconnect_.ever_connected()) {
       // Another daemon (or a terminal program) reads this port: two readers would each get
       // part of the bytes. At start that is a mistake to stop on; after a replug, wait for it.
       spdlog::error("{}", e.what());
@@ -137,10 +141,7 @@ void Daemon::open_device() {
       stop_.store(true);
       return;
     }
-    if (last_open_error_ != e.what()) spdlog::warn("{} (retrying)", e.what());
-    last_open_error_ = e.what();
-    next_open_attempt_s_ = now + backoff_s_;
-    backoff_s_ = std::min(backoff_s_ * 2, config_.reconnect_max_s);
+    if (reconnect_.failed(now, e.what())) spdlog::warn("{} (retrying)", e.what());
     return;
   }
   spdlog::info("device connected: {}", device_->describe());
@@ -149,13 +150,7 @@ void Daemon::open_device() {
   sniffer_ = std::make_unique<ProtocolSniffer>();
   connection_bytes_ = connection_samples_ = 0;
   timeline_.restart();
-  last_open_error_.clear();
-  backoff_s_ = 0.1;
-  if (ever_connected_) {
-    ++reconnects_;
-    tracker_.resume();
-  }
-  ever_connected_ = true;
+  if (reconnect_.connected()) tracker_.resume();
   report_device_to_sinks();
 }
 
@@ -164,7 +159,7 @@ void Daemon::close_device(const char* why) {
   spdlog::warn("device {}: {}; reconnecting", config_.device, why);
   device_.reset();
   decoder_.reset();
-  next_open_attempt_s_ = host_monotonic_s() + backoff_s_;
+  reconnect_.lost(host_monotonic_s());
   report_device_to_sinks();
 }
 
@@ -215,22 +210,9 @@ void Daemon::on_sample(const DeviceSample& s) {
   }
   have_estimate_ = true;
 
-  // Rate measured over the last second of host time.
-  const double now = host_monotonic_s();
-  ++rate_window_samples_;
-  if (now - rate_window_start_s_ >= 1.0) {
-    measured_rate_hz_ = static_cast<double>(rate_window_samples_) / (now - rate_window_start_s_);
-    rate_window_start_s_ = now;
-    rate_window_samples_ = 0;
-  }
-
-  if (bias_.pending_start) {
-    bias_.pending_start = false;
-    bias_.rest.emplace(TimeWindow{sample.t_s, sample.t_s + config_.bias_rest_s});
-  }
-  if (bias_.rest) {
-    bias_.rest->add(sample);
-    if (bias_.rest->past_window()) finish_bias();
+  rate_.add(host_monotonic_s());
+  if (bias_.running()) {
+    if (const auto estimate = bias_.add(sample)) answer_bias(*estimate);
   }
   broadcast();
 }
@@ -252,29 +234,20 @@ void Daemon::report_device_to_sinks() {
   for (LiveSink* sink : sinks_) sink->on_device(line);
 }
 
-void Daemon::finish_bias() {
-  const RestBiasAccumulator& rest = *bias_.rest;
-  const Eigen::Vector3d mean = rest.mean_rad_s(), spread = rest.stddev_rad_s();
-  const bool still = rest.count() >= 10 && spread.maxCoeff() <= config_.bias_rest_max_stddev_rad_s;
-  if (still) tracker_.set_gyro_bias(mean);
+void Daemon::answer_bias(const BiasEstimate& estimate) {
+  if (estimate.still) tracker_.set_gyro_bias(estimate.mean_rad_s);
   Reply reply{{"class", "BIAS"},
-              {"applied", still},
-              {"bias", json_vector(mean)},
-              {"stddev", json_vector(spread)},
-              {"samples", rest.count()}};
-  if (!still) {
-    reply["message"] = rest.count() < 10
-                           ? "too few samples"
-                           : "not at rest: the gyro varied more than " +
-                                 std::to_string(config_.bias_rest_max_stddev_rad_s) + " rad/s";
-  }
+              {"applied", estimate.still},
+              {"bias", json_vector(estimate.mean_rad_s)},
+              {"stddev", json_vector(estimate.stddev_rad_s)},
+              {"samples", estimate.samples}};
+  if (!estimate.still) reply["message"] = estimate.refusal;
   const std::string line = to_line(reply);
   for (auto& c : server_->clients()) {
     if (c->waiting_for_bias) c->enqueue(line);
     c->waiting_for_bias = false;
   }
   spdlog::info("gyro bias re-estimate: {}", line.substr(0, line.size() - 1));
-  bias_ = BiasRequest{};
 }
 
 Reply Daemon::timing_report() const {
@@ -298,9 +271,9 @@ std::string Daemon::device_report() const {
           {"protocol", config_.protocol},
           {"connected", device_ != nullptr},
           {"backend", device_ ? device_->describe() : ""},
-          {"rate_hz", measured_rate_hz_},
+          {"rate_hz", rate_.rate_hz()},
           {"samples", samples_},
-          {"reconnects", reconnects_},
+          {"reconnects", reconnect_.reconnects()},
           {"out_of_order", out_of_order_},
           {"decoder",
            {{"frames", c.frames},
@@ -321,7 +294,7 @@ std::string Daemon::device_report() const {
           {"dropped_lines", server_->dropped_lines()},
           {"recording", recorder_->report()},
           {"timing", timing_report()}};
-  if (!last_open_error_.empty()) r["error"] = last_open_error_;
+  if (!reconnect_.last_error().empty()) r["error"] = reconnect_.last_error();
   return to_line(r);
 }
 
@@ -362,7 +335,7 @@ void Daemon::handle_request(ClientConnection& client, std::string_view line) {
       break;
     }
     case Request::bias:
-      if (!bias_.rest) bias_.pending_start = true;
+      bias_.ask();
       client.waiting_for_bias = true;  // answered once, however often asked; gone with the client
       break;
   }
@@ -398,14 +371,15 @@ void Daemon::warn_about_stream(double now) {
 
 int Daemon::run() {
   spdlog::info("opening {} ({} at {} baud)", config_.device, config_.protocol, config_.baud);
-  last_flush_s_ = rate_window_start_s_ = host_monotonic_s();
+  last_flush_s_ = host_monotonic_s();
+  rate_.start(last_flush_s_);
   // Listening and recording: what Type=notify waits for (the device may come later).
   service_.ready("listening on " + server_->bound_address() + ", device " + config_.device);
   std::vector<pollfd> fds;
   while (!stop_.load()) {
     double now = host_monotonic_s();
     service_.keep_alive(now);
-    if (!device_ && now >= next_open_attempt_s_) open_device();
+    if (!device_ && reconnect_.due(now)) open_device();
     if (reopen_.exchange(false)) {
       try {
         recorder_->reopen();
@@ -421,7 +395,7 @@ int Daemon::run() {
     const std::size_t server_first = fds.size();
     server_->add_pollfds(fds);
     double wait_s = config_.flush_interval_s - (now - last_flush_s_);
-    if (!device_) wait_s = std::min(wait_s, next_open_attempt_s_ - now);
+    if (!device_) wait_s = std::min(wait_s, reconnect_.next_attempt_s() - now);
     wait_s = std::min(wait_s, service_.longest_sleep_s());
     const int timeout_ms = static_cast<int>(std::clamp(wait_s, 0.0, 0.2) * 1000) + 1;
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) {
@@ -448,7 +422,7 @@ int Daemon::run() {
   service_.stopping();
   flush_recordings();
   if (!config_.state_path.empty()) save_state();
-  spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnects_);
+  spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnect_.reconnects());
   return exit_status_;
 }
 

@@ -18,9 +18,12 @@
 #include <optional>
 #include <string>
 
+#include "imutrack/daemon/bias_request.hpp"
 #include "imutrack/daemon/daemon_config.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/live_sink.hpp"
+#include "imutrack/daemon/rate_meter.hpp"
+#include "imutrack/daemon/reconnect_schedule.hpp"
 #include "imutrack/daemon/recorder.hpp"
 #include "imutrack/daemon/service_manager.hpp"
 #include "imutrack/daemon/stream_health.hpp"
@@ -30,7 +33,6 @@
 #include "imutrack/drivers/serial/byte_source.hpp"
 #include "imutrack/drivers/timing/clockless_timing.hpp"
 #include "imutrack/drivers/timing/device_timeline.hpp"
-#include "imutrack/tracker/rest_bias.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
 namespace imutrack::daemon {
@@ -70,7 +72,7 @@ class Daemon final : private SampleSink {
   void warn_about_stream(double now);  ///< once a flush interval: StreamHealth's warnings
   void flush_recordings();
   Recorder::Metadata recording_metadata() const;
-  void finish_bias();
+  void answer_bias(const BiasEstimate& estimate);
   void start_from_saved_state();  ///< config_.state_path, when it exists and fits
   void save_state();
   void broadcast();
@@ -101,9 +103,7 @@ class Daemon final : private SampleSink {
   DeviceTimeline timeline_;
   double chunk_arrival_s_ = 0.0;  ///< when the chunk being decoded arrived, host monotonic s
   std::uint64_t discontinuities_logged_ = 0;  ///< the timeline's count at the last warning
-  bool ever_connected_ = false;
-
-  std::uint64_t reconnects_ = 0;
+  ReconnectSchedule reconnect_;
   std::uint64_t samples_ = 0;
   std::uint64_t out_of_order_ = 0;  ///< left out: a device time a little behind the previous
   StreamHealth health_;
@@ -111,18 +111,10 @@ class Daemon final : private SampleSink {
   std::unique_ptr<ProtocolSniffer> sniffer_;
   std::uint64_t connection_bytes_ = 0;    ///< received since the device was opened
   std::uint64_t connection_samples_ = 0;  ///< with a rate, since then
-  double next_open_attempt_s_ = 0.0;
-  double backoff_s_ = 0.1;
-  std::string last_open_error_;
-  double rate_window_start_s_ = 0.0;  ///< measured rate: samples over a sliding second
-  std::uint64_t rate_window_samples_ = 0;
-  double measured_rate_hz_ = 0.0;
+  RateMeter rate_;                        ///< the rate ?DEVICE reports
   double last_flush_s_ = 0.0;
-
-  struct BiasRequest {
-    std::optional<RestBiasAccumulator> rest;
-    bool pending_start = false;  ///< the window starts at the next sample
-  } bias_;  ///< the clients waiting for its answer are flagged (ClientConnection::waiting_for_bias)
+  /// ?BIAS; the clients waiting for its answer are flagged (ClientConnection::waiting_for_bias).
+  BiasRequest bias_;
 };
 
 }  // namespace imutrack::daemon
