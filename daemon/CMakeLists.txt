@@ -21,6 +21,7 @@ imutrack_library(daemon
   ${service_manager_source}
   src/state_file.cpp
   src/reconnect_schedule.cpp
+  src/device_connection.cpp
   src/bias_request.cpp
   src/daemon.cpp)
 target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers

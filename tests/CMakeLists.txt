@@ -58,8 +58,10 @@ imutrack_test_binary(calibration unit
   $<$<BOOL:${IMUTRACK_CALIBRATION}>:mag_fit_test.cpp>)
 target_link_libraries(calibration_tests PRIVATE imutrack::calibration imutrack::replay)
 
-# The daemon's parts in memory: the reconnection schedule, the rate meter, ?BIAS.
+# The daemon's parts: the device connection (on a pty), the reconnection schedule, the rate meter,
+# ?BIAS.
 imutrack_test_binary(daemon_parts unit
+  device_connection_test.cpp
   reconnect_schedule_test.cpp
   rate_meter_test.cpp
   bias_request_test.cpp)

@@ -37,9 +37,9 @@ std::string device_path(const std::string& spec) {
 
 Daemon::Daemon(DaemonConfig config)
     : config_(std::move(config)),
+      device_(config_),
       tracker_(config_.tracker),
       chunk_(4096),
-      reconnect_(config_.reconnect_max_s),
       bias_(config_.bias_rest_s, config_.bias_rest_max_stddev_rad_s) {
   if (!make_decoder(config_.protocol, config_.protocol_options)) {
     throw OptionError("protocol", "unknown protocol \"" + config_.protocol + "\"");
@@ -129,11 +129,9 @@ void Daemon::flush_recordings() {
 void Daemon::open_device() {
   const double now = host_monotonic_s();
   try {
-    device_ = open_serial_port(config_.device, config_.baud);
-    decoder_ = make_decoder(config_.protocol, config_.protocol_options);
+    device_.open();
   } catch (const IoError& e) {
-    device_.reset();
-    if (dynamic_cast<const SerialPortBusy*>(&e) && !reconnect_.ever_connected()) {
+    if (dynamic_cast<const SerialPortBusy*>(&e) && !device_.schedule().ever_connected()) {
       // Another daemon (or a terminal program) reads this port: two readers would each get
       // part of the bytes. At start that is a mistake to stop on; after a replug, wait for it.
       spdlog::error("{}", e.what());
@@ -141,38 +139,31 @@ void Daemon::open_device() {
       stop_.store(true);
       return;
     }
-    if (reconnect_.failed(now, e.what())) spdlog::warn("{} (retrying)", e.what());
+    if (device_.schedule().failed(now, e.what())) spdlog::warn("{} (retrying)", e.what());
     return;
   }
-  spdlog::info("device connected: {}", device_->describe());
-  timing_.set_line_rate(device_->line_rate_baud());
+  spdlog::info("device connected: {}", device_.port().describe());
+  timing_.set_line_rate(device_.port().line_rate_baud());
   health_.connected(now, tracker_.counters());
-  sniffer_ = std::make_unique<ProtocolSniffer>();
-  connection_bytes_ = connection_samples_ = 0;
   timeline_.restart();
-  if (reconnect_.connected()) tracker_.resume();
+  if (device_.schedule().connected()) tracker_.resume();
   report_device_to_sinks();
 }
 
 void Daemon::close_device(const char* why) {
-  past_counters_ += decoder_->counters();
   spdlog::warn("device {}: {}; reconnecting", config_.device, why);
-  device_.reset();
-  decoder_.reset();
-  reconnect_.lost(host_monotonic_s());
+  device_.close(host_monotonic_s());
   report_device_to_sinks();
 }
 
 void Daemon::read_device() {
-  const ReadResult r = device_->read(chunk_, 0.0);
+  const ReadResult r = device_.port().read(chunk_, 0.0);
   if (r.status == ReadResult::data) {
     const std::span<const std::uint8_t> bytes(chunk_.data(), r.bytes);
     recorder_->record_bytes(bytes, r.host_time_s);
-    connection_bytes_ += r.bytes;
-    // Sniffing costs five decoders: the first 64 KiB of a stream that does not decode tell enough.
-    if (sniffer_ && connection_bytes_ <= 65536) sniffer_->feed(bytes, r.host_time_s);
+    device_.note_bytes(bytes, r.host_time_s);
     chunk_arrival_s_ = r.host_time_s;
-    timing_.feed(*decoder_, bytes, r.host_time_s, *this);
+    timing_.feed(device_.decoder(), bytes, r.host_time_s, *this);
   } else if (r.status == ReadResult::gone) {
     close_device("went away");
   } else if (r.status == ReadResult::error) {
@@ -183,7 +174,7 @@ void Daemon::read_device() {
 void Daemon::on_sample(const DeviceSample& s) {
   if (!s.has_gyro) return;
   last_time_source_ = s.imu.time_source;
-  ++connection_samples_;
+  device_.note_sample();
   // Host-timed samples (ClocklessTiming) are their own arrivals.
   const double arrival_s = s.imu.time_source == TimeSource::host ? s.imu.t_s : chunk_arrival_s_;
   const DeviceTimeline::Placed placed = timeline_.place(s.imu.t_s, arrival_s);
@@ -263,17 +254,16 @@ Reply Daemon::timing_report() const {
 }
 
 std::string Daemon::device_report() const {
-  DecoderCounters c = past_counters_;
-  if (decoder_) c += decoder_->counters();
+  const DecoderCounters c = device_.counters();
   const TrackerCounters& t = tracker_.counters();
   Reply r{{"class", "DEVICE"},
           {"path", config_.device},
           {"protocol", config_.protocol},
-          {"connected", device_ != nullptr},
-          {"backend", device_ ? device_->describe() : ""},
+          {"connected", device_.is_open()},
+          {"backend", device_.is_open() ? device_.port().describe() : ""},
           {"rate_hz", rate_.rate_hz()},
           {"samples", samples_},
-          {"reconnects", reconnect_.reconnects()},
+          {"reconnects", device_.schedule().reconnects()},
           {"out_of_order", out_of_order_},
           {"decoder",
            {{"frames", c.frames},
@@ -294,7 +284,8 @@ std::string Daemon::device_report() const {
           {"dropped_lines", server_->dropped_lines()},
           {"recording", recorder_->report()},
           {"timing", timing_report()}};
-  if (!reconnect_.last_error().empty()) r["error"] = reconnect_.last_error();
+  const std::string& open_error = device_.schedule().last_error();
+  if (!open_error.empty()) r["error"] = open_error;
   return to_line(r);
 }
 
@@ -342,23 +333,22 @@ void Daemon::handle_request(ClientConnection& client, std::string_view line) {
 }
 
 void Daemon::warn_about_stream(double now) {
+  const DecoderCounters& decoded = device_.decoder().counters();
   const std::string warning = health_.check(
-      now, {connection_bytes_, decoder_->counters(), connection_samples_, tracker_.counters()},
-      config_.protocol);
-  const bool decoding = decoder_->counters().frames > 0;
+      now, {device_.bytes(), decoded, device_.samples(), tracker_.counters()}, config_.protocol);
+  const bool decoding = decoded.frames > 0;
   if (!warning.empty()) {
     std::string hint;
-    if (sniffer_ && !decoding) {
-      const ProtocolGuess g = sniffer_->best(config_.flush_interval_s);
-      if (!g.protocol.empty()) {
-        hint = " The bytes look like " + g.protocol + " (`imutrack probe " + config_.device +
-               "` tells more).";
-      }
+    const std::string looks_like =
+        decoding ? std::string() : device_.sniffed_protocol(config_.flush_interval_s);
+    if (!looks_like.empty()) {
+      hint = " The bytes look like " + looks_like + " (`imutrack probe " + config_.device +
+             "` tells more).";
     }
     spdlog::warn("{}: {}{}", config_.device, warning, hint);
-    if (!decoding) sniffer_.reset();  // said: its decoders are no longer needed
   }
-  if (decoding) sniffer_.reset();
+  // Once decoding, or once the warning is said, the sniffer's decoders are no longer needed.
+  if (decoding || !warning.empty()) device_.stop_sniffing();
   if (timeline_.discontinuities() != discontinuities_logged_) {
     spdlog::warn(
         "{}: the device's time jumped {} times since the last report (the last by {} s): "
@@ -379,7 +369,7 @@ int Daemon::run() {
   while (!stop_.load()) {
     double now = host_monotonic_s();
     service_.keep_alive(now);
-    if (!device_ && reconnect_.due(now)) open_device();
+    if (!device_.is_open() && device_.schedule().due(now)) open_device();
     if (reopen_.exchange(false)) {
       try {
         recorder_->reopen();
@@ -390,12 +380,12 @@ int Daemon::run() {
     }
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
-    const bool polling_device = device_ && device_->poll_fd() >= 0;
-    if (polling_device) fds.push_back({device_->poll_fd(), POLLIN, 0});
+    const bool polling_device = device_.poll_fd() >= 0;
+    if (polling_device) fds.push_back({device_.poll_fd(), POLLIN, 0});
     const std::size_t server_first = fds.size();
     server_->add_pollfds(fds);
     double wait_s = config_.flush_interval_s - (now - last_flush_s_);
-    if (!device_) wait_s = std::min(wait_s, reconnect_.next_attempt_s() - now);
+    if (!device_.is_open()) wait_s = std::min(wait_s, device_.schedule().next_attempt_s() - now);
     wait_s = std::min(wait_s, service_.longest_sleep_s());
     const int timeout_ms = static_cast<int>(std::clamp(wait_s, 0.0, 0.2) * 1000) + 1;
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) {
@@ -415,14 +405,14 @@ int Daemon::run() {
     if (now - last_flush_s_ >= config_.flush_interval_s) {
       flush_recordings();
       last_flush_s_ = now;
-      if (decoder_) warn_about_stream(now);
+      if (device_.is_open()) warn_about_stream(now);
       report_device_to_sinks();
     }
   }
   service_.stopping();
   flush_recordings();
   if (!config_.state_path.empty()) save_state();
-  spdlog::info("stopped: {} samples, {} reconnects", samples_, reconnect_.reconnects());
+  spdlog::info("stopped: {} samples, {} reconnects", samples_, device_.schedule().reconnects());
   return exit_status_;
 }
 

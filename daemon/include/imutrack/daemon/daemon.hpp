@@ -20,10 +20,10 @@
 
 #include "imutrack/daemon/bias_request.hpp"
 #include "imutrack/daemon/daemon_config.hpp"
+#include "imutrack/daemon/device_connection.hpp"
 #include "imutrack/daemon/json_protocol.hpp"
 #include "imutrack/daemon/live_sink.hpp"
 #include "imutrack/daemon/rate_meter.hpp"
-#include "imutrack/daemon/reconnect_schedule.hpp"
 #include "imutrack/daemon/recorder.hpp"
 #include "imutrack/daemon/service_manager.hpp"
 #include "imutrack/daemon/stream_health.hpp"
@@ -81,11 +81,9 @@ class Daemon final : private SampleSink {
   DaemonConfig config_;
   std::unique_ptr<StreamServer> server_;
   std::vector<LiveSink*> sinks_;
-  std::unique_ptr<ByteSource> device_;
-  std::unique_ptr<Decoder> decoder_;
-  ClocklessTiming timing_;  ///< times for a device without a clock, from the bytes' arrivals
+  DeviceConnection device_;  ///< the port and its decoder, with the schedule of reopening it
+  ClocklessTiming timing_;   ///< times for a device without a clock, from the bytes' arrivals
   TimeSource last_time_source_ = TimeSource::device;
-  DecoderCounters past_counters_;  ///< summed over decoders of earlier connections
   Tracker tracker_;
   std::unique_ptr<Recorder> recorder_;
   ServiceManager service_;  ///< readiness and watchdog under systemd (nothing outside it)
@@ -103,15 +101,10 @@ class Daemon final : private SampleSink {
   DeviceTimeline timeline_;
   double chunk_arrival_s_ = 0.0;  ///< when the chunk being decoded arrived, host monotonic s
   std::uint64_t discontinuities_logged_ = 0;  ///< the timeline's count at the last warning
-  ReconnectSchedule reconnect_;
   std::uint64_t samples_ = 0;
   std::uint64_t out_of_order_ = 0;  ///< left out: a device time a little behind the previous
   StreamHealth health_;
-  /// Until the first frame decodes: what the bytes look like, for the wrong-protocol warning.
-  std::unique_ptr<ProtocolSniffer> sniffer_;
-  std::uint64_t connection_bytes_ = 0;    ///< received since the device was opened
-  std::uint64_t connection_samples_ = 0;  ///< with a rate, since then
-  RateMeter rate_;                        ///< the rate ?DEVICE reports
+  RateMeter rate_;  ///< the rate ?DEVICE reports
   double last_flush_s_ = 0.0;
   /// ?BIAS; the clients waiting for its answer are flagged (ClientConnection::waiting_for_bias).
   BiasRequest bias_;
