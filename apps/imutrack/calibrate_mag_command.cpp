@@ -26,8 +26,9 @@ struct MagArguments {
   bool force = false;  ///< write a fit that did not converge
 };
 
-int calibrate_mag(const MagArguments& a) {
-  refuse_output_over_input("--output", a.output, {a.log});
+// The log's field readings in the window, each finite and within any magnetometer's range (the
+// others, corrupted readings, are counted in a warning).
+std::vector<Eigen::Vector3d> field_readings(const MagArguments& a) {
   const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
   std::optional<TimeWindow> window;
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
@@ -37,7 +38,7 @@ int calibrate_mag(const MagArguments& a) {
   for (const ImuSample& s : samples) {
     if (!s.mag_uT || (window && !window->contains(s.t_s))) continue;
     if (!within_range(*s.mag_uT, bound)) {
-      ++skipped;  // not finite, or beyond any magnetometer's range: a corrupted reading
+      ++skipped;
       continue;
     }
     readings.push_back(*s.mag_uT);
@@ -46,17 +47,10 @@ int calibrate_mag(const MagArguments& a) {
     std::fprintf(stderr, "warning: %s: %zu readings skipped (not finite or beyond %g)\n",
                  a.log.c_str(), skipped, bound);
   }
-  MagFit fit;
-  try {
-    fit = fit_mag_calibration(readings);
-  } catch (const std::invalid_argument& e) {
-    throw cli::UsageError(a.log + ": " + e.what());
-  } catch (const FitRefused& e) {
-    throw IoError::in_file(a.log, std::string(e.what()) + "; nothing written");
-  }
-  if (!fit.bias.allFinite() || !fit.matrix.allFinite()) {
-    throw IoError::in_file(a.log, "the magnetometer fit gave no finite result; nothing written");
-  }
+  return readings;
+}
+
+void print_mag_fit(const MagFit& fit) {
   std::printf("hard iron (bias): %.4f, %.4f, %.4f (raw units)\n", fit.bias.x(), fit.bias.y(),
               fit.bias.z());
   if (fit.shape == MagFitShape::sphere) {
@@ -74,29 +68,48 @@ int calibrate_mag(const MagArguments& a) {
   std::printf("%zu readings; coverage of directions %.3f (0.333: all round)\n", fit.readings,
               fit.coverage);
   std::fflush(stdout);  // the figures before what they warn of, on a terminal and in a pipe
+}
+
+// One calibration file collects what each method fits: an existing one keeps its other sections,
+// and its mag section is replaced.
+void write_mag_section(const MagFit& fit, const MagArguments& a) {
+  Calibration file;
+  std::error_code ec;
+  if (std::filesystem::exists(a.output, ec)) {
+    file = read_calibration_file(a.output);
+    if (file.gyro || file.accel) {
+      std::printf("kept the %s section%s of %s\n",
+                  file.gyro && file.accel ? "gyro and accel"
+                  : file.gyro             ? "gyro"
+                                          : "accel",
+                  file.gyro && file.accel ? "s" : "", a.output.c_str());
+    }
+  }
+  file.mag = SensorCalibration{fit.bias, fit.matrix};
+  write_calibration_output(a.output, std::move(file), a.log, "mag");
+}
+
+int calibrate_mag(const MagArguments& a) {
+  refuse_output_over_input("--output", a.output, {a.log});
+  const std::vector<Eigen::Vector3d> readings = field_readings(a);
+  MagFit fit;
+  try {
+    fit = fit_mag_calibration(readings);
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(a.log + ": " + e.what());
+  } catch (const FitRefused& e) {
+    throw IoError::in_file(a.log, std::string(e.what()) + "; nothing written");
+  }
+  if (!fit.bias.allFinite() || !fit.matrix.allFinite()) {
+    throw IoError::in_file(a.log, "the magnetometer fit gave no finite result; nothing written");
+  }
+  print_mag_fit(fit);
   for (const auto& w : fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (const auto why = why_not_applicable(fit); why && !a.force) {
     throw IoError::in_file(
         a.log, "magnetometer: " + *why + "; nothing written (--force writes it all the same)");
   }
-  if (!a.output.empty()) {
-    // One calibration file collects what each method fits: an existing one keeps its other
-    // sections, and its mag section is replaced.
-    Calibration file;
-    std::error_code ec;
-    if (std::filesystem::exists(a.output, ec)) {
-      file = read_calibration_file(a.output);
-      if (file.gyro || file.accel) {
-        std::printf("kept the %s section%s of %s\n",
-                    file.gyro && file.accel ? "gyro and accel"
-                    : file.gyro             ? "gyro"
-                                            : "accel",
-                    file.gyro && file.accel ? "s" : "", a.output.c_str());
-      }
-    }
-    file.mag = SensorCalibration{fit.bias, fit.matrix};
-    write_calibration_output(a.output, std::move(file), a.log, "mag");
-  }
+  if (!a.output.empty()) write_mag_section(fit, a);
   return 0;
 }
 

@@ -42,27 +42,27 @@ void print_scale_and_misalignment(const Eigen::Matrix3d& m, const char* unit) {
       -t(0, 1) * 1e3, t(0, 2) * 1e3, -t(1, 2) * 1e3, t(1, 0) * 1e3, -t(2, 0) * 1e3, t(2, 1) * 1e3);
 }
 
-int calibrate_multipos(MultiposArguments& a) {
-  refuse_output_over_input("--output", a.output, {a.log});
-  if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
-  cli::TerminalProgress progress("", 0);
-  progress.say("reading " + a.log);
-  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
-  MultiPositionCalibration c;
-  try {
-    c = calibrate_multi_position(samples, a.params,
-                                 [&](std::string_view stage) { progress.say(stage); });
-  } catch (const CalibrationDataError& e) {
-    throw IoError::in_file(a.log, e.what());
+// The per-pose table, CSV.
+void print_poses(const MultiPositionCalibration& c) {
+  std::printf("pose,t_begin_s,t_end_s,norm_error_m_s2,turn_residual_deg\n");
+  for (std::size_t i = 0; i < c.intervals.size(); ++i) {
+    std::printf("%zu,%.3f,%.3f,%.6f,", i, c.intervals[i].begin_s, c.intervals[i].end_s,
+                c.accel.norm_error_m_s2[i]);
+    if (i < c.gyro.residual_deg.size()) {
+      std::printf("%.4f\n", c.gyro.residual_deg[i]);
+    } else {
+      std::printf("\n");
+    }
   }
-  progress.finish();
+}
+
+// What the fit found, on standard output (the per-pose table with --verbose).
+void print_multipos(const MultiPositionCalibration& c, const MultiposArguments& a) {
   const double g = a.params.gravity_m_s2;
   const char* raw_unit = a.params.raw_counts ? "counts" : "SI";
-  std::printf("static poses: %zu (%.1f s in all)\n", c.intervals.size(), [&] {
-    double s = 0;
-    for (const auto& iv : c.intervals) s += iv.end_s - iv.begin_s;
-    return s;
-  }());
+  double static_s = 0;
+  for (const auto& iv : c.intervals) static_s += iv.end_s - iv.begin_s;
+  std::printf("static poses: %zu (%.1f s in all)\n", c.intervals.size(), static_s);
   const auto& am = c.accel.model;
   std::printf("accelerometer (corrected = T K (raw - b)), %d iterations%s\n", c.accel.iterations,
               c.accel.converged ? "" : ", NOT CONVERGED");
@@ -89,32 +89,41 @@ int calibrate_multipos(MultiposArguments& a) {
                   ? 0.0
                   : *std::max_element(c.gyro.residual_deg.begin(), c.gyro.residual_deg.end()),
               c.gyro.residual_deg.size());
-  if (a.verbose) {
-    std::printf("pose,t_begin_s,t_end_s,norm_error_m_s2,turn_residual_deg\n");
-    for (std::size_t i = 0; i < c.intervals.size(); ++i) {
-      std::printf("%zu,%.3f,%.3f,%.6f,", i, c.intervals[i].begin_s, c.intervals[i].end_s,
-                  c.accel.norm_error_m_s2[i]);
-      if (i < c.gyro.residual_deg.size()) {
-        std::printf("%.4f\n", c.gyro.residual_deg[i]);
-      } else {
-        std::printf("\n");
-      }
-    }
+  if (a.verbose) print_poses(c);
+}
+
+// The calibration file: both sensors' models, and the gyro's noise density.
+void write_multipos(const MultiPositionCalibration& c, const MultiposArguments& a) {
+  Calibration file;
+  file.accel = SensorCalibration{c.accel.model.bias, c.accel.model.matrix()};
+  file.gyro = SensorCalibration{c.gyro_bias.bias_rad_s, c.gyro.matrix};
+  // Each corrected axis's density (the matrix mixes the raw axes' noise), the worst of them,
+  // as `imutrack allan --kalibr` reports it.
+  file.noise["gyro_noise_density"] =
+      (c.gyro.matrix * c.gyro_bias.noise_density_rad_s_sqrt_hz.asDiagonal())
+          .rowwise()
+          .norm()
+          .maxCoeff();
+  write_calibration_output(a.output, std::move(file), a.log, "multipos");
+}
+
+int calibrate_multipos(MultiposArguments& a) {
+  refuse_output_over_input("--output", a.output, {a.log});
+  if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
+  cli::TerminalProgress progress("", 0);
+  progress.say("reading " + a.log);
+  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
+  MultiPositionCalibration c;
+  try {
+    c = calibrate_multi_position(samples, a.params,
+                                 [&](std::string_view stage) { progress.say(stage); });
+  } catch (const CalibrationDataError& e) {
+    throw IoError::in_file(a.log, e.what());
   }
+  progress.finish();
+  print_multipos(c, a);
   for (const auto& w : c.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  if (!a.output.empty()) {
-    Calibration file;
-    file.accel = SensorCalibration{am.bias, am.matrix()};
-    file.gyro = SensorCalibration{gb, c.gyro.matrix};
-    // Each corrected axis's density (the matrix mixes the raw axes' noise), the worst of them,
-    // as `imutrack allan --kalibr` reports it.
-    file.noise["gyro_noise_density"] =
-        (c.gyro.matrix * c.gyro_bias.noise_density_rad_s_sqrt_hz.asDiagonal())
-            .rowwise()
-            .norm()
-            .maxCoeff();
-    write_calibration_output(a.output, std::move(file), a.log, "multipos");
-  }
+  if (!a.output.empty()) write_multipos(c, a);
   return 0;
 }
 

@@ -64,18 +64,20 @@ std::size_t SampleClock::time_chunk(const ChunkBounds& bounds, std::size_t n, st
   return time_with_period(bounds, n, out.data());
 }
 
+double SampleClock::ChunkLatest::operator()(std::size_t j) const {
+  const auto jd = static_cast<double>(j);
+  return std::min(arrival_s - (static_cast<double>(n - 1) - jd) * period_s,
+                  first_sent_by_s + jd * period_s);
+}
+
 std::size_t SampleClock::time_with_period(const ChunkBounds& bounds, std::size_t n, double* out) {
-  const double arrival_s = bounds.last_s, first_sent_by_s = bounds.first_s;
+  const double arrival_s = bounds.last_s;
   if (!(period_s_ > 0.0)) {  // one sample so far: the first chunk after it tells the period
     period_s_ = std::max((arrival_s - last_t_s_) / static_cast<double>(n), kMinSpacing_s);
   }
   const double period = period_s_;
   const double step = period * (1.0 + creep_);
-  const auto latest = [&](std::size_t j) {  // sample j of the chunk was taken no later than this
-    const auto jd = static_cast<double>(j);
-    return std::min(arrival_s - (static_cast<double>(n - 1) - jd) * period,
-                    first_sent_by_s + jd * period);
-  };
+  const ChunkLatest latest{arrival_s, bounds.first_s, period, n};
   const double earliest_first = last_t_s_ + (1.0 + skip_) * step;
   const double late_s = latest(0) - earliest_first;
   if (late_s > params_.max_delay_s && late_s <= params_.pause_s) {
@@ -86,21 +88,7 @@ std::size_t SampleClock::time_with_period(const ChunkBounds& bounds, std::size_t
     if (loss_blocks_left_ == 0) watch_from(arrival_s, true);
   }
   if (late_s > params_.pause_s) {
-    // A pause (or a long loss): the chunk's samples are placed at their latest, and the periods
-    // between are counted as missing.
-    // The first chunk after it arrives later than its sample by the transport delay, which
-    // can be most of a period above the least (an adapter's latency timer at 100 Hz): a count
-    // rounded down from up to 0.9 of a period over, not to the nearest.
-    const double missing = std::max(0.0, std::floor((latest(0) - last_t_s_) / period + 0.1) - 1.0);
-    ++counters_.pauses;
-    // The stream starts again with a phase of its own: the least-delay line is learnt anew.
-    envelope_count_ = 0;
-    envelope_block_empty_ = true;
-    envelope_period_s_ = 0.0;
-    counters_.missing_periods += static_cast<std::uint64_t>(missing);
-    index_ += missing;
-    for (std::size_t j = 0; j < n; ++j) out[j] = latest(j);
-    raise_s_ = 0.0;
+    place_after_pause(latest, out);
   } else if (latest(0) <= last_t_s_) {
     // More samples than the period fits between the previous sample and this arrival (the fit
     // is off, early on): spread them evenly up to the arrival.
@@ -109,32 +97,63 @@ std::size_t SampleClock::time_with_period(const ChunkBounds& bounds, std::size_t
     for (std::size_t j = 0; j < n; ++j) out[j] = last_t_s_ + static_cast<double>(j + 1) * spacing;
     raise_s_ = 0.0;
   } else {
-    // Never above the remembered least-delay line; coming down to it at most half a period a
-    // sample, so the intervals the tracker sees stay positive and near the period.
-    // The line rises by the period plus its uncertainty (the creep beyond its floor: three
-    // standard errors while the fit is young): extrapolated from a block seconds back, a young
-    // period's own error would put it below the samples.
-    const double line_step = period * (1.0 + std::max(creep_ - params_.creep, 0.0));
-    const double line_s = least_delay_offset_s(line_step);
-    const double first_index = index_ + skip_ + 1.0;
-    double t = last_t_s_ + skip_ * period;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double line = line_s + (first_index + static_cast<double>(j)) * line_step;
-      const double lift = std::min(raise_s_, 0.5 * period);
-      const double wanted = t + step + lift;
-      const double next = std::max(std::min({wanted, latest(j), line}), t + 0.5 * period);
-      raise_s_ = next < wanted ? 0.0 : raise_s_ - lift;  // a bound met: no further to go
-      out[j] = std::min(next, latest(j));
-      t = out[j];
-    }
+    place_under_line(latest, step, out);
   }
   index_ += skip_ + static_cast<double>(n);
   skip_ = 0.0;
   last_t_s_ = out[n - 1];
   counters_.samples += n;
+  learn_from_chunk(bounds, n, period, out);
+  return n;
+}
+
+void SampleClock::place_after_pause(const ChunkLatest& latest, double* out) {
+  // A pause (or a long loss): the chunk's samples are placed at their latest, and the periods
+  // between are counted as missing.
+  // The first chunk after it arrives later than its sample by the transport delay, which
+  // can be most of a period above the least (an adapter's latency timer at 100 Hz): a count
+  // rounded down from up to 0.9 of a period over, not to the nearest.
+  const double missing =
+      std::max(0.0, std::floor((latest(0) - last_t_s_) / latest.period_s + 0.1) - 1.0);
+  ++counters_.pauses;
+  // The stream starts again with a phase of its own: the least-delay line is learnt anew.
+  envelope_count_ = 0;
+  envelope_block_empty_ = true;
+  envelope_period_s_ = 0.0;
+  counters_.missing_periods += static_cast<std::uint64_t>(missing);
+  index_ += missing;
+  for (std::size_t j = 0; j < latest.n; ++j) out[j] = latest(j);
+  raise_s_ = 0.0;
+}
+
+void SampleClock::place_under_line(const ChunkLatest& latest, double step, double* out) {
+  // Never above the remembered least-delay line; coming down to it at most half a period a
+  // sample, so the intervals the tracker sees stay positive and near the period.
+  // The line rises by the period plus its uncertainty (the creep beyond its floor: three
+  // standard errors while the fit is young): extrapolated from a block seconds back, a young
+  // period's own error would put it below the samples.
+  const double period = latest.period_s;
+  const double line_step = period * (1.0 + std::max(creep_ - params_.creep, 0.0));
+  const double line_s = least_delay_offset_s(line_step);
+  const double first_index = index_ + skip_ + 1.0;
+  double t = last_t_s_ + skip_ * period;
+  for (std::size_t j = 0; j < latest.n; ++j) {
+    const double line = line_s + (first_index + static_cast<double>(j)) * line_step;
+    const double lift = std::min(raise_s_, 0.5 * period);
+    const double wanted = t + step + lift;
+    const double next = std::max(std::min({wanted, latest(j), line}), t + 0.5 * period);
+    raise_s_ = next < wanted ? 0.0 : raise_s_ - lift;  // a bound met: no further to go
+    out[j] = std::min(next, latest(j));
+    t = out[j];
+  }
+}
+
+void SampleClock::learn_from_chunk(const ChunkBounds& bounds, std::size_t n, double period,
+                                   const double* out) {
   // The chunk as one point of the line (a sample's index, the time it was taken by at the
   // latest): its last sample at its bound, or its first at its own when that says more or the
   // last one's is no delay. Never extrapolated with the period, which is what the points fit.
+  const double arrival_s = bounds.last_s, first_sent_by_s = bounds.first_s;
   const bool by_first =
       std::isfinite(first_sent_by_s) &&
       (!bounds.last_is_delay || first_sent_by_s + static_cast<double>(n - 1) * period < arrival_s);
@@ -145,7 +164,6 @@ std::size_t SampleClock::time_with_period(const ChunkBounds& bounds, std::size_t
     fit(point_s, point_index, arrival_s);
     remember_least_delay(point_s, point_index, arrival_s);
   }
-  return n;
 }
 
 void SampleClock::watch_from(double arrival_s, bool after_held_read) {

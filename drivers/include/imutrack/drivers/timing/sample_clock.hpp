@@ -152,7 +152,20 @@ class SampleClock {
   /// arrivals (now_s).
   void fit(double bound_s, double index, double now_s);
   void watch_for_loss(double arrival_s, double lateness_s);
+  /// Sample j of a chunk of n was taken no later than this: n − 1 − j periods before its
+  /// arrival, and j periods after its first byte could have been sent.
+  struct ChunkLatest {
+    double arrival_s, first_sent_by_s, period_s;
+    std::size_t n;
+    double operator()(std::size_t j) const;
+  };
   std::size_t time_with_period(const ChunkBounds& bounds, std::size_t n, double* out);
+  /// After a pause: each sample at its latest, the periods between counted as missing.
+  void place_after_pause(const ChunkLatest& latest, double* out);
+  /// Each sample a step after the one before, under the least-delay line and its latest.
+  void place_under_line(const ChunkLatest& latest, double step, double* out);
+  /// The chunk as a point of the fit and of the least-delay line; watches for a loss.
+  void learn_from_chunk(const ChunkBounds& bounds, std::size_t n, double period, const double* out);
   void remember_least_delay(double bound_s, double index, double now_s);  ///< as fit()
   void fit_envelope();  ///< the least-delayed chunks' slope, when the delays changed
   void watch_from(double arrival_s, bool after_held_read);  ///< a loss is suspected
