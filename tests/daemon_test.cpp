@@ -57,6 +57,19 @@ json wait_for(ProtocolClient& c, const std::string& klass, double timeout_s = 3.
   return json();
 }
 
+// Waits until the daemon has tracked at least n samples, by its ?DEVICE count: a scenario paced
+// by what the daemon did, not by a guess at how long that takes. The count reached (below n
+// after timeout_s).
+std::uint64_t wait_for_samples(ProtocolClient& c, std::uint64_t n, double timeout_s = 10.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::uint64_t samples = 0;
+  while (samples < n && std::chrono::steady_clock::now() < deadline) {
+    c.send("?DEVICE;\n");
+    if (const auto d = daemon::read_device_message(wait_for(c, "DEVICE"))) samples = d->samples;
+  }
+  return samples;
+}
+
 Eigen::Quaterniond q_of(const json& j) {
   return {j["q"][0].get<double>(), j["q"][1].get<double>(), j["q"][2].get<double>(),
           j["q"][3].get<double>()};
@@ -303,7 +316,7 @@ TEST(Daemon, TareMakesTheCurrentOrientationTheReferenceAndUnixSocketsWork) {
   ProtocolClient client(config.listen);
   EXPECT_EQ(json::parse(client.line())["class"], "VERSION");
   rig.play();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_GE(wait_for_samples(client, 30), 30u);
   client.send("?TARE;\n?POLL;\n");
   const json tare = wait_for(client, "TARE");
   ASSERT_FALSE(tare.is_null());
@@ -349,7 +362,9 @@ TEST(Daemon, BiasReestimateAtRestIsAppliedAndRefusedInMotion) {
   EXPECT_EQ(bias["applied"], true);
   EXPECT_NEAR(bias["bias"][0].get<double>(), 0.003, 1e-4);
   EXPECT_NEAR(bias["bias"][2].get<double>(), 0.004, 1e-6);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // an estimate made with it
+  // An estimate made with it: one sample more than the daemon had when it answered.
+  const std::uint64_t at_answer = wait_for_samples(client, 1);
+  ASSERT_GT(wait_for_samples(client, at_answer + 1), at_answer);
   client.send("?POLL;\n");
   const json after = wait_for(client, "POLL");
   EXPECT_NEAR(after["bias"][1].get<double>(), -0.002, 1e-6);
@@ -458,8 +473,11 @@ TEST(DaemonCli, SigtermDuringRecordingLeavesACompleteReadableLog) {
   const std::string script =
       bin + " emulate --protocol mip --from " + log + " --link " + link +
       " >/dev/null 2>&1 & E=$!; " + testing::shell_wait_for_file(link) + bin + " run --config " +
-      config + " 2>" + dir.file("run.err") +
-      " & D=$!; sleep 1.2; kill -TERM $D; wait $D; S=$?; kill $E; wait $E; exit $S";
+      config + " 2>" + dir.file("run.err") + " & D=$!; " +
+      // Stopped while it records: once a flush has written more than 150 rows.
+      testing::shell_wait_until("[ \"$(wc -l <" + record + " 2>/dev/null)\" -gt 150 ] 2>/dev/null",
+                                20) +
+      "kill -TERM $D; wait $D; S=$?; kill $E; wait $E; exit $S";
   ASSERT_EQ(testing::run_command(script).exit_code, 0) << testing::read_file(dir.file("run.err"));
   // Every row whole and readable, in order.
   SampleLogReader reader(record);
@@ -579,14 +597,15 @@ TEST(Daemon, ReopeningRecordingsAfterARotationStartsFreshCompleteFiles) {
   daemon::DaemonConfig config;
   config.record_path = dir.file("samples.csv");
   config.capture_path = dir.file("raw.imucap");
-  Rig rig(e, coning(200.0, 4.0), config);  // 2 s of playing
+  Rig rig(e, coning(200.0, 4.0), config);  // 2 s of playing, 800 samples
+  ProtocolClient client(rig.address());
   rig.play();
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_GE(wait_for_samples(client, 200), 200u);
   // logrotate: move the files away, then SIGHUP (here: the call the handler makes).
   std::filesystem::rename(config.record_path, dir.file("samples.csv.1"));
   std::filesystem::rename(config.capture_path, dir.file("raw.imucap.1"));
   rig.daemon->reopen_recordings();
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_GE(wait_for_samples(client, 600), 600u);
   rig.daemon->stop();
   for (const char* name : {"samples.csv.1", "samples.csv"}) {
     SampleLogReader reader(dir.file(name));
@@ -616,13 +635,13 @@ TEST(Daemon, ARestartOrAReopenWithoutRotationKeepsEveryRowRecorded) {
   Rig rig(e, coning(200.0, 3.0), config);
   rig.play();
   ProtocolClient c(rig.address());
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_GE(wait_for_samples(c, 150), 150u);
   c.send("?DEVICE;\n");
   const json first = wait_for(c, "DEVICE");
   EXPECT_EQ(first["recording"]["record"], dir.file("samples.1.csv")) << first.dump();
   EXPECT_GT(first["recording"]["rows"].get<int>(), 50) << first.dump();
   rig.daemon->reopen_recordings();  // SIGHUP, nothing rotated
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_GE(wait_for_samples(c, 350), 350u);
   c.send("?DEVICE;\n");
   const json second = wait_for(c, "DEVICE");
   EXPECT_EQ(second["recording"]["record"], dir.file("samples.2.csv")) << second.dump();
@@ -683,14 +702,10 @@ TEST_P(ClocklessDevice, BehindABurstyAdapterLosesNoSampleAndKeepsItsTimes) {
   config.baud = static_cast<int>(e.baud);  // the line's rate: the bytes behind a sample time it
   auto samples = coning(c.rate_hz, seconds);
   Rig rig(e, samples, config);
-  std::atomic<bool> done{false};
-  rig.device = std::thread([&] {
-    rig.imu->run(rig.stop);
-    done = true;
-  });
-  while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  rig.device = std::thread([&] { rig.imu->run(rig.stop); });
+  rig.device.join();  // every sample sent; then until the daemon has them all
   ProtocolClient client(rig.address());
+  wait_for_samples(client, samples.size(), 5.0);
   client.send("?DEVICE;\n");
   const json device = wait_for(client, "DEVICE");
   rig.daemon->stop();

@@ -73,9 +73,9 @@ TEST(WatchCli, WaitsForTheDaemonAndFollowsItThroughARestart) {
   const std::string watch_txt = dir.file("watch.txt");
   const auto r =
       run_command(kImutrack + " watch unix:" + socket + " --seconds 10 --rate 10 >" + watch_txt +
-                  " 2>&1 & watch=$!; for i in $(seq 100); do grep -q 'cannot connect' " +
-                  watch_txt + " && break; sleep 0.1; done; " +
-                  start_demo(socket, 2, dir.file("demo1.txt")) + "wait $demo; sleep 1; " +
+                  " 2>&1 & watch=$!; " + testing::shell_wait_for_text(watch_txt, "cannot connect") +
+                  start_demo(socket, 2, dir.file("demo1.txt")) + "wait $demo; " +
+                  testing::shell_wait_for_text(watch_txt, "reconnecting") +
                   start_demo(socket, 2.5, dir.file("demo2.txt")) + "wait $demo; wait $watch");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string watch = testing::read_file(watch_txt);

@@ -58,16 +58,11 @@ CommandResult run_imutrack_on_terminal(const std::string& args) {
   return r;
 }
 
-namespace {
-
-// Shell text that polls `condition` every 10 ms until it holds or timeout_s has passed.
 std::string shell_wait_until(const std::string& condition, double timeout_s) {
   const int polls = static_cast<int>(timeout_s * 100);
   return "n=0; until " + condition + " || [ $n -ge " + std::to_string(polls) +
          " ]; do sleep 0.01; n=$((n+1)); done; ";
 }
-
-}  // namespace
 
 std::string shell_wait_for_file(const std::string& path, double timeout_s) {
   return shell_wait_until("[ -e '" + path + "' ]", timeout_s);

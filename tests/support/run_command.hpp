@@ -24,6 +24,8 @@ CommandResult run_command(const std::string& shell_text, double timeout_s = 120)
 /// it (standard output to a file): err holds what the terminal received.
 CommandResult run_imutrack_on_terminal(const std::string& args);
 
+/// Shell text that polls the shell `condition` every 10 ms until it holds, at most timeout_s.
+std::string shell_wait_until(const std::string& condition, double timeout_s = 10);
 /// Shell text that waits until `path` exists (a pty link, a socket, a file a process writes), at
 /// most timeout_s: the event, not a guess at how long it takes.
 std::string shell_wait_for_file(const std::string& path, double timeout_s = 10);
