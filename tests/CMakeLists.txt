@@ -20,6 +20,11 @@ imutrack_test_binary(tracker unit
   tracker_test.cpp
   tracker_state_test.cpp
   drift_correction_test.cpp
+  rest_detector_test.cpp
+  bias_learner_test.cpp
+  inclination_correction_test.cpp
+  magnetic_reference_test.cpp
+  heading_estimator_test.cpp
   heading_filter_test.cpp
   correction_block_test.cpp
   estimate_resampler_test.cpp)

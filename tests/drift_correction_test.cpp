@@ -379,7 +379,7 @@ TEST(DriftCorrection, ALastingNewFieldBecomesTheReference) {
   }
   EXPECT_TRUE(reset);
   EXPECT_EQ(rejected_after_reset_s, 0);
-  EXPECT_NEAR(tracker.drift_correction().state().mag_norm_reference, 1.5 * kFieldWorld.norm(),
+  EXPECT_NEAR(tracker.drift_correction().state().mag_reference.norm, 1.5 * kFieldWorld.norm(),
               0.01 * kFieldWorld.norm());
 }
 

@@ -71,7 +71,7 @@ TurntableRun run_turntable(
     if (t > 10) run.worst_heading_deg = std::max(run.worst_heading_deg, heading);
     run.final_heading_deg = heading;
   }
-  run.heading_scale_error = tracker.drift_correction().state().heading_scale_error;
+  run.heading_scale_error = tracker.drift_correction().state().heading.scale_error;
   return run;
 }
 
@@ -145,20 +145,20 @@ TEST(HeadingFilter, TheHeadingVarianceGrowsWhileRejectedAndSettlesAfter) {
   }
   const DriftCorrectionState& end = tracker.drift_correction().state();
   ASSERT_EQ(tracker.counters().samples, samples);
-  ASSERT_GT(settled.heading_variance_rad2, 0.0) << "the 60 s state was taken";
+  ASSERT_GT(settled.heading.variance_rad2, 0.0) << "the 60 s state was taken";
   // 30 s at 0.5 rad/s is Θ = 15 rad turned about the vertical with nothing measured: the
   // prediction F P Fᵀ + Q, summed, adds −2Θ c + Θ² σ_ŝ² (c the covariance) and the walk.
-  const DriftCorrectionCoefficients c(params.drift);
+  const HeadingFilter heading(params.drift);
   const double turned = 15;
-  EXPECT_NEAR(after_rejection.heading_variance_rad2 - settled.heading_variance_rad2,
-              -2 * turned * settled.heading_scale_covariance +
-                  turned * turned * settled.heading_scale_variance + c.heading_walk(30),
-              0.02 * (after_rejection.heading_variance_rad2 - settled.heading_variance_rad2));
-  EXPECT_GT(after_rejection.heading_variance_rad2, 2 * settled.heading_variance_rad2);
+  EXPECT_NEAR(after_rejection.heading.variance_rad2 - settled.heading.variance_rad2,
+              -2 * turned * settled.heading.scale_covariance +
+                  turned * turned * settled.heading.scale_variance + heading.walk(30),
+              0.02 * (after_rejection.heading.variance_rad2 - settled.heading.variance_rad2));
+  EXPECT_GT(after_rejection.heading.variance_rad2, 2 * settled.heading.variance_rad2);
   // ... and the field, back, brings it down to where it had settled.
   // (a little below it: ŝ has been learned from more turns since)
-  EXPECT_LT(end.heading_variance_rad2, 1.05 * settled.heading_variance_rad2);
-  EXPECT_GT(end.heading_variance_rad2, 0.5 * settled.heading_variance_rad2);
+  EXPECT_LT(end.heading.variance_rad2, 1.05 * settled.heading.variance_rad2);
+  EXPECT_GT(end.heading.variance_rad2, 0.5 * settled.heading.variance_rad2);
 }
 
 // 300 s at 2 rad/s one way with a gyro reading 1% high: a heading drift of 0.02 rad/s, which a

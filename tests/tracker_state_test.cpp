@@ -89,11 +89,11 @@ TEST(TrackerState, TheStateCarriesWhatEachFilterLearned) {
   EXPECT_TRUE(after.started);
   EXPECT_EQ(after.counters.samples, broad07().size());
   EXPECT_NE(after.integrator.q.coeffs(), before.integrator.q.coeffs());
-  EXPECT_NE(after.correction.bias_offset_rad_s, before.correction.bias_offset_rad_s);
-  EXPECT_LT(after.correction.bias_variance, before.correction.bias_variance);
-  EXPECT_NE(after.correction.gyro_noise_variance, before.correction.gyro_noise_variance);
-  EXPECT_TRUE(after.correction.mag_reference_valid);
-  EXPECT_NE(after.correction.heading_scale_error, 0.0);
+  EXPECT_NE(after.correction.bias.offset_rad_s, before.correction.bias.offset_rad_s);
+  EXPECT_LT(after.correction.bias.variance, before.correction.bias.variance);
+  EXPECT_NE(after.correction.rest.gyro_noise_variance, before.correction.rest.gyro_noise_variance);
+  EXPECT_TRUE(after.correction.mag_reference.valid);
+  EXPECT_NE(after.correction.heading.scale_error, 0.0);
   EXPECT_NEAR(after.correction.gains_interval_s, 0.0333, 0.0025);
 }
 

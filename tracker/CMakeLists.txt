@@ -8,6 +8,11 @@ add_library(imutrack_tracker
   src/gravity_alignment.cpp
   src/tracker.cpp
   src/drift_correction.cpp
+  src/rest_detector.cpp
+  src/bias_learner.cpp
+  src/inclination_correction.cpp
+  src/magnetic_reference.cpp
+  src/heading_filter.cpp
   src/vector_lowpass.cpp
   src/forward_backward_smoother.cpp
   src/estimate_resampler.cpp

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "fixed_size_products.hpp"
+#include "imutrack/tracker/correction_interval.hpp"
 #include "imutrack/tracker/drift_correction.hpp"
 #include "imutrack/tracker/plausible_reading.hpp"
 #include "imutrack/tracker/s3.hpp"
@@ -233,8 +234,8 @@ void ForwardBackwardSmoother::filter_force() {
     VectorLowpass filter;
     double coefficients_dt = 0;
     const auto step = [&](std::size_t i, double dt) {
-      if (dt > 0 && std::abs(dt - coefficients_dt) >
-                        DriftCorrectionCoefficients::kIntervalTolerance * coefficients_dt) {
+      if (dt > 0 &&
+          std::abs(dt - coefficients_dt) > kCorrectionIntervalTolerance * coefficients_dt) {
         filter.set_interval(dt, params_.drift.tau_accel_s);
         coefficients_dt = dt;
       }
@@ -255,7 +256,7 @@ void ForwardBackwardSmoother::filter_force() {
 template <typename Visit>
 void ForwardBackwardSmoother::level(Visit&& visit) {
   const DriftCorrectionParams& p = params_.drift;
-  const DriftCorrectionCoefficients limits(p);  // the live filter's test of the force's norm
+  const ForceNormTest limits(p);  // the live filter's test of the force's norm
   Eigen::Quaterniond leveling = Eigen::Quaterniond::Identity();
   double rejected_s = 0, previous_force_t = t_s_.empty() ? 0 : t_s_.front();
   integrate_gyro([&](std::size_t i, const Eigen::Quaterniond& q, const Eigen::Vector3d& omega) {

@@ -26,8 +26,8 @@ std::string not_a_sigma(const char* field, double value) {
 
 LearnedSensor learned_sensor(const TrackerState& state) {
   const DriftCorrectionState& c = state.correction;
-  return {state.gyro_bias_rad_s, std::sqrt(c.bias_variance), std::sqrt(c.gyro_noise_variance),
-          c.heading_scale_error, std::sqrt(c.heading_scale_variance)};
+  return {state.gyro_bias_rad_s, std::sqrt(c.bias.variance), std::sqrt(c.rest.gyro_noise_variance),
+          c.heading.scale_error, std::sqrt(c.heading.scale_variance)};
 }
 
 std::string why_not_start_from(const LearnedSensor& learned, const TrackerParams& params) {
@@ -56,12 +56,12 @@ std::string why_not_start_from(const LearnedSensor& learned, const TrackerParams
 void start_from(Tracker& tracker, const LearnedSensor& learned) {
   TrackerState state = tracker.state();
   DriftCorrectionState& c = state.correction;
-  c.bias_offset_rad_s = bias_offset(learned, tracker.params());
-  c.bias_variance = learned.bias_sigma_rad_s * learned.bias_sigma_rad_s;
-  c.gyro_noise_variance = learned.gyro_noise_rad_s * learned.gyro_noise_rad_s;
-  c.heading_scale_error = learned.gyro_scale_error;
-  c.heading_scale_variance = learned.gyro_scale_sigma * learned.gyro_scale_sigma;
-  c.heading_scale_covariance = 0;
+  c.bias.offset_rad_s = bias_offset(learned, tracker.params());
+  c.bias.variance = learned.bias_sigma_rad_s * learned.bias_sigma_rad_s;
+  c.rest.gyro_noise_variance = learned.gyro_noise_rad_s * learned.gyro_noise_rad_s;
+  c.heading.scale_error = learned.gyro_scale_error;
+  c.heading.scale_variance = learned.gyro_scale_sigma * learned.gyro_scale_sigma;
+  c.heading.scale_covariance = 0;
   state.gyro_bias_rad_s = learned.gyro_bias_rad_s;
   state.estimate.bias_rad_s = learned.gyro_bias_rad_s;
   state.estimate.bias_sigma_rad_s = learned.bias_sigma_rad_s;

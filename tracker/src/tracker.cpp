@@ -162,9 +162,9 @@ std::uint32_t Tracker::correct_now() {
   estimate_.bias_rad_s = gyro_bias_rad_s_;
   const DriftCorrectionState& c = correction_.state();
   estimate_.bias_sigma_rad_s = params_.drift.estimate_bias ? correction_.bias_sigma_rad_s() : 0;
-  estimate_.inclination_error_deg = c.inclination_error_rad * kRadToDeg;
-  estimate_.heading_error_deg = c.heading_error_rad * kRadToDeg;
-  estimate_.gyro_scale_error = c.heading_scale_error;
+  estimate_.inclination_error_deg = c.inclination.error_rad * kRadToDeg;
+  estimate_.heading_error_deg = c.heading.error_rad * kRadToDeg;
+  estimate_.gyro_scale_error = c.heading.scale_error;
   return status | correction_.flags();
 }
 

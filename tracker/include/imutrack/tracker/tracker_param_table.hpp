@@ -134,7 +134,7 @@ inline constexpr std::array<TrackerParam, 38> kTrackerParams{{
       "how much the field's heading scatters over one second of readings (1σ)", 180),
   detail::drift("drift.gyro_scale_uncertainty", &DriftCorrectionParams::gyro_scale_uncertainty, "",
       "prior 1σ of the gyro's scale error about the vertical, learned in 9d (0: not learned)",
-      DriftCorrectionCoefficients::kMaxHeadingScaleError),
+      HeadingFilter::kMaxScaleError),
   detail::drift("drift.tau_mag_test_s", &DriftCorrectionParams::tau_mag_test_s, "s",
       "the field's norm and dip are tested low-passed over this"),
   detail::drift("drift.mag_undisturbed_min_s", &DriftCorrectionParams::mag_undisturbed_min_s, "s",
