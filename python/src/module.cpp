@@ -322,7 +322,8 @@ void bind_tracker(py::module_& m) {
           [](const TrackerState& s) { return std::sqrt(s.correction.rest.gyro_noise_variance); })
       .def_property_readonly("gyro_scale_error",
                              [](const TrackerState& s) { return s.correction.heading.scale_error; })
-      .def_property_readonly("at_rest", [](const TrackerState& s) { return s.correction.rest.at_rest; })
+      .def_property_readonly("at_rest",
+                             [](const TrackerState& s) { return s.correction.rest.at_rest; })
       .def_property_readonly("q",
                              [](const TrackerState& s) { return quaternion_wxyz(s.integrator.q); })
       .def_property_readonly("samples", [](const TrackerState& s) { return s.counters.samples; });
