@@ -11,12 +11,6 @@ double element(const nlohmann::json& j, const char* key, std::size_t i) {
              : NAN;
 }
 
-template <typename Integer>
-Integer integer(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number_unsigned() ? it->get<Integer>() : Integer{0};
-}
-
 Eigen::Vector3d triple(const nlohmann::json& j, const char* key) {
   return {element(j, key, 0), element(j, key, 1), element(j, key, 2)};
 }
@@ -27,6 +21,12 @@ double number_field(const nlohmann::json& message, const char* key) {
   if (!message.is_object()) return NAN;
   const auto it = message.find(key);
   return it != message.end() && it->is_number() ? it->get<double>() : NAN;
+}
+
+std::uint64_t count_field(const nlohmann::json& message, const char* key) {
+  if (!message.is_object()) return 0;
+  const auto it = message.find(key);
+  return it != message.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
 }
 
 std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& message) {
@@ -47,8 +47,8 @@ std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& messa
   m.inclination_error_deg = number_field(message, "inclination_error");
   m.heading_error_deg = number_field(message, "heading_error");
   m.scale_error = number_field(message, "scale_error");
-  m.status = integer<std::uint32_t>(message, "status");
-  m.seq = integer<std::uint64_t>(message, "seq");
+  m.status = static_cast<std::uint32_t>(count_field(message, "status"));
+  m.seq = count_field(message, "seq");
   return m;
 }
 

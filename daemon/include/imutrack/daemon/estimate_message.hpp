@@ -29,6 +29,8 @@ struct EstimateMessage {
 
 /// The number message[key] holds; NaN when it is absent, null or not a number.
 double number_field(const nlohmann::json& message, const char* key);
+/// The count (a whole number ≥ 0) message[key] holds; 0 when it is absent, null or not one.
+std::uint64_t count_field(const nlohmann::json& message, const char* key);
 
 /// The estimate an ATT or POLL message holds; nothing for another class, or for what is not a
 /// JSON object.
