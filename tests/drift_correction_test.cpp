@@ -445,6 +445,34 @@ TEST(DriftCorrection, AGapForgetsTheReadingsGatheredBeforeIt) {
   }
 }
 
+// The two passes' biases are fused by their variances: where one pass has just learned the bias
+// at a rest and the other has carried its own through half a minute of motion, the fused bias is
+// the first's. A rest with bias b1, 30 s of motion, and a rest after the bias stepped to b2: just
+// after the first rest the forward pass knows b1 best, just before the last the backward pass
+// knows b2 best. Fixed weights would put both halfway.
+TEST(ForwardBackwardSmoother, FusesThePassesBiasesByTheirVariances) {
+  const Vector3d b1(0.01, 0, 0), b2(0.02, -0.01, 0.005);
+  Stream a = coning_stream(10, 30, b1);
+  const Stream b = coning_stream(10, 0, b2);
+  for (auto x : b.samples) {
+    x.t_s += a.samples.back().t_s + 0.01;
+    x.accel_m_s2 = a.samples.back().accel_m_s2;  // resting where the motion ended
+    a.samples.push_back(x);
+  }
+  TrackerParams params;
+  params.mode = TrackingMode::six_d;
+  const SmoothedRun run = smooth_forward_backward(a.samples, params);
+  const auto bias_at = [&](double t_s) {
+    for (const Estimate& e : run.estimates) {
+      if (e.t_s >= t_s) return e.bias_rad_s;
+    }
+    return Vector3d(Vector3d::Constant(NAN));
+  };
+  const double step = (b2 - b1).norm();
+  EXPECT_LT((bias_at(11.0) - b1).norm(), 0.25 * step) << bias_at(11.0).transpose();
+  EXPECT_LT((bias_at(39.0) - b2).norm(), 0.25 * step) << bias_at(39.0).transpose();
+}
+
 TEST(ForwardBackwardSmoother, NeedsNoConvergenceTimeAtTheStart) {
   // The first accelerometer reading is 20° off, so the causal filter starts tilted and needs
   // seconds to converge; the backward pass has converged by then.
