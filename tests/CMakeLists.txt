@@ -3,8 +3,9 @@ include(GoogleTest)
 
 # One test binary per library, its tests labelled: `unit` (the library's own, in memory, and a
 # few runs of the executable), `e2e` (daemons, sockets and the command line end to end).
-# ctest -L unit runs the first kind alone. Each test has at most imutrack_test_timeout_s seconds (the slowest
-# takes about 15 under the sanitizers): one that hangs fails by name instead of holding the run.
+# ctest -L unit runs the first kind alone. Each test has at most imutrack_test_timeout_s seconds
+# (the slowest takes about 15 under the sanitizers): one that hangs fails by name instead of
+# holding the run.
 set(imutrack_test_timeout_s 300)
 function(imutrack_test_binary name label)
   add_executable(${name}_tests ${ARGN})
