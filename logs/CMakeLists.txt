@@ -18,5 +18,7 @@ imutrack_library(logs
   src/csv_file_writer.cpp
   src/orientation_writer.cpp
   src/truth_writer.cpp
-  src/utc_time.cpp)
+  src/utc_time.cpp
+  src/regular_clock_fit.cpp
+  src/retimed_sample_source.cpp)
 target_link_libraries(imutrack_logs PUBLIC imutrack::tracker PRIVATE ZLIB::ZLIB)

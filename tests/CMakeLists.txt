@@ -33,6 +33,7 @@ target_link_libraries(tracker_tests PRIVATE imutrack::replay)
 
 imutrack_test_binary(logs unit
   sample_log_test.cpp
+  regular_clock_fit_test.cpp
   column_layout_test.cpp
   output_file_test.cpp
   option_error_test.cpp)
@@ -51,6 +52,7 @@ imutrack_test_binary(drivers unit
 
 imutrack_test_binary(replay unit
   replay_test.cpp
+  log_time_replay_test.cpp
   replay_plot_test.cpp
   prefetching_sample_source_test.cpp
   broad_trials_test.cpp)

@@ -98,12 +98,13 @@ TEST(ReplayBatchCli, ABadLogIsReportedAndTheOthersAreStillScored) {
   const auto table = dir.file("table.csv");
   const auto r = run_imutrack("replay --batch " + dir.path().string() + " --table " + table);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("bad.csv:3: column 1 (t_s): time -1 s is not after"), std::string::npos)
+  EXPECT_NE(r.err.find("bad.csv:3: column 1 (t_s): time -1 s is before the previous row"),
+            std::string::npos)
       << r.err;
   const auto rows = rows_of(testing::read_file(table));
   ASSERT_EQ(rows.size(), 4u);  // good, bad, mean, total
   EXPECT_EQ(rows.at("good")[4], "0.000");
-  EXPECT_NE(rows.at("bad")[10].find("time -1 s is not after"), std::string::npos);
+  EXPECT_NE(rows.at("bad")[10].find("time -1 s is before the previous row"), std::string::npos);
   EXPECT_FALSE(rows.count("untruthed"));
 }
 

@@ -12,6 +12,7 @@
 
 #include "imutrack/logs/csv_table_reader.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
+#include "support/orientation_rows.hpp"
 #include "support/temp_dir.hpp"
 
 namespace imutrack {
@@ -19,6 +20,7 @@ namespace {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
+using testing::read_orientation;
 
 const std::string kRecordings = std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/";
 
@@ -83,24 +85,6 @@ INSTANTIATE_TEST_SUITE_P(
                       BroadTrial{"07_undisturbed_fast_rotation_B", 24.5, 3.105, 1.750, 2.565,
                                  3.10}),
     [](const auto& test_case) { return std::string(test_case.param.name).substr(0, 2); });
-
-struct OrientationRow {
-  double t_s;
-  Quaterniond q;
-  unsigned status;
-};
-
-std::vector<OrientationRow> read_orientation(const std::string& path) {
-  CsvTableReader table(path, "orientation");
-  EXPECT_EQ(table.columns().size(), 12u);
-  std::vector<double> row(table.columns().size());
-  std::vector<OrientationRow> out;
-  while (table.next_row(row)) {
-    out.push_back(
-        {row[0], Quaterniond(row[1], row[2], row[3], row[4]), static_cast<unsigned>(row[11])});
-  }
-  return out;
-}
 
 // A steady turn logged with jittered and gapped timestamps: every output row must match the
 // closed form over the integrated time.

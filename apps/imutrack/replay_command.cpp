@@ -34,11 +34,13 @@ struct ReplayArguments {
   std::string columns;  ///< --columns: the log's, or with --protocol ascii the lines'
   BatchArguments batch;
   std::string format = "csv";
+  std::string time = "auto";
 };
 
 void print_report(std::FILE* out, const ReplayOptions& options, const ReplayReport& r) {
   const auto& c = r.counters;
   if (!r.columns_note.empty()) std::fprintf(out, "columns read as: %s\n", r.columns_note.c_str());
+  if (!r.time_note.empty()) std::fprintf(out, "%s\n", r.time_note.c_str());
   std::fprintf(out, "replayed %llu samples of %s, t = %.6f .. %.6f s: %llu integrated",
                static_cast<unsigned long long>(c.samples), options.log_path.c_str(), r.first_t_s,
                r.last_t_s, static_cast<unsigned long long>(c.integrated));
@@ -111,6 +113,7 @@ std::string replay_flag(std::string_view field) {
       {"init_from_truth", "--init-from-truth"},
       {"columns", "--columns"},
       {"protocol", "--protocol"},
+      {"time_base", "--time"},
       {"protocol_options", "--columns"},
       {"tracker.mode", "--mode"},
   };
@@ -146,6 +149,7 @@ int run_replay_command(ReplayArguments& args) {
   opt.alignment = args.align == "none"    ? ScoreAlignment::none
                   : args.align == "first" ? ScoreAlignment::first_scored_row
                                           : ScoreAlignment::automatic;
+  opt.time_base = *parse_time_base(args.time);  // CLI::IsMember checked the word
   cli::finish_tracking_options(args.tracking);
   if (!args.batch.paths.empty()) {
     if (!opt.log_path.empty()) throw cli::UsageError("--batch takes the logs or folders, not LOG");
@@ -207,6 +211,12 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cli::add_protocol_option(*cmd, o.protocol,
                            "LOG is a raw capture or binary dump of this protocol");
   cli::add_columns_option(*cmd, args->columns, true);
+  cmd->add_option("--time", args->time,
+                  "The log's time column: auto re-times it onto a fitted regular clock where it "
+                  "is rounded, jittered, repeated or stalled (lost frames stay gaps); regular "
+                  "re-times every row; as-given uses it as it is (it must then increase)")
+      ->check(CLI::IsMember({"auto", "as-given", "regular"}))
+      ->default_str("auto");
   cmd->add_option("-o,--output", o.output_path,
                   "Write the orientation CSV here (- for stdout): "
                   "t_s,qw,qx,qy,qz,wx,wy,wz,bx,by,bz,status");

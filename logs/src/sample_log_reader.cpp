@@ -4,8 +4,9 @@
 
 namespace imutrack {
 
-SampleLogReader::SampleLogReader(std::string path, const ColumnLayout* columns)
-    : table_(std::move(path), kExpected) {
+SampleLogReader::SampleLogReader(std::string path, const ColumnLayout* columns,
+                                 TimeColumnOrder::Rule time_order)
+    : table_(std::move(path), kExpected), time_order_(time_order) {
   for (const auto& [key, value] : table_.metadata()) {
     if (key == "mag_unit") mag_unit_ = value;
   }

@@ -100,7 +100,7 @@ std::string replay_keyword(std::string_view field) {
       {"log_path", "log"},           {"output_path", "output"},
       {"svg_path", "svg"},           {"truth_path", "truth"},
       {"segments_path", "segments"}, {"truth_output_path", "truth_output"},
-      {"tracker.mode", "mode"},
+      {"tracker.mode", "mode"},      {"time_base", "time"},
   };
   const auto it = keywords.find(field);
   return std::string(it == keywords.end() ? field : it->second);
@@ -110,9 +110,13 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
                 const std::string& mode, bool offline, const std::string& output,
                 const std::string& calibration, const std::string& columns,
                 const std::string& format, bool euler, double rate_hz, const std::string& svg,
-                const std::string& truth_output) {
+                const std::string& truth_output, const std::string& time) {
   ReplayOptions o;
   o.log_path = log;
+  const std::optional<TimeBase> time_base = parse_time_base(time);
+  if (!time_base)
+    throw py::value_error("time: expected auto, as-given or regular, got \"" + time + "\"");
+  o.time_base = *time_base;
   columns_layout(columns);  // a bad layout is a ValueError before anything is read
   o.columns = columns;
   if (format == "jsonl") {
@@ -146,6 +150,7 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
   d["samples"] = r.counters.samples;
   d["integrated"] = r.counters.integrated;
   if (!r.columns_note.empty()) d["columns_read_as"] = r.columns_note;
+  if (!r.time_note.empty()) d["time_column"] = r.time_note;
   d["mode"] = tracking_mode_name(r.mode);
   d["gyro_bias"] = vector3(r.gyro_bias_rad_s);
   d["final_orientation"] = quaternion_wxyz(r.final_orientation);
@@ -446,9 +451,10 @@ void bind_logs_and_calibration(py::module_& m) {
         py::arg("mode") = "auto", py::arg("offline") = false, py::arg("output") = "",
         py::arg("calibration") = "", py::arg("columns") = "", py::arg("format") = "csv",
         py::arg("euler") = false, py::arg("rate_hz") = 0.0, py::arg("svg") = "",
-        py::arg("truth_output") = "",
+        py::arg("truth_output") = "", py::arg("time") = "auto",
         "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
-        "inclination_deg when a truth log is given); truth_output is --truth-output");
+        "inclination_deg when a truth log is given); truth_output is --truth-output, time is "
+        "--time (time_column says what a re-timing found)");
 }
 
 }  // namespace

@@ -325,3 +325,21 @@ def test_a_multi_position_calibration_from_the_command_line_is_the_one_python_ap
     assert np.allclose(r["final_orientation"], [float(x) for x in last[1:5]], atol=1e-9)
     with pytest.raises(imutrack.IoError, match="are the units those of the columns"):
         imutrack.replay(str(log))  # raw counts: only the calibration makes them rates
+
+
+def test_a_time_column_rounded_by_its_logger_is_re_timed_as_on_the_command_line(tmp_path):
+    rounded = tmp_path / "rounded.csv"
+    with open(rounded, "w") as f:
+        f.write("t_s,gx,gy,gz\n")
+        for k in range(3000):  # 285.7 Hz, every time rounded to 10 ms: three rows share each
+            f.write(f"{round(k * 0.0035, 2):.2f},0.1,0,0\n")
+    report = imutrack.replay(str(rounded))
+    assert report["time_column"].startswith("time column rounded to 10 ms, ")
+    assert re.search(r"fitted a 285\.7[12] Hz clock, re-timed 3000 of 3000 rows", report["time_column"])
+    cli = subprocess.run([BINARY, "replay", str(rounded)], check=True, capture_output=True,
+                         text=True).stdout
+    assert cli.splitlines()[0] == report["time_column"]
+    with pytest.raises(OSError, match="rounded.csv:3: column 1 .t_s.: time 0 s is not after"):
+        imutrack.replay(str(rounded), time="as-given")
+    with pytest.raises(ValueError, match="time: expected auto, as-given or regular"):
+        imutrack.replay(str(rounded), time="fixed")

@@ -22,7 +22,7 @@ struct PrefetchingSampleSource::Shared {
   bool stop = false;                          ///< the consumer is gone
   bool exited = false;                        ///< the reader thread returned
   std::exception_ptr error;
-  std::string cut_last_row;
+  std::string cut_last_row, time_note;
 
   void read_then_exit() {
     read();
@@ -64,7 +64,10 @@ struct PrefetchingSampleSource::Shared {
       }
       if (end) {
         error = failure;
-        if (!failure) cut_last_row = source->cut_last_row();
+        if (!failure) {
+          cut_last_row = source->cut_last_row();
+          time_note = source->time_note();
+        }
         finished = true;
         changed.notify_all();
         return;
@@ -121,6 +124,11 @@ bool PrefetchingSampleSource::next(ImuSample& sample) {
 std::string PrefetchingSampleSource::cut_last_row() const {
   std::lock_guard lock(shared_->mutex);
   return shared_->cut_last_row;
+}
+
+std::string PrefetchingSampleSource::time_note() const {
+  std::lock_guard lock(shared_->mutex);
+  return shared_->time_note;
 }
 
 }  // namespace imutrack

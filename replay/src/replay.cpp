@@ -17,6 +17,7 @@
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
+#include "imutrack/logs/retimed_sample_source.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
 #include "imutrack/logs/truth_log_reader.hpp"
 #include "imutrack/logs/truth_writer.hpp"
@@ -69,17 +70,31 @@ void check_mode_has_readings(const ReplayOptions& options, const ImuSample& firs
 
 }  // namespace
 
-std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
-  if (options.protocol.empty()) {
-    if (options.columns.empty()) return std::make_unique<SampleLogReader>(options.log_path);
-    ColumnLayout columns;
+namespace {
+
+// A sample log, re-timed as options.time_base says (a fit needs its repeated times too).
+std::unique_ptr<SampleSource> open_sample_log(const ReplayOptions& options) {
+  ColumnLayout columns;
+  if (!options.columns.empty()) {
     try {
       columns = parse_column_layout(options.columns);
     } catch (const std::invalid_argument& e) {
       throw OptionError("columns", e.what());
     }
-    return std::make_unique<SampleLogReader>(options.log_path, &columns);
   }
+  const auto order = options.time_base == TimeBase::as_given
+                         ? TimeColumnOrder::Rule::strictly_increasing
+                         : TimeColumnOrder::Rule::non_decreasing;
+  auto log = std::make_unique<SampleLogReader>(options.log_path,
+                                               options.columns.empty() ? nullptr : &columns, order);
+  if (options.time_base == TimeBase::as_given) return log;
+  return std::make_unique<RetimedSampleSource>(std::move(log), options.time_base);
+}
+
+}  // namespace
+
+std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options) {
+  if (options.protocol.empty()) return open_sample_log(options);
   std::unique_ptr<Decoder> decoder;
   try {
     decoder = make_decoder(options.protocol, options.protocol_options);
@@ -189,6 +204,7 @@ ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& prog
   }
   report.cut_last_row = reader->cut_last_row();
   report.columns_note = reader->columns_note();
+  report.time_note = reader->time_note();
   outputs.finish();
   return report;
 }

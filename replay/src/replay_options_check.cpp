@@ -64,6 +64,9 @@ void validate(const ReplayOptions& o) {
     throw OptionError("columns", "a " + o.protocol +
                                      " capture has no columns (columns are for sample logs; for "
                                      "the ascii protocol, the layout is its protocol option)");
+  if (o.time_base != TimeBase::automatic && !o.protocol.empty())
+    throw OptionError("time_base", "is for a sample log's time column: a " + o.protocol +
+                                       " capture is timed by its decoder");
   validate(o.tracker);
 }
 

@@ -1,7 +1,8 @@
 # What the tests and the benchmarks share: synthetic motions, byte deliveries, a daemon on an
-# emulated IMU, running the executable, scratch folders (and, with IMUTRACK_MQTT, a broker).
+# emulated IMU, orientation CSVs read back, running the executable, scratch folders (and, with IMUTRACK_MQTT, a broker).
 add_library(imutrack_test_support STATIC
   synthetic_motion.cpp
+  orientation_rows.cpp
   serial_delivery.cpp
   clockless_stream.cpp
   daemon_rig.cpp

@@ -36,6 +36,14 @@ std::vector<ImuSample> coning_samples(const ConingMotion& motion, double rate_hz
   return samples;
 }
 
+void add_gravity_and_field(const ConingMotion& motion, std::vector<ImuSample>& samples) {
+  for (ImuSample& s : samples) {
+    const Eigen::Matrix3d world_to_body = motion.orientation(s.t_s).toRotationMatrix().transpose();
+    s.accel_m_s2 = world_to_body * Eigen::Vector3d(0, 0, 9.81);
+    s.mag_uT = world_to_body * Eigen::Vector3d(0, 20, -40);
+  }
+}
+
 std::vector<double> jittered_times(std::size_t count, double period_s, double jitter,
                                    std::size_t gap_every, double gap_s, unsigned seed) {
   std::mt19937 rng(seed);

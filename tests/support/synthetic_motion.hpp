@@ -29,6 +29,11 @@ struct ConingMotion {
 std::vector<ImuSample> coning_samples(const ConingMotion& motion, double rate_hz,
                                       double duration_s);
 
+/// What an accelerometer and a magnetometer read along the motion, added to its samples: gravity
+/// (9.81 m/s² up, +z) and a field of 20 µT north (+y) and 40 µT down, turned into the body frame
+/// at each sample's time (eq. 2.4 inverted).
+void add_gravity_and_field(const ConingMotion& motion, std::vector<ImuSample>& samples);
+
 /// Sample times with jitter: nominal period, each step scaled by a uniform factor in
 /// [1 − jitter, 1 + jitter]; every gap_every-th step (if nonzero) is gap_s long instead.
 std::vector<double> jittered_times(std::size_t count, double period_s, double jitter,

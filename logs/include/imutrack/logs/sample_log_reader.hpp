@@ -32,7 +32,11 @@ class SampleLogReader final : public SampleSource {
 
   /// Opens path and reads its header. With columns, the file's columns are read by it; without,
   /// by name. Throws IoError naming the file and line, and what was expected.
-  explicit SampleLogReader(std::string path, const ColumnLayout* columns = nullptr);
+  /// time_order: non_decreasing lets repeated times through, for a source that re-times them
+  /// (RetimedSampleSource).
+  explicit SampleLogReader(
+      std::string path, const ColumnLayout* columns = nullptr,
+      TimeColumnOrder::Rule time_order = TimeColumnOrder::Rule::strictly_increasing);
 
   /// The next sample; false at the end. Throws IoError naming file, line and column.
   bool next(ImuSample& sample) override;
@@ -67,7 +71,7 @@ class SampleLogReader final : public SampleSource {
   std::string columns_note_;
   std::string mag_unit_ = "uT";
   std::vector<double> row_;
-  TimeColumnOrder time_order_{TimeColumnOrder::Rule::strictly_increasing};
+  TimeColumnOrder time_order_;
 };
 
 /// Every sample of a log, for the commands that need the whole of it (calibration, emulation).

@@ -18,6 +18,9 @@ class SampleSource {
   /// How the input's columns were read when not by their standard names (see SampleLogReader);
   /// empty otherwise.
   virtual std::string columns_note() const { return {}; }
+  /// After the end: how the input's time column was re-timed (RetimedSampleSource); empty when
+  /// its times were used as they are.
+  virtual std::string time_note() const { return {}; }
 };
 
 }  // namespace imutrack

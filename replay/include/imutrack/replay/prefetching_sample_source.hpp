@@ -26,6 +26,7 @@ class PrefetchingSampleSource final : public SampleSource {
 
   bool next(ImuSample& sample) override;
   std::string cut_last_row() const override;
+  std::string time_note() const override;
   std::string columns_note() const override { return columns_note_; }
 
  private:

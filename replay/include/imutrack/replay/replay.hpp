@@ -12,6 +12,7 @@
 
 #include "imutrack/drivers/protocols/decoder.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
+#include "imutrack/logs/regular_clock_fit.hpp"
 #include "imutrack/logs/sample_source.hpp"
 #include "imutrack/replay/orientation_error.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
@@ -38,6 +39,10 @@ struct ReplayOptions {
   /// Without a protocol: the sample log's columns in order with their units (--columns,
   /// logs/column_layout.hpp); empty: by name (t_s,gx,... or a header recognised).
   std::string columns;
+  /// Without a protocol: how the sample log's time column is read (regular_clock_fit.hpp):
+  /// automatic re-times it onto a fitted regular clock where it is rounded, jittered, repeated or
+  /// stalled; regular everywhere; as_given never (its times must then increase).
+  TimeBase time_base = TimeBase::automatic;
   std::string output_path;  ///< orientation output ("-" for standard output); empty: none
   OrientationFormat format = OrientationFormat::csv;  ///< of the output (orientation_writer.hpp)
   bool euler = false;     ///< add roll, pitch, yaw in degrees to csv and jsonl output
@@ -99,6 +104,7 @@ struct ReplayReport {
   std::optional<ReplayScore> score;  ///< with a truth log
   std::string cut_last_row;          ///< the log's cut last row, not read (see SampleSource)
   std::string columns_note;          ///< how the log's columns were read (see SampleSource)
+  std::string time_note;             ///< how its time column was re-timed (see SampleSource)
 };
 
 /// Throws OptionError naming the fields of `options` that contradict each other or would have an

@@ -1,0 +1,31 @@
+// A sample source whose rows are re-timed onto the regular clock fitted to their time column
+// (regular_clock_fit.hpp): what replay reads a sample log through, `--time auto|as-given|regular`.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "imutrack/logs/regular_clock_fit.hpp"
+#include "imutrack/logs/sample_source.hpp"
+
+namespace imutrack {
+
+class RetimedSampleSource final : public SampleSource {
+ public:
+  RetimedSampleSource(std::unique_ptr<SampleSource> source, TimeBase base)
+      : source_(std::move(source)), fit_(base) {}
+
+  bool next(ImuSample& sample) override;
+  std::string cut_last_row() const override { return source_->cut_last_row(); }
+  std::string columns_note() const override { return source_->columns_note(); }
+  /// After the end: what the fit found and did, one line (describe()); empty when nothing was
+  /// re-timed.
+  std::string time_note() const override { return describe(fit_.findings()); }
+  const TimeColumnFindings& findings() const { return fit_.findings(); }
+
+ private:
+  std::unique_ptr<SampleSource> source_;
+  RegularClockFit fit_;
+};
+
+}  // namespace imutrack
