@@ -8,6 +8,7 @@ add_library(imutrack_tracker
   src/gravity_alignment.cpp
   src/tracker.cpp
   src/drift_correction.cpp
+  src/gyro_saturation.cpp
   src/rest_detector.cpp
   src/bias_learner.cpp
   src/inclination_correction.cpp

@@ -17,7 +17,7 @@ struct OwnFlag {
   const char* param;  ///< the parameter table's name
 };
 
-constexpr std::array<OwnFlag, 10> kOwnFlags{{
+constexpr std::array<OwnFlag, 11> kOwnFlags{{
     {"--tau-accel", "drift.tau_accel_s"},
     {"--tau-mag", "drift.tau_mag_s"},
     {"--tau-bias", "drift.tau_motion_bias_s"},
@@ -28,6 +28,7 @@ constexpr std::array<OwnFlag, 10> kOwnFlags{{
     {"--max-rate", "max_rate_rad_s"},
     {"--max-force", "max_specific_force_m_s2"},
     {"--max-field", "max_field_uT"},
+    {"--gyro-range", "gyro_range_rad_s"},
 }};
 
 const TrackerParam& param_of(const OwnFlag& f) {

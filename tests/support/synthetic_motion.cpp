@@ -44,6 +44,61 @@ void add_gravity_and_field(const ConingMotion& motion, std::vector<ImuSample>& s
   }
 }
 
+namespace {
+constexpr double kTwoPi = 2 * 3.141592653589793;
+}  // namespace
+
+Eigen::Quaterniond PendulumMotion::orientation(double t) const {
+  const double theta = amplitude_rad * std::sin(kTwoPi * frequency_hz * t);
+  return Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX())) *
+         Eigen::Quaterniond(Eigen::AngleAxisd(spin_rad_s * t, Eigen::Vector3d::UnitZ()));
+}
+
+Eigen::Vector3d PendulumMotion::body_rate(double t) const {
+  const double w = kTwoPi * frequency_hz;
+  const double theta_dot = amplitude_rad * w * std::cos(w * t);
+  const Eigen::Matrix3d spin_inverse =
+      Eigen::AngleAxisd(-spin_rad_s * t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return theta_dot * (spin_inverse * Eigen::Vector3d::UnitX()) +
+         spin_rad_s * Eigen::Vector3d::UnitZ();
+}
+
+Eigen::Vector3d PendulumMotion::specific_force(double t) const {
+  const double w = kTwoPi * frequency_hz;
+  const double theta = amplitude_rad * std::sin(w * t);
+  const double theta_dot = amplitude_rad * w * std::cos(w * t);
+  const double theta_ddot = -amplitude_rad * w * w * std::sin(w * t);
+  // p = L (0, sin θ, −cos θ): p̈ = L (0, θ̈ cos θ − θ̇² sin θ, θ̈ sin θ + θ̇² cos θ).
+  const Eigen::Vector3d acceleration(
+      0, length_m * (theta_ddot * std::cos(theta) - theta_dot * theta_dot * std::sin(theta)),
+      length_m * (theta_ddot * std::sin(theta) + theta_dot * theta_dot * std::cos(theta)));
+  return orientation(t).toRotationMatrix().transpose() *
+         (acceleration + Eigen::Vector3d(0, 0, 9.81));
+}
+
+std::vector<ImuSample> pendulum_samples(const PendulumMotion& motion, double rate_hz,
+                                        double duration_s, double clip_rad_s) {
+  const auto count = static_cast<std::size_t>(std::llround(duration_s * rate_hz));
+  std::vector<ImuSample> samples(count + 1);
+  for (std::size_t k = 0; k <= count; ++k) {
+    ImuSample& s = samples[k];
+    s.t_s = static_cast<double>(k) / rate_hz;
+    Eigen::Vector3d mean = motion.body_rate(s.t_s);
+    if (k > 0) {
+      const double t0 = samples[k - 1].t_s, h = (s.t_s - t0) / 8;
+      Eigen::Vector3d sum = motion.body_rate(t0) + motion.body_rate(s.t_s);
+      for (int i = 1; i < 8; ++i) sum += (i % 2 ? 4.0 : 2.0) * motion.body_rate(t0 + i * h);
+      mean = sum / 24;  // (h/3) Σ / (8 h)
+    }
+    if (clip_rad_s > 0) mean = mean.cwiseMax(-clip_rad_s).cwiseMin(clip_rad_s);
+    s.gyro_rad_s = mean;
+    s.accel_m_s2 = motion.specific_force(s.t_s);
+    s.mag_uT =
+        motion.orientation(s.t_s).toRotationMatrix().transpose() * Eigen::Vector3d(0, 20, -40);
+  }
+  return samples;
+}
+
 std::vector<double> jittered_times(std::size_t count, double period_s, double jitter,
                                    std::size_t gap_every, double gap_s, unsigned seed) {
   std::mt19937 rng(seed);

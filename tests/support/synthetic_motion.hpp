@@ -34,6 +34,27 @@ std::vector<ImuSample> coning_samples(const ConingMotion& motion, double rate_hz
 /// at each sample's time (eq. 2.4 inverted).
 void add_gravity_and_field(const ConingMotion& motion, std::vector<ImuSample>& samples);
 
+/// A pendulum of length L swinging about the world x axis, θ(t) = A sin(2π f t), with the sensor
+/// at its end spinning about the rod at Ω: q(t) = Rx(θ) Rz(Ω t), hanging down at θ = 0. Its body
+/// rate is ω = θ̇ Rz(Ωt)ᵀ x̂ + Ω ẑ (eq. 2.5), its position p = Rx(θ) (0, 0, −L), and the specific
+/// force it reads p̈ + g ẑ, in the body frame.
+struct PendulumMotion {
+  double amplitude_rad = 1.2;  ///< A
+  double frequency_hz = 1.6;   ///< f: a peak swing rate A 2π f of 12 rad/s
+  double length_m = 0.02;      ///< L
+  double spin_rad_s = 1.0;     ///< Ω
+
+  Eigen::Quaterniond orientation(double t) const;
+  Eigen::Vector3d body_rate(double t) const;
+  Eigen::Vector3d specific_force(double t) const;  ///< body frame, m/s²
+};
+
+/// 9-axis samples of the pendulum at a fixed rate, the field as add_gravity_and_field's, each gyro
+/// reading the interval's mean rate (Simpson's rule over 8 steps) clipped to ±clip_rad_s on each
+/// axis, as a sensor at the end of its range reads (0: not clipped).
+std::vector<ImuSample> pendulum_samples(const PendulumMotion& motion, double rate_hz,
+                                        double duration_s, double clip_rad_s);
+
 /// Sample times with jitter: nominal period, each step scaled by a uniform factor in
 /// [1 − jitter, 1 + jitter]; every gap_every-th step (if nonzero) is gap_s long instead.
 std::vector<double> jittered_times(std::size_t count, double period_s, double jitter,

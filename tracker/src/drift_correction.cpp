@@ -88,6 +88,8 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
       has_mag ? Eigen::Vector3d(block.mag_sum_uT / block.mag_samples) : Eigen::Vector3d();
   rest_.update(s.rest, block, gyro_mean, has_accel ? &accel_mean : nullptr);
   if (s.rest.at_rest) s.flags |= kStatusAtRest;
+  if (block.gyro_saturated) [[unlikely]]
+    account_for_saturation();
 
   // One rotation matrix serves every rotation of the block (eq. 2.4 as R v). R⁻¹ δ below is the
   // same before and after the correction, which turns about δ itself.
@@ -104,7 +106,9 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
   // to first order, v ← v + δ × v).
   if (s.inclination.accel_world.started) s.inclination.accel_world.rotate_small(delta);
 
-  if (params_.estimate_bias) {
+  // A clipped rate is no measure of the bias: the inclination's correction after it is the cut's
+  // loss, not the bias's.
+  if (params_.estimate_bias && !block.gyro_saturated) {
     bias_.learn(s.bias, s.rest, body_to_world, delta, block, gyro_mean,
                 (s.flags & kStatusAccelRejected) != 0);
     // Uncalibrated and bias-only calibrated gyros (the usual case) skip the product.
@@ -112,8 +116,27 @@ std::uint32_t DriftCorrection::correct(Eigen::Quaterniond& q, const Eigen::Vecto
                                     ? s.bias.offset_rad_s
                                     : detail::times(gyro_matrix_inverse_, s.bias.offset_rad_s));
   }
+  s.flags |= heading_uncertain();
   s.block.clear();
   return events;
+}
+
+// The rotation a cut hid is unknown. In 9D the field measures the heading that it moved, but is
+// no measure of the gyro's scale: a turn the gyro read short because it was cut would teach a
+// scale error (their covariance is dropped, so the updates after it cannot). In 6D nothing
+// measures the heading again.
+void DriftCorrection::account_for_saturation() {
+  auto& s = state_;
+  if (s.mag_reference.valid) {
+    heading_.forget_scale_link(s.heading);
+  } else {
+    s.heading_unknown = true;
+  }
+}
+
+std::uint32_t DriftCorrection::heading_uncertain() const {
+  const auto& s = state_;
+  return s.heading_unknown && !s.mag_reference.valid ? std::uint32_t{kStatusHeadingUncertain} : 0u;
 }
 
 }  // namespace imutrack

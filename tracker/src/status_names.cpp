@@ -22,7 +22,9 @@ std::string status_names(std::uint32_t status) {
                 {kStatusMagReferenceReset, "mag_reference_reset"},
                 {kStatusRejectedImplausible, "rejected_implausible"},
                 {kStatusStateRestored, "state_restored"},
-                {kStatusTimeRebased, "time_rebased"}};
+                {kStatusTimeRebased, "time_rebased"},
+                {kStatusGyroSaturated, "gyro_saturated"},
+                {kStatusHeadingUncertain, "heading_uncertain"}};
   std::string words;
   std::uint32_t known = 0;
   for (const auto& n : kNames) {

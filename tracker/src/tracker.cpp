@@ -52,6 +52,7 @@ Tracker::Tracker(const TrackerParams& params)
       integrator_(params.integrator,
                   params.initial_orientation.value_or(Eigen::Quaterniond::Identity())),
       correction_(params.drift, params.gyro_matrix.inverse()),
+      saturation_(params.gyro_range_rad_s),
       gyro_is_scaled_(params.gyro_matrix != Eigen::Matrix3d::Identity()),
       accel_is_calibrated_(params.accel_matrix != Eigen::Matrix3d::Identity() ||
                            params.accel_bias != Eigen::Vector3d::Zero()),
@@ -76,6 +77,7 @@ TrackerState Tracker::state() const {
           bias_seed_,
           integrator_.state(),
           correction_.state(),
+          saturation_state_,
           estimate_,
           counters_};
 }
@@ -88,6 +90,7 @@ void Tracker::set_state(const TrackerState& state) {
   bias_seed_ = state.bias_seed_rad_s;
   integrator_.set_state(state.integrator);
   correction_.set_state(state.correction);
+  saturation_state_ = state.saturation;
   estimate_ = state.estimate;
   counters_ = state.counters;
   update_fast_path();
@@ -179,6 +182,10 @@ template <bool kCalibrated>
   if (integrator_.step(omega, dt)) [[unlikely]] {
     ++counters_.renormalizations;
     estimate_.status = kStatusRenormalized;
+  }
+  if (saturation_.saturated(saturation_state_, sample.gyro_rad_s)) [[unlikely]] {
+    estimate_.status |= kStatusGyroSaturated;
+    correction_.note_gyro_saturated();
   }
   if (mode_ != TrackingMode::gyro)
     estimate_.status |= correct_drift<kCalibrated>(sample, omega, dt);

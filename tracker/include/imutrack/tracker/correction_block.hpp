@@ -29,6 +29,7 @@ struct CorrectionBlock {
   unsigned accel_samples = 0;                                ///< readings in accel_sum_m_s2
   Eigen::Vector3d mag_sum_uT = Eigen::Vector3d::Zero();      ///< S for the magnetometer, µT
   unsigned mag_samples = 0;                                  ///< readings in mag_sum_uT
+  bool gyro_saturated = false;  ///< a gyro reading in it was at the end of its range
 
   /// What the rest tests compare each sample with: the low-passed rate and specific force (body
   /// frame) and the squared thresholds on their deviations.

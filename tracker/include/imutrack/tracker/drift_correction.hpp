@@ -49,6 +49,9 @@ struct DriftCorrectionState {
   /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected as the last correction found
   /// them: every sample until the next correction carries them.
   std::uint32_t flags = 0;
+  /// The gyro saturated before the magnetic field was known (in 6D, ever): nothing measures the
+  /// heading, which may be off by what the cut hid (kStatusHeadingUncertain from then on).
+  bool heading_unknown = false;
   /// The correction interval the estimators' gains were last made for, s (0: none yet): the
   /// stream's, learned from its blocks.
   double gains_interval_s = 0;
@@ -82,6 +85,9 @@ class DriftCorrection {
   /// kStatusAtRest, kStatusAccelRejected and kStatusMagRejected, as the last correction found them.
   std::uint32_t flags() const { return state_.flags; }
 
+  /// The sample just gathered had a gyro reading at the end of its range (gyro_saturation.hpp).
+  void note_gyro_saturated() { state_.block.gyro_saturated = true; }
+
   /// Forgets the readings since the last correction (after a gap or a resume: the body may have
   /// turned by an unknown rotation since they were summed).
   void restart_block() { state_.block.clear(); }
@@ -103,6 +109,10 @@ class DriftCorrection {
   Eigen::Vector3d mag_correction(const Eigen::Matrix3d& body_to_world, const Eigen::Vector3d& mag,
                                  const Eigen::Vector3d& gyro_mean, double dt,
                                  std::uint32_t& events);
+  /// What a block with a saturated gyro reading changes (see correct()).
+  void account_for_saturation();
+  /// kStatusHeadingUncertain once the gyro saturated with no field to measure the heading.
+  std::uint32_t heading_uncertain() const;
 
   DriftCorrectionParams params_;
   RestDetector rest_;

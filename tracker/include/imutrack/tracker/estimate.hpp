@@ -37,6 +37,13 @@ enum StatusFlag : std::uint32_t {
   /// was placed one sample period after the previous one and the times after it follow from
   /// there. Set by the stream's timeline (drivers' DeviceTimeline), not by the tracker.
   kStatusTimeRebased = 1u << 14,
+  /// the gyro read at the end of its range on some axis (gyro_saturation.hpp): the rotation
+  /// beyond it is lost. No bias and no gyro scale error are learned from its correction block.
+  kStatusGyroSaturated = 1u << 15,
+  /// 6D: the gyro saturated, so the heading may be off by the rotation the cut hid, and nothing
+  /// can correct a 6D heading: every estimate after it carries the flag (a drift correction
+  /// flag). In 9D the field measures the heading again.
+  kStatusHeadingUncertain = 1u << 16,
 };
 
 inline constexpr std::uint32_t kStatusRejected =

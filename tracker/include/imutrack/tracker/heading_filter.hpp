@@ -50,6 +50,11 @@ class HeadingFilter {
   /// correction about the vertical, rad.
   double update(HeadingState& s, double psi, double expected_psi, double dt_s) const;
 
+  /// The field's disagreement after this is no measure of the scale error (a saturated gyro
+  /// read the turn short): their covariance is dropped, so the update that follows cannot teach
+  /// it.
+  static void forget_scale_link(HeadingState& s) { s.scale_covariance = 0; }
+
   /// What the heading's variance grows by, rad², over `seconds`, besides what the scale state
   /// adds while turning.
   double walk(double seconds) const { return walk_per_s_ * seconds; }

@@ -14,6 +14,7 @@
 #include "imutrack/tracker/drift_correction.hpp"
 #include "imutrack/tracker/estimate.hpp"
 #include "imutrack/tracker/gyro_integrator.hpp"
+#include "imutrack/tracker/gyro_saturation.hpp"
 #include "imutrack/tracker/imu_sample.hpp"
 #include "imutrack/tracker/tracker_params.hpp"
 #include "imutrack/tracker/tracker_state.hpp"
@@ -91,6 +92,8 @@ class Tracker {
   Eigen::Vector3d bias_seed_;        ///< the bias the online estimate started from, raw units
   GyroIntegrator integrator_;
   DriftCorrection correction_;
+  GyroSaturation saturation_;
+  GyroSaturationState saturation_state_;
   bool gyro_is_scaled_;       ///< gyro_matrix is not the identity (else the product is skipped)
   bool accel_is_calibrated_;  ///< accel_matrix or accel_bias is not the identity's (else skipped)
   bool mag_is_calibrated_;    ///< a mag correction to apply (else the product is skipped)

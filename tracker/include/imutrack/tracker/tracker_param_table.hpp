@@ -81,7 +81,7 @@ constexpr TrackerParam other(const char* name, ParamKind kind, const char* unit,
 }  // namespace detail
 
 // clang-format off
-inline constexpr std::array<TrackerParam, 38> kTrackerParams{{
+inline constexpr std::array<TrackerParam, 39> kTrackerParams{{
   detail::other("mode", ParamKind::choice, "", "auto",
       "what corrects the gyro's drift: gyro (nothing), 6d (+ accel), 9d (+ accel and mag), auto "
       "(what the first sample has)", "gyro,6d,9d,auto"),
@@ -110,6 +110,8 @@ inline constexpr std::array<TrackerParam, 38> kTrackerParams{{
       true, "a specific force beyond this on any axis is a corrupted reading: left unused"),
   detail::number("max_field_uT", &TrackerParams::max_field_uT, "µT", 0, true,
       "a field beyond this on any axis is a corrupted reading: left unused"),
+  detail::number("gyro_range_rad_s", &TrackerParams::gyro_range_rad_s, "rad/s", 0, false,
+      "the gyro's full scale (0: unknown): readings at it are saturated, as flat tops are"),
   detail::other("drift.estimate_bias", ParamKind::boolean, "", "on",
       "learn the gyro bias online, at rest and from the inclination correction while moving"),
   detail::drift("drift.tau_accel_s", &DriftCorrectionParams::tau_accel_s, "s",

@@ -65,6 +65,11 @@ struct TrackerParams {
   double max_rate_rad_s = 1000;
   double max_specific_force_m_s2 = 40000;
   double max_field_uT = 50000;
+
+  /// The gyro's full scale, rad/s per axis, from its datasheet (0: unknown). A reading within
+  /// 0.1% of it is at the limit (kStatusGyroSaturated); without it, only flat tops are
+  /// (gyro_saturation.hpp).
+  double gyro_range_rad_s = 0;
 };
 
 }  // namespace imutrack

@@ -10,6 +10,7 @@
 #include "imutrack/tracker/drift_correction_params.hpp"
 #include "imutrack/tracker/estimate.hpp"
 #include "imutrack/tracker/gyro_integrator.hpp"
+#include "imutrack/tracker/gyro_saturation.hpp"
 
 namespace imutrack {
 
@@ -40,6 +41,7 @@ struct TrackerState {
   /// The drift correction's filters: inclination, heading and its scale state, rest detection
   /// and bias learning, the magnetic reference.
   DriftCorrectionState correction;
+  GyroSaturationState saturation;  ///< the last reading, and the largest of each axis
   Estimate estimate;  ///< the latest (its time is the previous sample's, for the next interval)
   TrackerCounters counters;
 };
