@@ -52,10 +52,10 @@ struct PendulumRun {
   std::size_t clipped = 0, cuts = 0;            ///< readings at ±10 rad/s, and runs of them
   std::size_t flat_tops = 0;  ///< readings that end kFlatTopReadings at the clip on an axis
   std::size_t saturated = 0;  ///< flagged gyro_saturated
-  std::size_t uncertain = 0;                    ///< flagged heading_uncertain
+  std::size_t uncertain = 0;  ///< flagged heading_uncertain
   std::size_t uncertain_before_first_cut = 0;
   std::size_t samples = 0, first_cut = 0;  ///< the index of the first clipped reading
-  double bias_deg_s = 0;  ///< the learned bias at the end (the gyro has none)
+  double bias_deg_s = 0;                   ///< the learned bias at the end (the gyro has none)
 };
 
 PendulumRun track_pendulum(TrackingMode mode, double clip_rad_s, double range_rad_s = 0) {
@@ -144,7 +144,8 @@ TEST(GyroSaturation, NoBiasIsLearnedFromACutReading) {
     const double before = t0 < 0.1 ? 75 * t0 * t0 : 0.75 + 15 * (t0 - 0.1);
     const double rate = k == 0 ? 0 : (angle - before) / 0.01;
     s.gyro_rad_s = Eigen::Vector3d(std::min(rate, kClipRadS), 0, 0);
-    s.accel_m_s2 = Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, 9.81);
+    s.accel_m_s2 =
+        Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, 9.81);
     tracker.update(s);
   }
   EXPECT_LT(tracker.gyro_bias_rad_s().norm() * kRadToDeg, 0.01);

@@ -52,9 +52,10 @@ TEST(ParameterTable, ItHoldsEveryFieldOnceAndTheDefaultsAreWithinTheirRanges) {
     EXPECT_EQ(p.is_drift(), p.drift_number != nullptr) << p.name;
     EXPECT_EQ(p.why_not(p.value_in(TrackerParams{})), "") << p.name;
   }
-  // TrackerParams has four numbers of its own (max_gap_s and the three plausibility bounds) and
-  // DriftCorrectionParams 24 and a switch: a field added there and not here fails this.
-  EXPECT_EQ(numbers - drift_numbers, 4);
+  // TrackerParams has five numbers of its own (max_gap_s, the three plausibility bounds and the
+  // gyro's range) and DriftCorrectionParams 24 and a switch: a field added there and not here
+  // fails this.
+  EXPECT_EQ(numbers - drift_numbers, 5);
   EXPECT_EQ(drift_numbers, 24);
   EXPECT_EQ(sizeof(DriftCorrectionParams), 24 * sizeof(double) + sizeof(double));
   // The defaults of what is not a number, as the table shows them, are TrackerParams{}'s.

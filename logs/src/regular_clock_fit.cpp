@@ -196,7 +196,8 @@ double RegularClockFit::initial_period() const {
   const std::size_t m = std::max<std::size_t>(1, end / 2);
   scratch_.clear();
   for (std::size_t j = 0; j + m < end; ++j) {
-    if (timed(j) && timed(j + m)) scratch_.push_back((given(j + m) - given(j)) / double(m));
+    if (timed(j) && timed(j + m))
+      scratch_.push_back((given(j + m) - given(j)) / static_cast<double>(m));
   }
   const double period = median(scratch_);
   return period > 0 ? period : 0;
@@ -234,13 +235,16 @@ std::int64_t RegularClockFit::frames_lost_at(std::size_t i) const {
   if (!(period > 0) || !timed(i) || !timed(i - 1) || !(given(i) - given(i - 1) > 1.5 * period))
     return 0;
   const double origin = given(i - 1);
+  // Near the log's start, a window that does not yet span half its length may be all one stall.
+  if (!(i > 1 && origin - given(0) >= 0.5 * kGapWindowS)) return 0;
   const auto previous = static_cast<double>(held_[i - 1].frame);
   scratch_.clear();
   for (std::size_t j = i; j-- > 0 && (origin - given(j) < kGapWindowS || i - j <= kMinRows);) {
-    if (timed(j)) scratch_.push_back(given(j) - origin - period * (held_[j].frame - previous));
+    if (timed(j)) {
+      scratch_.push_back(given(j) - origin -
+                         period * (static_cast<double>(held_[j].frame) - previous));
+    }
   }
-  // Near the log's start, a window that does not yet span half its length may be all one stall.
-  if (!(i > 1 && origin - given(0) >= 0.5 * kGapWindowS)) return 0;
   const double before = median(scratch_);
   scratch_.clear();
   std::size_t j = i;
@@ -258,7 +262,7 @@ std::int64_t RegularClockFit::frames_lost_at(std::size_t i) const {
 }
 
 // The knot of the numbered rows [begin, end): the median slope across half the block, and the
-// median of the times less that clock at the middle row's frame.
+// times less that clock at the middle row's frame, their outliers dropped (centre()).
 std::optional<RegularClockFit::Knot> RegularClockFit::knot_of(std::size_t begin,
                                                               std::size_t end) const {
   const std::size_t n = end - begin;
@@ -286,7 +290,7 @@ std::optional<RegularClockFit::Knot> RegularClockFit::knot_of(std::size_t begin,
 }
 
 // The rows from final_ up to the knot `until` (all, without one) timed on the line through a and
-// b; automatic keeps the column's times when they all lie on it.
+// b; automatic keeps the column's times unless they show a logger's work.
 void RegularClockFit::time_span(const std::optional<Knot>& until, const Knot& a, const Knot& b) {
   std::size_t end = final_;
   while (end < numbered_ && (!until || static_cast<double>(held_[end].frame) < until->frame)) ++end;
