@@ -45,11 +45,10 @@ class GyroSaturation {
   [[gnu::always_inline]] bool saturated(GyroSaturationState& s, const Eigen::Vector3d& raw) const {
     const Eigen::Vector3d a = raw.cwiseAbs();
     // (& and |, not && and ||: one unpredictable branch instead of six)
-    const bool candidate =
-        (limit_rad_s_ > 0) | s.repeating |
-        ((raw.x() == s.previous_rad_s.x()) & (a.x() >= kFlatTopMinRadS)) |
-        ((raw.y() == s.previous_rad_s.y()) & (a.y() >= kFlatTopMinRadS)) |
-        ((raw.z() == s.previous_rad_s.z()) & (a.z() >= kFlatTopMinRadS));
+    const bool candidate = (limit_rad_s_ > 0) | s.repeating |
+                           ((raw.x() == s.previous_rad_s.x()) & (a.x() >= kFlatTopMinRadS)) |
+                           ((raw.y() == s.previous_rad_s.y()) & (a.y() >= kFlatTopMinRadS)) |
+                           ((raw.z() == s.previous_rad_s.z()) & (a.z() >= kFlatTopMinRadS));
     bool at_limit = false;
     if (candidate) [[unlikely]]
       at_limit = test(s, raw);
