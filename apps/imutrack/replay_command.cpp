@@ -213,8 +213,9 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cli::add_columns_option(*cmd, args->columns, true);
   cmd->add_option("--time", args->time,
                   "The log's time column: auto re-times it onto a fitted regular clock where it "
-                  "is rounded, jittered, repeated or stalled (lost frames stay gaps); regular "
-                  "re-times every row; as-given uses it as it is (it must then increase)")
+                  "is rounded, repeated or stamped in bursts after stalls (lost frames stay "
+                  "gaps); regular re-times every row, jitter too; as-given uses it as it is (it "
+                  "must then increase)")
       ->check(CLI::IsMember({"auto", "as-given", "regular"}))
       ->default_str("auto");
   cmd->add_option("-o,--output", o.output_path,

@@ -40,8 +40,8 @@ struct ReplayOptions {
   /// logs/column_layout.hpp); empty: by name (t_s,gx,... or a header recognised).
   std::string columns;
   /// Without a protocol: how the sample log's time column is read (regular_clock_fit.hpp):
-  /// automatic re-times it onto a fitted regular clock where it is rounded, jittered, repeated or
-  /// stalled; regular everywhere; as_given never (its times must then increase).
+  /// automatic re-times it onto a fitted regular clock where it is rounded, repeated or stamped in
+  /// bursts after stalls; regular everywhere; as_given never (its times must then increase).
   TimeBase time_base = TimeBase::automatic;
   std::string output_path;  ///< orientation output ("-" for standard output); empty: none
   OrientationFormat format = OrientationFormat::csv;  ///< of the output (orientation_writer.hpp)
