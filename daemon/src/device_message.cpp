@@ -25,9 +25,7 @@ bool flag_field(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 std::optional<DeviceMessage> read_device_message(const nlohmann::json& message) {
-  if (!message.is_object()) return std::nullopt;
-  const auto klass = message.find("class");
-  if (klass == message.end() || !klass->is_string() || *klass != "DEVICE") return std::nullopt;
+  if (message_class(message) != "DEVICE") return std::nullopt;
   DeviceMessage m;
   m.path = text_field(message, "path");
   m.protocol = text_field(message, "protocol");

@@ -23,6 +23,12 @@ double number_field(const nlohmann::json& message, const char* key) {
   return it != message.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
+std::string message_class(const nlohmann::json& message) {
+  if (!message.is_object()) return {};
+  const auto it = message.find("class");
+  return it != message.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
 std::uint64_t count_field(const nlohmann::json& message, const char* key) {
   if (!message.is_object()) return 0;
   const auto it = message.find(key);
@@ -30,10 +36,8 @@ std::uint64_t count_field(const nlohmann::json& message, const char* key) {
 }
 
 std::optional<EstimateMessage> read_estimate_message(const nlohmann::json& message) {
-  if (!message.is_object()) return std::nullopt;
-  const auto klass = message.find("class");
-  if (klass == message.end() || !klass->is_string() || (*klass != "ATT" && *klass != "POLL"))
-    return std::nullopt;
+  const std::string klass = message_class(message);
+  if (klass != "ATT" && klass != "POLL") return std::nullopt;
   EstimateMessage m;
   m.time_s = number_field(message, "time");
   m.q = Eigen::Quaterniond(element(message, "q", 0), element(message, "q", 1),

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "imutrack/daemon/estimate_message.hpp"
 #include "imutrack/daemon/listen_address.hpp"
 #include "imutrack/logs/io_error.hpp"
 
@@ -131,7 +132,7 @@ std::optional<nlohmann::json> ProtocolClient::wait_for(std::string_view klass, d
     const std::string l = line(left);
     if (l.empty()) continue;
     nlohmann::json j = nlohmann::json::parse(l, nullptr, /*allow_exceptions=*/false);
-    if (j.is_object() && j.contains("class") && j["class"] == klass) return j;
+    if (message_class(j) == klass) return j;
   }
 }
 

@@ -346,11 +346,11 @@ void RegularClockFit::note_row(const Row& row, double final_s) {
   if (final_s != given_s) {
     ++findings_.retimed_rows;
     const double step = step_of(given_s);
-    resolution_s_ = findings_.retimed_rows == 1 ? step : std::min(resolution_s_, step);
-    findings_.resolution_s = resolution_s_;
+    double& resolution = findings_.resolution_s;
+    resolution = findings_.retimed_rows == 1 ? step : std::min(resolution, step);
   }
   // A stall: late by more than a period beyond what rounding to the column's step explains.
-  const double rounding_s = findings_.retimed_rows > 0 ? 0.5 * resolution_s_ : 0.0;
+  const double rounding_s = findings_.retimed_rows > 0 ? 0.5 * findings_.resolution_s : 0.0;
   const bool late = period_s_ > 0 && given_s - final_s > period_s_ + rounding_s;
   if (late && !in_stall_) ++findings_.stalls;
   in_stall_ = late;

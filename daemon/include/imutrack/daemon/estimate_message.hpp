@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 namespace imutrack::daemon {
 
@@ -31,6 +32,8 @@ struct EstimateMessage {
 double number_field(const nlohmann::json& message, const char* key);
 /// The count (a whole number ≥ 0) message[key] holds; 0 when it is absent, null or not one.
 std::uint64_t count_field(const nlohmann::json& message, const char* key);
+/// The message's "class" ("ATT", "DEVICE", ...); empty when it is not an object or has none.
+std::string message_class(const nlohmann::json& message);
 
 /// The estimate an ATT or POLL message holds; nothing for another class, or for what is not a
 /// JSON object.

@@ -135,7 +135,7 @@ class RegularClockFit {
   mutable std::vector<double> scratch_, deviations_;
   TimeColumnFindings findings_;
   // For the findings, of the rows timed so far.
-  double previous_given_s_ = 0, first_final_s_ = 0, resolution_s_ = 0;
+  double previous_given_s_ = 0, first_final_s_ = 0;
   std::int64_t first_frame_ = 0;
   bool any_out_ = false, in_stall_ = false;
 };

@@ -21,7 +21,6 @@ class RetimedSampleSource final : public SampleSource {
   /// After the end: what the fit found and did, one line (describe()); empty when nothing was
   /// re-timed.
   std::string time_note() const override { return describe(fit_.findings()); }
-  const TimeColumnFindings& findings() const { return fit_.findings(); }
 
  private:
   std::unique_ptr<SampleSource> source_;
