@@ -52,9 +52,13 @@ void BM_ReplayPlainCsvNoOutput(benchmark::State& state) {
   replay(state, plain_copy(), false);
 }
 
-BENCHMARK(BM_ReplayPlainCsv)->Name("replay_csv")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReplayGzipCsv)->Name("replay_csv_gz")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReplayPlainCsvNoOutput)->Name("replay_csv_parse_only")->Unit(benchmark::kMillisecond);
+// Wall-clock time: a replay's reader and writer threads do their work off the timing thread.
+BENCHMARK(BM_ReplayPlainCsv)->Name("replay_csv")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReplayGzipCsv)->Name("replay_csv_gz")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReplayPlainCsvNoOutput)
+    ->Name("replay_csv_parse_only")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 // With the reference filters' source present (scripts/fetch-reference-filters), x-io Fusion's and
 // VQF's rows (fusion_rows.cpp, vqf_rows.cpp) run in the same process over the same readings.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <cstdint>
 #include <string>
@@ -98,6 +99,10 @@ int main(int argc, char** argv) {
   reference += "(built with the project's flags)";
 #endif
   benchmark::AddCustomContext("reference filters", reference);
+  // Memory freed stays in the process (128 MB before glibc gives it back), whatever ran before:
+  // after some rows' frees, glibc's trimming hands offline_9d's memory back at each iteration's
+  // end, and faulting it in again took 59 ms of the next one's 12 on this VM.
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

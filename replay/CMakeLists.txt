@@ -7,7 +7,10 @@ imutrack_library(replay
   src/replay_options_check.cpp
   src/batch.cpp
   src/replay_plot.cpp
-  src/prefetching_sample_source.cpp)
+  src/prefetching_sample_source.cpp
+  src/temporary_file_spool.cpp
+  src/write_behind_outputs.cpp
+  src/usable_cpus.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
                       PRIVATE Threads::Threads)

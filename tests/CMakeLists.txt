@@ -30,6 +30,7 @@ imutrack_test_binary(tracker unit
   gyro_saturation_test.cpp
   sample_and_hold_test.cpp
   field_along_path_test.cpp
+  offline_lag_test.cpp
   correction_block_test.cpp
   estimate_resampler_test.cpp)
 target_link_libraries(tracker_tests PRIVATE imutrack::replay)
@@ -58,6 +59,7 @@ imutrack_test_binary(replay unit
   log_time_replay_test.cpp
   replay_plot_test.cpp
   prefetching_sample_source_test.cpp
+  temporary_file_spool_test.cpp
   broad_trials_test.cpp)
 target_link_libraries(replay_tests PRIVATE imutrack::replay)
 

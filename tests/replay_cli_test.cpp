@@ -137,6 +137,42 @@ TEST(ReplayCli, OfflineReadsTheWholeLogBeforeTouchingTheOutput) {
   EXPECT_EQ(testing::read_file(out), "precious\n");
 }
 
+// The outputs are written on a thread of their own: a write that fails there stops the replay
+// as one on the tracker's thread would.
+TEST(ReplayCli, AWriteThatFailsStopsTheReplayWithOneLine) {
+  const std::string log =
+      std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/07_undisturbed_fast_rotation_B.csv.gz";
+  for (const char* mode : {"9d", "9d --offline"}) {
+    const auto r = run_imutrack("replay " + log + " --mode " + mode + " -o /dev/full");
+    EXPECT_EQ(r.exit_code, 1) << mode;
+    EXPECT_TRUE(is_one_line(r.err)) << r.err;
+    EXPECT_EQ(r.err, "imutrack replay: error: /dev/full: write failed: No space left on device\n");
+  }
+}
+
+// --offline spools the log to a temporary file in $TMPDIR; a folder it cannot use is named, and
+// the output is left as it was.
+TEST(ReplayCli, OfflineNamesTheFolderItCannotSpoolTo) {
+  TempDir dir;
+  const auto log =
+      dir.write("l.csv", "t_s,gx,gy,gz,ax,ay,az\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,0,9.8\n");
+  const auto out = dir.write("keep.csv", "precious\n");
+  const std::string missing = dir.file("no-such-folder");
+  const auto r = testing::run_command("TMPDIR=" + missing + " " + IMUTRACK_BINARY + " replay " +
+                                      log + " --offline -o " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "imutrack replay: error: " + missing +
+                       ": the offline smoother's temporary file ($TMPDIR, else /tmp): cannot make "
+                       "it: No such file or directory\n");
+  EXPECT_EQ(testing::read_file(out), "precious\n");
+  // Spooled where it can, the file is gone when the replay is: the folder holds the log and the
+  // output alone.
+  const auto ok = testing::run_command("TMPDIR=" + dir.path().string() + " " + IMUTRACK_BINARY +
+                                       " replay " + log + " --offline -o " + out);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 2);
+}
+
 struct UsageCase {
   const char* name;
   const char* args;      // after "replay LOG"

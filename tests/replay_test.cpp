@@ -188,5 +188,36 @@ TEST(Replay, InitFromTruthStartsAtTheFirstValidTruthRow) {
   EXPECT_LT(report.score->rms.total_deg(), 1e-9);
 }
 
+// The pipeline (a reader thread, the tracker, a writer thread) changes when the work is done, not
+// what it gives: the same file to the byte and the same score, live and offline, scored and
+// written at query times.
+TEST(Replay, ThePipelineWritesWhatOneThreadWrites) {
+  testing::TempDir dir;
+  const std::string trial = kRecordings + "24_disturbed_tapping_A";
+  const auto queries = dir.write("at.csv", "t_s\n0.5\n10.25\n100\n150.125\n500\n");
+  for (const bool offline : {false, true}) {
+    for (const bool at_queries : {false, true}) {
+      std::string files[2];
+      double scores[2];
+      for (const bool pipelined : {false, true}) {
+        ReplayOptions options;
+        options.log_path = trial + ".csv.gz";
+        options.truth_path = trial + "_truth.csv.gz";
+        options.tracker.mode = TrackingMode::nine_d;
+        options.offline = offline;
+        options.pipelined = pipelined;
+        if (at_queries) options.at_path = queries;
+        options.output_path = dir.file(pipelined ? "threads.csv" : "one.csv");
+        const ReplayReport report = run_replay(options);
+        files[pipelined] = testing::read_file(options.output_path);
+        scores[pipelined] = report.score->rms.total_deg();
+      }
+      EXPECT_FALSE(files[0].empty());
+      EXPECT_EQ(files[0], files[1]) << "offline " << offline << ", at " << at_queries;
+      EXPECT_EQ(scores[0], scores[1]);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace imutrack

@@ -16,6 +16,8 @@ add_library(imutrack_tracker
   src/heading_filter.cpp
   src/vector_lowpass.cpp
   src/forward_backward_smoother.cpp
+  src/smoother_spool.cpp
+  src/smoothing_stages.cpp
   src/estimate_resampler.cpp
   src/rest_bias.cpp
   src/status_names.cpp

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <thread>
 
 #include "cli_values.hpp"
 #include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/replay/batch.hpp"
+#include "imutrack/replay/usable_cpus.hpp"
 #include "terminal_progress.hpp"
 
 namespace imutrack {
@@ -34,7 +34,7 @@ int run_batch_command(const ReplayOptions& options, const BatchArguments& batch)
       refuse_output_over_input("--table", batch.table, {e.log_path, e.truth_path});
     }
   }
-  const unsigned jobs = batch.jobs ? batch.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = batch.jobs ? batch.jobs : usable_cpus();
   const auto start = std::chrono::steady_clock::now();
   std::vector<BatchResult> results;
   {

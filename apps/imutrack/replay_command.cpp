@@ -204,7 +204,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
                   "one), with the same options; print one table of scores, then their mean")
       ->expected(1, -1);
   cmd->add_option("-j,--jobs", args->batch.jobs,
-                  "--batch: logs replayed at once (default: one per core)")
+                  "--batch: logs replayed at once (default: one per CPU it may use)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--table", args->batch.table,
                   "--batch: also write the table as CSV here (- for stdout)");

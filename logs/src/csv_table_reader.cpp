@@ -1,6 +1,7 @@
 #include "imutrack/logs/csv_table_reader.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "imutrack/logs/csv_numbers.hpp"
@@ -92,20 +93,27 @@ bool CsvTableReader::next_row(std::span<double> values) {
     return false;
   }
 
+  // One scan of the row: a plain number is parsed where it starts and must end at a comma or
+  // the row's end; anything else (spaces around it, nan, a bad field) takes parse_field's path.
+  const char* p = line.data();
+  const char* const end = p + line.size();
   std::size_t column = 0;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    const std::string_view field = line.substr(start, comma - start);
-    if (column < values.size() && (parsed_.empty() || parsed_[column]) &&
-        !parse_field(field, values[column])) {
-      throw field_error(column, field.empty() ? "expected a number, got an empty field"
-                                              : "expected a number, got " + quote_field(field));
+  for (;; ++column) {
+    const bool wanted = column < values.size() && (parsed_.empty() || parsed_[column]);
+    const char* stop = wanted ? parse_plain_number(p, end, values[column]) : nullptr;
+    if (stop == nullptr || (stop != end && *stop != ',')) {
+      stop = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+      if (stop == nullptr) stop = end;
+      const std::string_view field(p, static_cast<std::size_t>(stop - p));
+      if (wanted && !parse_field(field, values[column])) {
+        throw field_error(column, field.empty() ? "expected a number, got an empty field"
+                                                : "expected a number, got " + quote_field(field));
+      }
     }
-    ++column;
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
+    if (stop == end) break;
+    p = stop + 1;
   }
+  ++column;
   if (column != columns_.size()) {
     throw IoError::at_line(path(), lines_.line_number(),
                            "expected " + std::to_string(columns_.size()) + " fields (" +

@@ -55,7 +55,7 @@ void OrientationWriter::write(const Estimate& e) {
   switch (format_) {
     case OrientationFormat::csv: {
       const auto field = [&p](double x) {
-        p = append_fixed(p, x, kDecimals);
+        p = append_fixed<kDecimals>(p, x);
         *p++ = ',';
       };
       field(e.t_s);

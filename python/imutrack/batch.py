@@ -91,8 +91,9 @@ def replay_many(paths, client=None, jobs=None, output_dir=None, on_done=None, **
     """Replays every log of `paths` (folders or logs, as `replay --batch` takes them) with
     imutrack.replay()'s options (mode, offline, calibration, time, ...) and returns their
     BatchTable. client: a dask.distributed Client, whose workers replay the logs; without one,
-    `jobs` local processes (default: one per core). output_dir: each log's orientation written
-    there as NAME.csv (.jsonl, .tum by `format`). on_done(n) is called as the n-th log is done."""
+    `jobs` local processes (default: one per CPU it may use). output_dir: each log's orientation
+    written there as NAME.csv (.jsonl, .tum by `format`). on_done(n) is called as the n-th log is
+    done."""
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
     logs = _core.find_batch_logs([str(p) for p in paths])
@@ -101,7 +102,7 @@ def replay_many(paths, client=None, jobs=None, output_dir=None, on_done=None, **
     if client is not None:
         figures = _on_cluster(client, logs, options, output_dir, on_done)
     else:
-        figures = _on_processes(jobs or os.cpu_count(), logs, options, output_dir, on_done)
+        figures = _on_processes(jobs or len(os.sched_getaffinity(0)), logs, options, output_dir, on_done)
     return BatchTable(figures)
 
 
@@ -113,7 +114,8 @@ def main(argv=None):
     parser.add_argument("paths", nargs="+", help="folders of NAME.csv[.gz] logs, or logs")
     parser.add_argument("--scheduler", help="a Dask scheduler's address, tcp://HOST:8786 "
                         "(default: local processes)")
-    parser.add_argument("-j", "--jobs", type=int, help="local processes (default: one per core)")
+    parser.add_argument("-j", "--jobs", type=int,
+                        help="local processes (default: one per CPU it may use)")
     parser.add_argument("--table", help="also write the table as CSV here (- for stdout)")
     parser.add_argument("--output-dir", help="write each log's orientation here as NAME.csv")
     parser.add_argument("--mode", default="auto", choices=["gyro", "6d", "9d", "auto"])

@@ -48,7 +48,7 @@ TrackingMode mode_from_name(const std::string& name) {
 // The whole stream through one tracker, or with offline through the forward-backward smoother:
 // (N,4) q, (N,3) omega and bias, (N,) status, written into the arrays as each estimate is made.
 // The live tracker reads each sample from the arrays as it is fed (no copy of the stream); the
-// smoother keeps its own compact copy (ForwardBackwardSmoother::kBytesPerSample a sample).
+// smoother keeps its own compact copy (SpooledSample, 72 bytes a sample, in memory).
 py::dict track(const Array& t, const Array& gyro, const std::optional<Array>& accel,
                const std::optional<Array>& mag, const TrackerParams& params, bool offline) {
   const py::ssize_t n = check_stream(t, gyro, accel, mag);

@@ -187,7 +187,7 @@ std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
       o.log_path = r.entry.log_path;
       o.truth_path = r.entry.truth_path;
       o.segments_path = r.entry.segments_path;
-      o.read_ahead = false;  // the batch's threads are the parallelism
+      o.pipelined = false;  // the batch's threads are the parallelism
       try {
         r.report = run_replay(o);
         if (const std::string why = why_nothing_integrated(o, r.report); !why.empty()) {

@@ -23,11 +23,14 @@
 #include "imutrack/logs/truth_writer.hpp"
 #include "imutrack/replay/prefetching_sample_source.hpp"
 #include "imutrack/replay/replay_plot.hpp"
+#include "imutrack/replay/temporary_file_spool.hpp"
+#include "imutrack/replay/usable_cpus.hpp"
 #include "imutrack/tracker/estimate_resampler.hpp"
 #include "imutrack/tracker/euler_angles.hpp"
 #include "imutrack/tracker/forward_backward_smoother.hpp"
 #include "replay_outputs.hpp"
 #include "truth_scorer.hpp"
+#include "write_behind_outputs.hpp"
 
 namespace imutrack {
 
@@ -85,8 +88,11 @@ std::unique_ptr<SampleSource> open_sample_log(const ReplayOptions& options) {
   const auto order = options.time_base == TimeBase::as_given
                          ? TimeColumnOrder::Rule::strictly_increasing
                          : TimeColumnOrder::Rule::non_decreasing;
-  auto log = std::make_unique<SampleLogReader>(options.log_path,
-                                               options.columns.empty() ? nullptr : &columns, order);
+  std::unique_ptr<SampleSource> log = std::make_unique<SampleLogReader>(
+      options.log_path, options.columns.empty() ? nullptr : &columns, order);
+  // Pipelined, the reader's thread reads and parses; the re-timing runs on the tracker's, which
+  // has time to spare (reading and parsing is the longest stage).
+  if (options.pipelined) log = std::make_unique<PrefetchingSampleSource>(std::move(log));
   if (options.time_base == TimeBase::as_given) return log;
   return std::make_unique<RetimedSampleSource>(std::move(log), options.time_base);
 }
@@ -127,7 +133,7 @@ TrackerParams tracker_params_for(const ReplayOptions& options, ReplayReport& rep
 }
 
 // --offline: the whole log into the smoother, before any output is opened (so that a bad row
-// leaves an existing output file as it was). ForwardBackwardSmoother::kBytesPerSample a sample.
+// leaves an existing output file as it was). It spools the log to a temporary file.
 void read_whole_log(const ReplayOptions& options, SampleSource& reader,
                     ForwardBackwardSmoother& smoother, const ReplayProgress& progress) {
   for (ImuSample s; reader.next(s);) {
@@ -139,8 +145,8 @@ void read_whole_log(const ReplayOptions& options, SampleSource& reader,
 }
 
 // The smoother's estimates into the outputs, and what it ended with into the report.
-void smooth_into(ForwardBackwardSmoother& smoother, ReplayOutputs& outputs, ReplayReport& report,
-                 const ReplayProgress& progress,
+void smooth_into(ForwardBackwardSmoother& smoother, WriteBehindOutputs& outputs,
+                 ReplayReport& report, const ReplayProgress& progress,
                  const std::function<void(const Estimate&)>& on_estimate) {
   Estimate last;
   bool any = false;
@@ -163,7 +169,7 @@ void smooth_into(ForwardBackwardSmoother& smoother, ReplayOutputs& outputs, Repl
 
 // The live tracker over the log, sample by sample, into the outputs.
 void track_into(const ReplayOptions& options, const TrackerParams& params, SampleSource& reader,
-                ReplayOutputs& outputs, ReplayReport& report, const ReplayProgress& progress) {
+                WriteBehindOutputs& outputs, ReplayReport& report, const ReplayProgress& progress) {
   Tracker tracker(params);
   for (ImuSample sample; reader.next(sample);) {
     if (tracker.counters().samples == 0) check_mode_has_readings(options, sample);
@@ -183,12 +189,18 @@ void track_into(const ReplayOptions& options, const TrackerParams& params, Sampl
 
 // The stages: check, read (inputs first, so that a missing or malformed input never truncates an
 // existing output file), track or smooth, score and write.
-ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& progress) {
-  validate(options);
+ReplayReport run_replay(const ReplayOptions& asked, const ReplayProgress& progress) {
+  validate(asked);
+  // On one CPU the stages' threads would only take turns (8% slower, measured on 2 M rows).
+  ReplayOptions pipelined_where_it_helps = asked;
+  pipelined_where_it_helps.pipelined = asked.pipelined && usable_cpus() > 1;
+  const ReplayOptions& options = pipelined_where_it_helps;
   ReplayReport report;
   const TrackerParams params = tracker_params_for(options, report);
   std::unique_ptr<SampleSource> reader = open_samples(options);
-  if (options.read_ahead) reader = std::make_unique<PrefetchingSampleSource>(std::move(reader));
+  if (options.pipelined && !options.protocol.empty()) {  // a log's is read ahead already
+    reader = std::make_unique<PrefetchingSampleSource>(std::move(reader));
+  }
   std::unique_ptr<TruthScorer> scorer;
   if (!options.truth_path.empty()) {
     scorer =
@@ -196,14 +208,21 @@ ReplayReport run_replay(const ReplayOptions& options, const ReplayProgress& prog
   }
   std::unique_ptr<QueryTimesReader> queries;
   if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
-  ForwardBackwardSmoother smoother(params);
+  ForwardBackwardSmoother smoother(
+      params, options.offline
+                  ? std::make_unique<TemporaryFileSpool>(TemporaryFileSpool::default_folder())
+                  : nullptr);
   if (options.offline) read_whole_log(options, *reader, smoother, progress);
 
   ReplayOutputs outputs(options, report, std::move(scorer), std::move(queries));
-  if (options.offline) {
-    smooth_into(smoother, outputs, report, progress, options.on_estimate);
-  } else {
-    track_into(options, params, *reader, outputs, report, progress);
+  {
+    WriteBehindOutputs writing(outputs, options.pipelined);
+    if (options.offline) {
+      smooth_into(smoother, writing, report, progress, options.on_estimate);
+    } else {
+      track_into(options, params, *reader, writing, report, progress);
+    }
+    writing.finish();
   }
   report.cut_last_row = reader->cut_last_row();
   report.columns_note = reader->columns_note();

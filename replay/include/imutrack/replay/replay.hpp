@@ -65,13 +65,14 @@ struct ReplayOptions {
   /// orientation and bias; empty: none.
   std::string svg_path;
   ScoreAlignment alignment = ScoreAlignment::automatic;
-  /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), read into
-  /// memory first: the most accurate answer, not a causal one. Gyro mode is unaffected.
+  /// Forward-backward smoothing over the whole log (forward_backward_smoother.hpp), spooled to a
+  /// temporary file in $TMPDIR (else /tmp) first: the most accurate answer, not a causal one.
+  /// Gyro mode is unaffected.
   bool offline = false;
-  /// Read and parse the log on a thread of its own (prefetching_sample_source.hpp), the tracker
-  /// and the output on this one: the same results, sooner on two cores. --batch turns it off: its
-  /// logs already fill the cores.
-  bool read_ahead = true;
+  /// A pipeline of three threads: the log read and parsed on one (prefetching_sample_source.hpp),
+  /// the tracker on this one, the outputs resampled, scored and written on a third: the same
+  /// results, sooner on two cores or more. --batch turns it off: its logs already fill the cores.
+  bool pipelined = true;
   /// Called with every sample's estimate as it is made (the live tracker's or the smoother's),
   /// before any resampling for the output: for a caller that keeps them (Python's replay()).
   /// Empty: none.
@@ -120,7 +121,8 @@ void validate(const ReplayOptions& options);
 /// ..."), for an error; empty when it integrated some.
 std::string why_nothing_integrated(const ReplayOptions& options, const ReplayReport& report);
 
-/// The samples of options.log_path: a sample log, or decoded bytes when options.protocol is set.
+/// The samples of options.log_path: a sample log (read and parsed on a thread of its own when
+/// options.pipelined), or, when options.protocol is set, a DecodedSampleSource of its bytes.
 /// Throws IoError, or OptionError for an unknown protocol or a bad column layout.
 std::unique_ptr<SampleSource> open_samples(const ReplayOptions& options);
 

@@ -20,84 +20,84 @@
 // Each step is a filter of the live tracker's run both ways, so the defaults and their meaning are
 // the live ones. VQF's offline estimator is built on the same idea (Laidig & Seel 2023).
 //
-// Memory: the smoother keeps kBytesPerSample per sample, whatever the log's length: the time as
-// a double, the readings as floats (24-bit mantissas: more than any IMU's 16-bit samples), and
-// per sample the fused bias, its σ, the flags, the specific force of step 3 and the heading
-// disagreement of step 4, all as floats (the arithmetic is in double). The orientation of steps
-// 2 and 3 is not kept: each later pass integrates the gyro again (the same inputs, the same
-// orientation to the last bit), and the estimates are handed out one by one as the last pass
-// makes them. A day at 1 kHz (86.4 million samples) needs about 7 GB.
+// Memory: the smoother's own is bounded, whatever the log's length. What it must hold whole (the
+// backward pass starts at the log's end) goes to a SmootherSpool: the readings and per sample
+// the forward pass's bias, σ and flags, SpooledSample's 72 bytes, in memory or on disk as the
+// caller chooses. Steps 2–4 then run once, front to back, and hand each estimate out as it is
+// final: the backward half of each zero-phase filter runs over a window that reaches
+// SmoothingLag::time_constants of its τ past the samples it hands on (10: what the backward filter
+// started from at the window's end has shrunk by e⁻¹⁰ = 4.5·10⁻⁵ by them). The windows hold up to
+// 4 such lags of the force and 2 of the heading (smoothing_stages.cpp): 520 s of samples with the
+// defaults, and never more than max_window_samples each.
 #pragma once
 
-#include <array>
 #include <cstddef>
-#include <cstdint>
-#include <deque>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "imutrack/tracker/estimate.hpp"
 #include "imutrack/tracker/imu_sample.hpp"
+#include "imutrack/tracker/smoother_spool.hpp"
 #include "imutrack/tracker/tracker.hpp"
 
 namespace imutrack {
 
+/// How far past a sample the zero-phase filters look before they hand it on (see above).
+struct SmoothingLag {
+  double time_constants = 10;  ///< of each filter's τ (τ_accel, τ_mag)
+  std::size_t max_window_samples = std::size_t{1} << 19;  ///< per window, whatever the rate
+};
+
 class ForwardBackwardSmoother {
  public:
-  /// Bytes kept per sample added (see above).
-  static constexpr std::size_t kBytesPerSample = 8 + 3 * 12 + 1 + 12 + 4 + 4 + 12 + 4;
+  /// The samples go to `spool` (in memory when null).
+  explicit ForwardBackwardSmoother(TrackerParams params,
+                                   std::unique_ptr<SmootherSpool> spool = nullptr,
+                                   SmoothingLag lag = {});
 
-  explicit ForwardBackwardSmoother(TrackerParams params) : params_(std::move(params)) {}
-
-  /// Keeps a sample (time increasing) for the passes. Readings beyond a float's range keep their
-  /// sign at its limit, so the passes refuse them as the live tracker does.
+  /// Runs the forward pass over a sample (time increasing) and spools it. Readings beyond a
+  /// float's range keep their sign at its limit, so the passes refuse them as the live tracker
+  /// does. Throws what the spool throws.
   void add(const ImuSample& sample);
-  std::size_t size() const { return t_s_.size(); }
+  std::size_t size() const { return size_; }
 
   /// Runs the passes and hands each sample's estimate to emit, in order; once. In gyro mode the
   /// forward pass is handed out as it is (there is nothing to smooth against). bias_rad_s and
   /// bias_sigma_rad_s are the fused ones; kStatusAtRest is set where either pass found a rest,
   /// kStatusAccelRejected and kStatusMagRejected where the smoother held off. A refused sample
   /// gets its refusal flag and the estimate before it; inclination_error_deg,
-  /// heading_error_deg and gyro_scale_error, which describe the live filter, are 0.
+  /// heading_error_deg and gyro_scale_error, which describe the live filter, are 0. Throws what
+  /// the spool throws.
   void run(const std::function<void(const Estimate&)>& emit);
 
   const TrackerCounters& counters() const { return counters_; }  ///< of the forward pass
   TrackingMode mode() const { return mode_; }
   const Eigen::Vector3d& final_bias() const { return final_bias_; }  ///< forward, raw units
+  /// The most samples the lag windows held at once during run(): the smoother's memory beside
+  /// the spool's, StagedSample's 176 bytes each.
+  std::size_t peak_window_samples() const { return peak_window_samples_; }
 
  private:
-  using Float3 = std::array<float, 3>;
-  ImuSample sample(std::size_t i) const;
-  void forward_pass(const std::function<void(const Estimate&)>* emit);
+  void flush();
+  void live_pass(const std::function<void(const Estimate&)>& emit);
   void backward_pass();
-  template <typename Visit>
-  void integrate_gyro(Visit&& visit) const;
-  void filter_force();
-  template <typename Visit>
-  void level(Visit&& visit);
-  void filter_heading();
-  TrackerParams pass_params() const;
+  void smoothing_pass(const std::function<void(const Estimate&)>& emit);
 
   TrackerParams params_;
-  // The samples, in deques: they grow without a reallocation's copy (a vector's would need the
-  // old and the new array at once, up to three times the log).
-  std::deque<double> t_s_;
-  std::deque<Float3> gyro_, accel_, mag_;
-  std::deque<std::uint8_t> has_;  ///< kHasAccel, kHasMag; kForce, kField once found usable
-  // Per sample, the passes' results.
-  std::vector<Float3> bias_;
-  std::vector<float> sigma_;
-  std::vector<std::uint32_t> status_;
-  std::vector<Float3> force_;  ///< step 3: the specific force in the gyro's frame, filtered
-  std::vector<float> psi_;     ///< step 4: the heading disagreement, filtered, rad
+  SmoothingLag lag_;
+  std::unique_ptr<SmootherSpool> spool_;
+  std::vector<SpooledSample> block_;  ///< samples on their way to and from the spool
+  std::size_t size_ = 0;
+  Tracker forward_;  ///< the forward pass, run as the samples are added
 
   TrackerCounters counters_;
   TrackingMode mode_ = TrackingMode::gyro;
   Eigen::Vector3d final_bias_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d backward_seed_bias_ = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond backward_start_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond first_q_ = Eigen::Quaterniond::Identity();  ///< forward, first unrefused
+  bool first_ = true;
+  double first_t_s_ = 0;
+  std::size_t peak_window_samples_ = 0;
 };
 
 struct SmoothedRun {
@@ -106,11 +106,12 @@ struct SmoothedRun {
   TrackerCounters counters;  ///< of the forward pass
   TrackingMode mode = TrackingMode::gyro;
   Eigen::Vector3d final_bias = Eigen::Vector3d::Zero();  ///< forward pass, raw units
+  std::size_t peak_window_samples = 0;                   ///< see ForwardBackwardSmoother
 };
 
 /// Smooths `samples` (time increasing) with `params`, all estimates kept: for tests and short
 /// logs (replay streams through ForwardBackwardSmoother instead).
 SmoothedRun smooth_forward_backward(const std::vector<ImuSample>& samples,
-                                    const TrackerParams& params);
+                                    const TrackerParams& params, const SmoothingLag& lag = {});
 
 }  // namespace imutrack
