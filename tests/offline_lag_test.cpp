@@ -104,6 +104,18 @@ TEST(OfflineLag, NoWindowHoldsMoreThanItsLimitAtAnyRate) {
   for (std::size_t k = 0; k < samples.size(); ++k) ASSERT_EQ(capped.estimates[k].sequence, k);
 }
 
+// The lag is measured on the latest finite time: a log whose first row has none (refused) is
+// smoothed as any other.
+TEST(OfflineLag, ARowWithoutATimeAtTheStartChangesNothingElse) {
+  std::vector<ImuSample> samples = coning_log(1200);
+  samples.front().t_s = std::numeric_limits<double>::quiet_NaN();
+  const SmoothedRun whole = smooth_forward_backward(samples, nine_d(), kWholeLog);
+  const SmoothedRun lagged = smooth_forward_backward(samples, nine_d());
+  EXPECT_LT(largest_difference_deg(lagged, whole), 1e-3);
+  EXPECT_LE(lagged.peak_window_samples,
+            smooth_forward_backward(coning_log(1200), nine_d()).peak_window_samples);
+}
+
 TEST(OfflineLag, SixDHasNoHeadingWindow) {
   TrackerParams params;
   params.mode = TrackingMode::six_d;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fixed_size_products.hpp"
@@ -86,7 +87,7 @@ SmoothingStages::SmoothingStages(const TrackerParams& params, bool nine_d, doubl
       limits_(params.drift),
       scaled_gyro_(params.gyro_matrix != Eigen::Matrix3d::Identity()),
       integrator_(params.integrator, first_q),
-      clock_s_(first_t_s),
+      clock_s_(-std::numeric_limits<double>::infinity()),
       previous_force_t_s_(first_t_s),
       last_final_force_t_s_(first_t_s),
       previous_level_t_s_(first_t_s),
