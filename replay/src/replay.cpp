@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "imutrack/drivers/serial/raw_capture.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
@@ -208,17 +209,18 @@ ReplayReport run_replay(const ReplayOptions& asked, const ReplayProgress& progre
   }
   std::unique_ptr<QueryTimesReader> queries;
   if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
-  ForwardBackwardSmoother smoother(
-      params, options.offline
-                  ? std::make_unique<TemporaryFileSpool>(TemporaryFileSpool::default_folder())
-                  : nullptr);
-  if (options.offline) read_whole_log(options, *reader, smoother, progress);
+  std::optional<ForwardBackwardSmoother> smoother;
+  if (options.offline) {
+    smoother.emplace(params,
+                     std::make_unique<TemporaryFileSpool>(TemporaryFileSpool::default_folder()));
+    read_whole_log(options, *reader, *smoother, progress);
+  }
 
   ReplayOutputs outputs(options, report, std::move(scorer), std::move(queries));
   {
     WriteBehindOutputs writing(outputs, options.pipelined);
-    if (options.offline) {
-      smooth_into(smoother, writing, report, progress, options.on_estimate);
+    if (smoother) {
+      smooth_into(*smoother, writing, report, progress, options.on_estimate);
     } else {
       track_into(options, params, *reader, writing, report, progress);
     }
