@@ -16,11 +16,13 @@ constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7
                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+}  // namespace
+
 // Clinger's fast path: a decimal m · 10^e with m exactly representable (m ≤ 2^53) and |e| ≤ 22
 // (so that 10^e is exact too) is one IEEE multiplication or division of two exact values, which
 // is correctly rounded -- the same double from_chars returns. At most 19 digits are read (m stays
 // below 2^64); anything else (more digits, larger exponents, nan, inf) is left to from_chars.
-const char* parse_fast_path(const char* p, const char* end, double& value) {
+const char* parse_plain_number(const char* p, const char* end, double& value) {
   bool negative = false;
   if (p != end && (*p == '-' || *p == '+')) negative = *p++ == '-';
   std::uint64_t mantissa = 0;
@@ -56,6 +58,8 @@ const char* parse_fast_path(const char* p, const char* end, double& value) {
   value = negative ? -v : v;
   return p;
 }
+
+namespace {
 
 // "00" .. "99": two digits per table look-up when printing.
 constexpr char kDigitPairs[] =
@@ -100,7 +104,7 @@ constexpr double kFixedLimit = 9e9;
 bool parse_number(std::string_view field, double& value) {
   const char* p = field.data();
   const char* end = p + field.size();
-  if (const char* stop = parse_fast_path(p, end, value); stop != nullptr && stop == end) {
+  if (const char* stop = parse_plain_number(p, end, value); stop != nullptr && stop == end) {
     return true;
   }
   // std::from_chars refuses a leading '+', which other tools write.
@@ -182,10 +186,6 @@ template char* append_fixed<6>(char*, double);
 template char* append_fixed<7>(char*, double);
 template char* append_fixed<8>(char*, double);
 template char* append_fixed<9>(char*, double);
-
-const char* parse_plain_number(const char* p, const char* end, double& value) {
-  return parse_fast_path(p, end, value);
-}
 
 std::string format_shortest(double x) {
   char buf[32];

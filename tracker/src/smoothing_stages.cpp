@@ -50,6 +50,21 @@ std::array<float, 3> force_step(VectorLowpass& filter, double& filter_dt_s, doub
   return filter_dt_s > 0 ? to_float(filter.filter(to_double(force))) : force;
 }
 
+// One step of the heading disagreement's low-pass over τ_mag, either way: it starts at the first
+// reading, and holds where both passes rejected the field (flagged so).
+void heading_step(double& d, bool& started, float psi, double dt_s, double tau_s,
+                  std::uint32_t& status) {
+  if (!started) {
+    d = psi;
+    started = true;
+  }
+  if (status & kMagRejectedByBoth) {
+    status |= kStatusMagRejected;
+  } else {
+    d = wrap_angle(d + lowpass_gain(dt_s, tau_s) * wrap_angle(psi - d));
+  }
+}
+
 // Visits the window's samples that have `bit` from the last to the first, as a filter run
 // backwards in time steps: the step into a sample spans the interval after it, the last one's
 // its own (from the one before it, or from before_t_s when the window has no earlier one).
@@ -79,7 +94,6 @@ SmoothingStages::SmoothingStages(const TrackerParams& params, bool nine_d, doubl
                                  const std::function<void(const Estimate&)>& emit)
     : params_(params),
       nine_d_(nine_d),
-      first_t_s_(first_t_s),
       force_lag_s_(lag.time_constants * params.drift.tau_accel_s),
       heading_lag_s_(lag.time_constants * params.drift.tau_mag_s),
       max_window_samples_(std::max<std::size_t>(lag.max_window_samples, 2)),
@@ -217,16 +231,7 @@ void SmoothingStages::level(GyroFrameSample& s) {
       const float psi = static_cast<float>(std::atan2(world.x(), world.y()));
       const double dt = out.t_s - previous_field_t_s_;
       previous_field_t_s_ = out.t_s;
-      if (!heading_started_) {
-        heading_rad_ = psi;
-        heading_started_ = true;
-      }
-      if (out.status & kMagRejectedByBoth) {
-        out.status |= kStatusMagRejected;
-      } else {
-        heading_rad_ = wrap_angle(heading_rad_ +
-                                  lowpass_gain(dt, p.tau_mag_s) * wrap_angle(psi - heading_rad_));
-      }
+      heading_step(heading_rad_, heading_started_, psi, dt, p.tau_mag_s, out.status);
       out.forward_psi = static_cast<float>(heading_rad_);
     }
   }
@@ -244,15 +249,7 @@ void SmoothingStages::heading_backward(bool all) {
   bool started = false;
   double d = 0;
   backward_over(levelled_, kField, last_final_field_t_s_, [&](LevelledSample& s, double dt) {
-    if (!started) {
-      d = s.forward_psi;
-      started = true;
-    }
-    if (s.status & kMagRejectedByBoth) {
-      s.status |= kStatusMagRejected;
-    } else {
-      d = wrap_angle(d + lowpass_gain(dt, params_.drift.tau_mag_s) * wrap_angle(s.forward_psi - d));
-    }
+    heading_step(d, started, s.forward_psi, dt, params_.drift.tau_mag_s, s.status);
     s.psi = static_cast<float>(d);
   });
   // ψ of the first field reading holds until then (as in the forward filter's start).

@@ -66,7 +66,6 @@ class SmoothingStages {
 
   const TrackerParams& params_;
   const bool nine_d_;
-  const double first_t_s_;
   const double force_lag_s_, heading_lag_s_;
   const std::size_t max_window_samples_;
   const std::function<void(const Estimate&)>& emit_;
