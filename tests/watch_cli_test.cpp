@@ -32,8 +32,12 @@ std::size_t count(const std::string& text, const std::string& what) {
 TEST(WatchCli, ShowsTheDemosOrientationFlagsAndDevice) {
   TempDir dir;
   const std::string socket = dir.file("d.sock");
-  const auto r = run_command(start_demo(socket, 2, dir.file("demo.txt")) + kImutrack +
-                             " watch unix:" + socket +
+  // The daemon knows its mode only from its first samples: wait until it reports some (a loaded
+  // build can take longer than three frames to get them), then watch.
+  const std::string until_samples =
+      kImutrack + " watch unix:" + socket + " --json --rate 10 | grep -q -m1 '\"samples\":[1-9]'; ";
+  const auto r = run_command(start_demo(socket, 3, dir.file("demo.txt")) + until_samples +
+                             kImutrack + " watch unix:" + socket +
                              " --count 3 --rate 10; rc=$?; wait $demo; "
                              "exit $rc");
   ASSERT_EQ(r.exit_code, 0) << r.err;
