@@ -38,6 +38,8 @@ option(IMUTRACK_WEB "The live 3D view in a browser, with cpp-httplib and libjs-t
 option(IMUTRACK_MQTT "Publishing to an MQTT broker, with libmosquitto: run --mqtt" ON)
 option(IMUTRACK_SYSTEMD "Readiness, watchdog and socket activation under systemd, with libsystemd"
        ON)
+option(IMUTRACK_BAG_COMPRESSION
+       "Compressed chunks of ROS bags and MCAP files, with libzstd, liblz4 and libbz2" ON)
 option(IMUTRACK_PYTHON "The Python module, with pybind11 (needs IMUTRACK_CALIBRATION)" ON)
 # The benchmarks are for the developers: built when Google Benchmark is there.
 find_package(benchmark QUIET)
@@ -116,7 +118,7 @@ if(IMUTRACK_PYTHON AND NOT IMUTRACK_CALIBRATION)
 endif()
 # What the code is told of the features (the command line, the tests).
 add_library(imutrack_features INTERFACE)
-foreach(feature CALIBRATION WEB MQTT SYSTEMD)
+foreach(feature CALIBRATION WEB MQTT SYSTEMD BAG_COMPRESSION)
   if(IMUTRACK_${feature})
     target_compile_definitions(imutrack_features INTERFACE IMUTRACK_WITH_${feature}=1)
   else()
@@ -125,6 +127,7 @@ foreach(feature CALIBRATION WEB MQTT SYSTEMD)
 endforeach()
 
 add_subdirectory(logs)
+add_subdirectory(bags)
 add_subdirectory(drivers)
 add_subdirectory(calibration)
 add_subdirectory(replay)

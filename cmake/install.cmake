@@ -1,5 +1,5 @@
 # What `cmake --install` puts where, and the package other projects find:
-#   find_package(imutrack 0.2 REQUIRED COMPONENTS tracker)   # or logs, drivers, calibration, ...
+#   find_package(imutrack 0.2 REQUIRED COMPONENTS tracker)   # or logs, bags, drivers, calibration, ...
 #   target_link_libraries(app PRIVATE imutrack::tracker)
 # Each library is its own export set, so a project that asks for the tracker needs Eigen alone.
 include(CMakePackageConfigHelpers)
@@ -8,7 +8,7 @@ set(IMUTRACK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/imutrack)
 if(IMUTRACK_TRACKER_ONLY)
   set(imutrack_components tracker)
 else()
-  set(imutrack_components tracker logs drivers calibration replay daemon)
+  set(imutrack_components tracker logs bags drivers calibration replay daemon)
 endif()
 # Three install components, which are also the Debian packages (cmake/package.cmake):
 #   runtime      the imutrack command, its man pages and completion, data, docs, service files

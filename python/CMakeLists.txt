@@ -21,7 +21,7 @@ set(python_sources imutrack/__init__.py imutrack/batch.py)
 foreach(source IN LISTS python_sources)
   configure_file(${source} ${CMAKE_CURRENT_BINARY_DIR}/${source} COPYONLY)
 endforeach()
-target_link_libraries(imutrack_python PRIVATE imutrack::tracker imutrack::logs
+target_link_libraries(imutrack_python PRIVATE imutrack::tracker imutrack::logs imutrack::bags
                                               imutrack::calibration imutrack::replay)
 imutrack_set_warnings(imutrack_python)
 # For the Debian package's dependency on this one Python version (cmake/package.cmake).

@@ -12,5 +12,6 @@ imutrack_library(replay
   src/write_behind_outputs.cpp
   src/usable_cpus.cpp)
 find_package(Threads REQUIRED)
-target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
+target_link_libraries(imutrack_replay PUBLIC imutrack::tracker imutrack::logs imutrack::bags
+                      imutrack::drivers
                       PRIVATE Threads::Threads)

@@ -35,6 +35,10 @@ imutrack_test_binary(tracker unit
   estimate_resampler_test.cpp)
 target_link_libraries(tracker_tests PRIVATE imutrack::replay)
 
+imutrack_test_binary(bags unit
+  mcap_conformance_test.cpp)
+target_link_libraries(bags_tests PRIVATE imutrack::bags nlohmann_json::nlohmann_json)
+
 imutrack_test_binary(logs unit
   sample_log_test.cpp
   regular_clock_fit_test.cpp
@@ -99,6 +103,7 @@ imutrack_test_binary(cli e2e
   progress_cli_test.cpp
   watch_cli_test.cpp
   tum_handoff_test.cpp
+  robotics_logs_cli_test.cpp
   parameter_table_test.cpp
   $<$<BOOL:${IMUTRACK_CALIBRATION}>:calibration_handoff_test.cpp>)
 target_link_libraries(cli_tests PRIVATE imutrack::replay imutrack::calibration ZLIB::ZLIB)

@@ -12,6 +12,7 @@ add_executable(imutrack
   decode_command.cpp
   emulate_command.cpp
   ports_command.cpp
+  topics_command.cpp
   probe_command.cpp
   terminal_progress.cpp
   capture_command.cpp
@@ -32,7 +33,8 @@ endif()
 target_compile_definitions(imutrack PRIVATE IMUTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             IMUTRACK_THREE_JS="${IMUTRACK_THREE_JS}")
 target_link_libraries(imutrack PRIVATE
-  imutrack::tracker imutrack::logs imutrack::drivers imutrack::calibration imutrack::replay
+  imutrack::tracker imutrack::logs imutrack::bags imutrack::drivers imutrack::calibration
+  imutrack::replay
   imutrack::daemon CLI11::CLI11 spdlog::spdlog PkgConfig::tomlplusplus imutrack_features
   imutrack_warnings)
 if(IMUTRACK_WEB)

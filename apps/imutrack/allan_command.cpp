@@ -8,8 +8,10 @@
 #include <string_view>
 
 #include "cli_values.hpp"
+#include "imutrack/bags/log_samples.hpp"
 #include "imutrack/calibration/allan_report.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_file.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "terminal_progress.hpp"
@@ -24,6 +26,7 @@ struct AllanArguments {
   std::string rostopic = "/imu0";  ///< Kalibr's topic of the IMU
   bool partial = false;  ///< write Kalibr's file even with figures the recording cannot give
   std::string columns;   ///< --columns: the log's layout; empty: by name
+  bags::TopicSelection topics;
 };
 
 // Kalibr takes every one of its four figures as measured: one this recording cannot give refuses
@@ -59,7 +62,14 @@ int run_allan(AllanArguments& a) {
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
   const std::optional<ColumnLayout> columns = cli::parse_columns_option(a.columns);
   const ColumnLayout* layout = columns ? &*columns : nullptr;
-  const RestLogAllan allan = allan_of_rest_log(a.log, window, progress, layout);
+  std::unique_ptr<SampleSource> samples;
+  try {
+    samples = bags::open_log_samples(
+        a.log, {layout, TimeColumnOrder::Rule::strictly_increasing, a.topics});
+  } catch (const OptionError& e) {
+    throw cli::UsageError(e.spelled(cli::topic_flag));
+  }
+  const RestLogAllan allan = allan_of_rest_samples(*samples, a.log, window, progress);
   line.finish();
   cli::say_columns(a.log, allan.columns_note);
   cli::warn(allan.cut_last_row);
@@ -123,6 +133,7 @@ std::function<int()> add_allan_command(CLI::App& app) {
   cmd->add_option("LOG", a->log, "Sample log recorded at rest (plain or .gz)")->required();
   cmd->add_option("-o,--output", a->csv, "Write the curves as CSV: tau_s,gx,gy,gz[,ax,ay,az]");
   cli::add_columns_option(*cmd, a->columns, false);
+  cli::add_topic_options(*cmd, a->topics);
   cmd->add_option("--svg", a->svg, "Write a log-log plot with the fitted slopes");
   cmd->add_option("--kalibr", a->kalibr, "Write Kalibr's imu.yaml noise fields");
   cmd->add_option("--rostopic", a->rostopic, "The IMU's topic in Kalibr's imu.yaml")

@@ -27,6 +27,7 @@ namespace {
 
 struct BiasArguments {
   std::string log, output, window, columns;
+  bags::TopicSelection topics;
   bool force = false;  ///< write the fit even where the samples were not a rest
 };
 
@@ -66,7 +67,7 @@ std::vector<ImuSample> plausible_samples(std::vector<ImuSample> samples, const s
 int calibrate_bias(const BiasArguments& a) {
   refuse_output_over_input("--output", a.output, {a.log});
   const std::vector<ImuSample> all =
-      plausible_samples(cli::read_log_with_columns(a.log, a.columns).samples, a.log);
+      plausible_samples(cli::read_log_with_columns(a.log, a.columns, a.topics).samples, a.log);
   if (all.size() < 20) throw cli::UsageError(a.log + ": too few samples to calibrate");
   std::vector<std::vector<ImuSample>> stretches;
   std::string where;
@@ -140,6 +141,7 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
                 "Use the samples in T0:T1 s (default: the static intervals found)");
   b->add_option("-o,--output", bias->output, "Write the calibration file (JSON)");
   cli::add_columns_option(*b, bias->columns, false);
+  cli::add_topic_options(*b, bias->topics);
   b->add_flag("--force", bias->force,
               "Write the fit even when the samples do not look like a rest (a gyro whose "
               "zero-rate offset is beyond 5 deg/s, with no magnetometer to tell it from a turn)");

@@ -23,13 +23,15 @@ namespace {
 
 struct MagArguments {
   std::string log, output, window, columns;
+  bags::TopicSelection topics;
   bool force = false;  ///< write a fit that did not converge
 };
 
 // The log's field readings in the window, each finite and within any magnetometer's range (the
 // others, corrupted readings, are counted in a warning).
 std::vector<Eigen::Vector3d> field_readings(const MagArguments& a) {
-  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
+  const std::vector<ImuSample> samples =
+      cli::read_log_with_columns(a.log, a.columns, a.topics).samples;
   std::optional<TimeWindow> window;
   if (!a.window.empty()) window = cli::parse_time_window("--window", a.window);
   std::vector<Eigen::Vector3d> readings;
@@ -123,6 +125,7 @@ std::pair<CLI::App*, std::function<int()>> add_calibrate_mag_command(CLI::App& c
       ->required();
   cmd->add_option("--window", a->window, "Use the readings in T0:T1 s (default: all)");
   cli::add_columns_option(*cmd, a->columns, false);
+  cli::add_topic_options(*cmd, a->topics);
   cmd->add_option("-o,--output", a->output,
                   "Write the mag section into this calibration file (its other sections kept)");
   cmd->add_flag("--force", a->force, "Write the fit even if the solver did not converge");

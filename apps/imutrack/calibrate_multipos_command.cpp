@@ -20,6 +20,7 @@ namespace {
 
 struct MultiposArguments {
   std::string log, output, columns;
+  bags::TopicSelection topics;
   MultiPositionParams params;
   double gyro_scale = 0;  ///< 0: searched
   bool verbose = false;
@@ -112,7 +113,8 @@ int calibrate_multipos(MultiposArguments& a) {
   if (a.gyro_scale > 0) a.params.gyro_scale_guess = a.gyro_scale;
   cli::TerminalProgress progress("", 0);
   progress.say("reading " + a.log);
-  const std::vector<ImuSample> samples = cli::read_log_with_columns(a.log, a.columns).samples;
+  const std::vector<ImuSample> samples =
+      cli::read_log_with_columns(a.log, a.columns, a.topics).samples;
   MultiPositionCalibration c;
   try {
     c = calibrate_multi_position(samples, a.params,
@@ -156,6 +158,7 @@ std::function<int()> add_calibrate_multipos_command(CLI::App& calibrate) {
   cmd->add_flag("-v,--verbose", a->verbose, "Print each pose's residuals (CSV)");
   cmd->add_option("-o,--output", a->output, "Write the calibration file (JSON)");
   cli::add_columns_option(*cmd, a->columns, false);
+  cli::add_topic_options(*cmd, a->topics);
   return [a]() { return calibrate_multipos(*a); };
 }
 

@@ -1,5 +1,8 @@
 #include "cli_values.hpp"
 
+#include "imutrack/bags/log_samples.hpp"
+#include "imutrack/logs/option_error.hpp"
+
 #include <cstdio>
 
 #include <algorithm>
@@ -116,13 +119,35 @@ std::optional<ColumnLayout> parse_columns_option(const std::string& text) {
   }
 }
 
+void add_topic_options(CLI::App& cmd, bags::TopicSelection& topics) {
+  cmd.add_option("--topic", topics.imu_topic,
+                 "A ROS 1 bag's or MCAP file's sensor_msgs/Imu topic (default: its only one)");
+  cmd.add_option("--mag-topic", topics.mag_topic,
+                 "Its sensor_msgs/MagneticField topic (default: its only one, if any; none: no "
+                 "magnetometer)");
+}
+
+std::string topic_flag(std::string_view field) {
+  if (field == "imu_topic") return "--topic";
+  if (field == "mag_topic") return "--mag-topic";
+  if (field == "columns") return "--columns";
+  return std::string(field);
+}
+
 void say_columns(const std::string& log, const std::string& note) {
   if (!note.empty()) std::fprintf(stderr, "%s: columns read as: %s\n", log.c_str(), note.c_str());
 }
 
-SampleLog read_log_with_columns(const std::string& log, const std::string& columns) {
+SampleLog read_log_with_columns(const std::string& log, const std::string& columns,
+                                const bags::TopicSelection& topics) {
   const std::optional<ColumnLayout> layout = parse_columns_option(columns);
-  SampleLog read = load_sample_log(log, layout ? &*layout : nullptr);
+  SampleLog read;
+  try {
+    read = bags::load_log_samples(
+        log, {layout ? &*layout : nullptr, TimeColumnOrder::Rule::strictly_increasing, topics});
+  } catch (const OptionError& e) {
+    throw UsageError(e.spelled(topic_flag));
+  }
   say_columns(log, read.columns_note);
   warn(read.cut_last_row);
   return read;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include "imutrack/bags/topic_sample_source.hpp"
 
 #include "imutrack/logs/column_layout.hpp"
 #include "imutrack/logs/sample_log_reader.hpp"
@@ -46,7 +47,14 @@ std::optional<ColumnLayout> parse_columns_option(const std::string& text);
 /// Every sample of log, its columns read by the --columns text (empty: by name), for the commands
 /// that need the whole log. Says on standard error how the columns were read (when not by their
 /// standard names) and warns of a cut last row.
-SampleLog read_log_with_columns(const std::string& log, const std::string& columns);
+/// A bag's or MCAP file's topics: topics as --topic and --mag-topic say.
+SampleLog read_log_with_columns(const std::string& log, const std::string& columns,
+                                const bags::TopicSelection& topics = {});
+
+/// Adds --topic and --mag-topic to cmd: which topics of a ROS 1 bag or MCAP file to read.
+void add_topic_options(CLI::App& cmd, bags::TopicSelection& topics);
+/// The flag an OptionError of the topics names: imu_topic is --topic, mag_topic --mag-topic.
+std::string topic_flag(std::string_view field);
 
 /// "LOG: columns read as: NOTE" on standard error, if note is not empty (how a log's columns
 /// were read when not by their standard names).

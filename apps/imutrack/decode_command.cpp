@@ -5,9 +5,12 @@
 #include <optional>
 
 #include "cli_values.hpp"
+#include "imutrack/bags/topic_sample_source.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
+#include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/logs/sample_log_writer.hpp"
+#include "imutrack/logs/utc_time.hpp"
 #include "imutrack/replay/replay.hpp"
 
 namespace imutrack {
@@ -19,9 +22,47 @@ struct DecodeArguments {
   std::string output = "-";  ///< sample log to write
 };
 
+// A bag's or MCAP file's IMU (and magnetometer) topic as a sample log: t_s from the first
+// sample, the recording's start in the metadata.
+int export_topics(const DecodeArguments& a) {
+  std::unique_ptr<bags::TopicSampleSource> samples;
+  try {
+    samples = bags::open_topic_samples(a.options.log_path, a.options.topics);
+  } catch (const OptionError& e) {
+    throw cli::UsageError(e.spelled(cli::topic_flag));
+  }
+  const bags::ChosenTopics& topics = samples->topics();
+  std::vector<std::pair<std::string, std::string>> metadata{
+      {"source", a.options.log_path},
+      {"topic", topics.imu.info.name},
+      {"start_utc", utc_iso8601_ns(topics.origin_ns)},
+      {"time", topics.by_receive_time ? "receive times" : "header stamps"}};
+  if (topics.mag) metadata.emplace_back("mag_topic", topics.mag->info.name);
+  std::optional<SampleLogWriter> writer;
+  std::uint64_t written = 0;
+  for (ImuSample s; samples->next(s); ++written) {
+    if (!writer) {
+      writer.emplace(a.output, SampleLogLayout{s.accel_m_s2.has_value(), topics.mag.has_value()},
+                     metadata);
+    }
+    writer->write(s);
+  }
+  if (writer) writer->close();
+  std::fprintf(stderr, "decoded %llu samples from %s: %s; %s\n",
+               static_cast<unsigned long long>(written), a.options.log_path.c_str(),
+               samples->columns_note().c_str(), samples->time_note().c_str());
+  return written > 0 ? 0 : 1;
+}
+
 // Runs the command as its arguments say; the options above only fill them in.
 int run_decode(DecodeArguments& a) {
   refuse_output_over_input("--output", a.output, {a.options.log_path});
+  const bool topics = bags::sniff_log_format(a.options.log_path) != bags::LogFormat::csv;
+  if (topics && a.options.protocol.empty()) return export_topics(a);
+  if (a.options.protocol.empty()) {
+    throw cli::UsageError("--protocol: required for " + a.options.log_path +
+                          " (a raw capture or binary dump; a ROS 1 bag or MCAP file needs none)");
+  }
   const std::unique_ptr<SampleSource> samples = open_samples(a.options);
   auto& decoded = static_cast<DecodedSampleSource&>(*samples);
   std::optional<SampleLogWriter> writer;
@@ -65,10 +106,14 @@ std::function<int()> add_decode_command(CLI::App& app) {
   ReplayOptions* options = &a->options;
   std::string* output = &a->output;
   CLI::App* cmd = app.add_subcommand(
-      "decode", "Decode a raw capture or plain binary dump of a protocol into a sample log");
-  cmd->add_option("FILE", options->log_path, "Raw capture (imutrack run --capture) or binary dump")
+      "decode",
+      "Decode a raw capture or plain binary dump of a protocol, or a ROS 1 bag's or MCAP file's "
+      "IMU topic, into a sample log");
+  cmd->add_option("FILE", options->log_path,
+                  "Raw capture (imutrack run --capture), binary dump, ROS 1 bag or MCAP file")
       ->required();
-  cli::add_protocol_option(*cmd, options->protocol, "Protocol of FILE")->required();
+  cli::add_protocol_option(*cmd, options->protocol, "Protocol of FILE (not for a bag or MCAP)");
+  cli::add_topic_options(*cmd, options->topics);
   cmd->add_option("--columns", options->protocol_options.ascii_columns,
                   "ascii line layout, e.g. t:ms,gx:dps,gy:dps,gz:dps (default: motioncal)");
   cmd->add_option("-o,--output", *output, "Sample log to write (- for stdout, the default)");

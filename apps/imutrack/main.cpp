@@ -25,6 +25,7 @@
 #include "probe_command.hpp"
 #include "replay_command.hpp"
 #include "run_command.hpp"
+#include "topics_command.hpp"
 #include "watch_command.hpp"
 
 namespace {
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   actions["decode"] = imutrack::add_decode_command(app);
   actions["emulate"] = imutrack::add_emulate_command(app);
   actions["ports"] = imutrack::add_ports_command(app);
+  actions["topics"] = imutrack::add_topics_command(app);
   actions["params"] = imutrack::add_params_command(app);
   actions["probe"] = imutrack::add_probe_command(app);
   actions["capture"] = imutrack::add_capture_command(app);

@@ -116,6 +116,8 @@ std::string replay_flag(std::string_view field) {
       {"time_base", "--time"},
       {"protocol_options", "--columns"},
       {"tracker.mode", "--mode"},
+      {"imu_topic", "--topic"},
+      {"mag_topic", "--mag-topic"},
   };
   const auto it = flags.find(field);
   return std::string(it == flags.end() ? field : it->second);
@@ -211,6 +213,7 @@ std::function<int()> add_replay_command(CLI::App& app) {
   cli::add_protocol_option(*cmd, o.protocol,
                            "LOG is a raw capture or binary dump of this protocol");
   cli::add_columns_option(*cmd, args->columns, true);
+  cli::add_topic_options(*cmd, o.topics);
   cmd->add_option("--time", args->time,
                   "The log's time column: auto re-times it onto a fitted regular clock where it "
                   "is rounded, repeated or stamped in bursts after stalls (lost frames stay "

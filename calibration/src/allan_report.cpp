@@ -23,15 +23,16 @@ struct RestRates {
   std::vector<double> intervals_s;
 };
 
-RestRates read_rest_rates(SampleLogReader& reader, const std::string& path,
+RestRates read_rest_rates(SampleSource& reader, const std::string& path,
                           const std::optional<TimeWindow>& window,
                           const std::function<void(std::string_view)>& on_progress) {
   RestRates r;
-  r.axes.resize(reader.has_accel() ? 6 : 3);
   double previous_t = 0;
   ImuSample s;
   const TrackerParams bounds;
   while (reader.next(s)) {
+    // The first sample says whether the log has an accelerometer.
+    if (r.axes.empty()) r.axes.resize(s.accel_m_s2 ? 6 : 3);
     if (window && (s.t_s < window->begin_s || s.t_s > window->end_s)) continue;
     const std::size_t n = r.axes[0].size();
     // The deviation needs every sample of the rest: a corrupted one is refused, not skipped.
@@ -64,7 +65,14 @@ RestLogAllan allan_of_rest_log(const std::string& path, const std::optional<Time
                                const std::function<void(std::string_view)>& on_progress,
                                const ColumnLayout* columns) {
   SampleLogReader reader(path, columns);
-  const RestRates rates = read_rest_rates(reader, path, window, on_progress);
+  return allan_of_rest_samples(reader, path, window, on_progress);
+}
+
+RestLogAllan allan_of_rest_samples(SampleSource& reader, const std::string& path,
+                                   const std::optional<TimeWindow>& window,
+                                   const std::function<void(std::string_view)>& on_progress) {
+  RestRates rates = read_rest_rates(reader, path, window, on_progress);
+  if (rates.axes.empty()) rates.axes.resize(3);
   RestLogAllan allan;
   allan.cut_last_row = reader.cut_last_row();
   allan.columns_note = reader.columns_note();

@@ -1,5 +1,6 @@
 #include "imutrack/logs/utc_time.hpp"
 
+#include <cstdio>
 #include <ctime>
 
 namespace imutrack {
@@ -11,6 +12,22 @@ std::string utc_now_iso8601() {
   gmtime_r(&now, &utc);
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return buf;
+}
+
+std::string utc_iso8601_ns(std::int64_t ns_since_1970) {
+  constexpr std::int64_t kNsPerS = 1'000'000'000;
+  std::int64_t s = ns_since_1970 / kNsPerS, ns = ns_since_1970 % kNsPerS;
+  if (ns < 0) {
+    ns += kNsPerS;
+    --s;
+  }
+  const std::time_t t = s;
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char date[32], full[48];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(full, sizeof full, "%s.%09lldZ", date, static_cast<long long>(ns));
+  return full;
 }
 
 }  // namespace imutrack

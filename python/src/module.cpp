@@ -17,6 +17,7 @@
 #include <type_traits>
 
 #include "arrays.hpp"
+#include "imutrack/bags/log_samples.hpp"
 #include "imutrack/calibration/allan_report.hpp"
 #include "imutrack/calibration/apply_calibration.hpp"
 #include "imutrack/calibration/calibration_file.hpp"
@@ -94,6 +95,18 @@ std::optional<ColumnLayout> columns_layout(const std::string& columns) {
   }
 }
 
+// What f returns, an OptionError of the topics a ValueError naming the keyword.
+template <typename F>
+auto with_keywords(F f) {
+  try {
+    return f();
+  } catch (const OptionError& e) {
+    throw py::value_error(e.spelled([](std::string_view field) {
+      return field == "imu_topic" ? std::string("topic") : std::string(field);
+    }));
+  }
+}
+
 // ReplayOptions' fields as replay()'s keywords spell them (OptionError names the fields).
 std::string replay_keyword(std::string_view field) {
   static const std::map<std::string_view, std::string_view> keywords{
@@ -101,6 +114,7 @@ std::string replay_keyword(std::string_view field) {
       {"svg_path", "svg"},           {"truth_path", "truth"},
       {"segments_path", "segments"}, {"truth_output_path", "truth_output"},
       {"tracker.mode", "mode"},      {"time_base", "time"},
+      {"imu_topic", "topic"},        {"mag_topic", "mag_topic"},
   };
   const auto it = keywords.find(field);
   return std::string(it == keywords.end() ? field : it->second);
@@ -110,9 +124,11 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
                 const std::string& mode, bool offline, const std::string& output,
                 const std::string& calibration, const std::string& columns,
                 const std::string& format, bool euler, double rate_hz, const std::string& svg,
-                const std::string& truth_output, const std::string& time, bool estimates) {
+                const std::string& truth_output, const std::string& time, bool estimates,
+                const std::string& topic, const std::string& mag_topic) {
   ReplayOptions o;
   o.log_path = log;
+  o.topics = {topic, mag_topic};
   const std::optional<TimeBase> time_base = parse_time_base(time);
   if (!time_base)
     throw py::value_error("time: expected auto, as-given or regular, got \"" + time + "\"");
@@ -390,13 +406,20 @@ void refuse_unreadable_times(const std::vector<ImuSample>& samples) {
 void bind_logs_and_calibration(py::module_& m) {
   m.def(
       "read_sample_log",
-      [](const std::string& path, const std::string& columns) {
+      [](const std::string& path, const std::string& columns, const std::string& topic,
+         const std::string& mag_topic) {
         const std::optional<ColumnLayout> layout = columns_layout(columns);
-        return arrays_from_samples(load_sample_log(path, layout ? &*layout : nullptr).samples);
+        return arrays_from_samples(with_keywords([&] {
+                                     return bags::load_log_samples(
+                                         path, {layout ? &*layout : nullptr,
+                                                TimeColumnOrder::Rule::strictly_increasing,
+                                                {topic, mag_topic}});
+                                   }).samples);
       },
-      py::arg("path"), py::arg("columns") = "",
-      "A sample log (plain or .gz) as arrays: t, gyro[, accel][, mag]; columns as `--columns` "
-      "for a CSV in another program's layout (t:ms,gx:dps,...), else read by name");
+      py::arg("path"), py::arg("columns") = "", py::arg("topic") = "", py::arg("mag_topic") = "",
+      "A sample log (plain or .gz), ROS 1 bag or MCAP file as arrays: t, gyro[, accel][, mag]; "
+      "columns as `--columns` for a CSV in another program's layout (t:ms,gx:dps,...), else read "
+      "by name; topic and mag_topic as `--topic` and `--mag-topic` for a bag or MCAP file");
   m.def(
       "write_sample_log",
       [](const std::string& path, const Array& t, const Array& gyro,
@@ -438,10 +461,15 @@ void bind_logs_and_calibration(py::module_& m) {
       "median interval of t, as the command measures it; not the fit's 0.1 s window)");
   m.def(
       "allan",
-      [](const std::string& path, const std::string& columns) {
+      [](const std::string& path, const std::string& columns, const std::string& topic,
+         const std::string& mag_topic) {
         const std::optional<ColumnLayout> layout = columns_layout(columns);
-        const RestLogAllan a =
-            allan_of_rest_log(path, std::nullopt, {}, layout ? &*layout : nullptr);
+        const auto samples = with_keywords([&] {
+          return bags::open_log_samples(path, {layout ? &*layout : nullptr,
+                                               TimeColumnOrder::Rule::strictly_increasing,
+                                               {topic, mag_topic}});
+        });
+        const RestLogAllan a = allan_of_rest_samples(*samples, path);
         py::dict d;
         d["tau0_s"] = a.tau0_s;
         for (const AllanAxis& x : a.axes) {
@@ -455,13 +483,14 @@ void bind_logs_and_calibration(py::module_& m) {
         }
         return d;
       },
-      py::arg("path"), py::arg("columns") = "",
+      py::arg("path"), py::arg("columns") = "", py::arg("topic") = "", py::arg("mag_topic") = "",
       "Allan deviation and N, B, K of every axis of a log at rest");
   m.def("replay", &replay, py::arg("log"), py::arg("truth") = "", py::arg("segments") = "",
         py::arg("mode") = "auto", py::arg("offline") = false, py::arg("output") = "",
         py::arg("calibration") = "", py::arg("columns") = "", py::arg("format") = "csv",
         py::arg("euler") = false, py::arg("rate_hz") = 0.0, py::arg("svg") = "",
         py::arg("truth_output") = "", py::arg("time") = "auto", py::arg("estimates") = true,
+        py::arg("topic") = "", py::arg("mag_topic") = "",
         "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
         "inclination_deg when a truth log is given); truth_output is --truth-output, time is "
         "--time (time_column says what a re-timing found). With estimates (the default), every "

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "imutrack/bags/log_samples.hpp"
 #include "imutrack/drivers/serial/raw_capture.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
 #include "imutrack/logs/csv_numbers.hpp"
@@ -89,8 +90,8 @@ std::unique_ptr<SampleSource> open_sample_log(const ReplayOptions& options) {
   const auto order = options.time_base == TimeBase::as_given
                          ? TimeColumnOrder::Rule::strictly_increasing
                          : TimeColumnOrder::Rule::non_decreasing;
-  std::unique_ptr<SampleSource> log = std::make_unique<SampleLogReader>(
-      options.log_path, options.columns.empty() ? nullptr : &columns, order);
+  std::unique_ptr<SampleSource> log = bags::open_log_samples(
+      options.log_path, {options.columns.empty() ? nullptr : &columns, order, options.topics});
   // Pipelined, the reader's thread reads and parses; the re-timing runs on the tracker's, which
   // has time to spare (reading and parsing is the longest stage).
   if (options.pipelined) log = std::make_unique<PrefetchingSampleSource>(std::move(log));

@@ -12,6 +12,7 @@
 
 #include "imutrack/calibration/allan_deviation.hpp"
 #include "imutrack/logs/column_layout.hpp"
+#include "imutrack/logs/sample_source.hpp"
 #include "imutrack/tracker/rest_bias.hpp"
 
 namespace imutrack {
@@ -45,6 +46,12 @@ RestLogAllan allan_of_rest_log(const std::string& path,
                                const std::optional<TimeWindow>& window = std::nullopt,
                                const std::function<void(std::string_view)>& on_progress = {},
                                const ColumnLayout* columns = nullptr);
+
+/// The same, of samples from any source (a bag's or MCAP file's topic): path names it in the
+/// diagnostics.
+RestLogAllan allan_of_rest_samples(SampleSource& samples, const std::string& path,
+                                   const std::optional<TimeWindow>& window = std::nullopt,
+                                   const std::function<void(std::string_view)>& on_progress = {});
 
 /// The curves as CSV: tau_s,gx,gy,gz[,ax,ay,az], one row per cluster time.
 std::string allan_curves_csv(const RestLogAllan& allan);

@@ -18,9 +18,12 @@ class RetimedSampleSource final : public SampleSource {
   bool next(ImuSample& sample) override;
   std::string cut_last_row() const override { return source_->cut_last_row(); }
   std::string columns_note() const override { return source_->columns_note(); }
-  /// After the end: what the fit found and did, one line (describe()); empty when nothing was
-  /// re-timed.
-  std::string time_note() const override { return describe(fit_.findings()); }
+  /// After the end: where the source's times came from, if it says (a bag's stamps), then what
+  /// the fit found and did (describe()); empty when neither has anything to say.
+  std::string time_note() const override {
+    const std::string source = source_->time_note(), fit = describe(fit_.findings());
+    return source.empty() || fit.empty() ? source + fit : source + "; " + fit;
+  }
 
  private:
   std::unique_ptr<SampleSource> source_;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "imutrack/bags/topic_sample_source.hpp"
 #include "imutrack/drivers/protocols/decoder.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
 #include "imutrack/logs/regular_clock_fit.hpp"
@@ -32,7 +33,10 @@ enum class ScoreAlignment {
 };
 
 struct ReplayOptions {
-  std::string log_path;  ///< sample log (plain or .gz, "-" for standard input)
+  /// sample log (plain or .gz, "-" for standard input), or a ROS 1 bag or MCAP file
+  std::string log_path;
+  /// A bag's or MCAP file's IMU and magnetometer topics (bags/topic_sample_source.hpp).
+  bags::TopicSelection topics;
   /// When set, log_path is a raw capture or plain binary dump of this protocol, decoded on the way.
   std::string protocol;
   DecoderOptions protocol_options;  ///< the ascii layout

@@ -1,0 +1,41 @@
+// What a bag or MCAP file holds, topic by topic: one pass over every message. `imutrack topics`
+// prints it; the sample source reads it to find its topics and to know which clock to trust.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imutrack/bags/imu_messages.hpp"
+#include "imutrack/bags/topic_log.hpp"
+
+namespace imutrack::bags {
+
+struct TopicStatistics {
+  TopicInfo info;
+  ImuMessageType kind = ImuMessageType::other;
+  std::uint64_t count = 0;
+  std::uint64_t first_receive_ns = 0, last_receive_ns = 0;
+  /// Imu and MagneticField topics only: their header stamps.
+  std::int64_t first_stamp_ns = 0, last_stamp_ns = 0;
+  /// Why the stamps cannot be the sample times (empty when they can): a zero stamp, or one
+  /// before the stamp of the message before it.
+  std::string stamps_unusable;
+  /// Imu topics: how many messages carry an orientation (REP 145: covariance[0] != -1).
+  std::uint64_t with_orientation = 0;
+
+  /// Messages per second over the topic's span: by stamp when usable, else by receive time.
+  double rate_hz() const;
+};
+
+struct LogContents {
+  std::string path;
+  LogFormat format = LogFormat::csv;
+  std::vector<TopicStatistics> topics;  ///< in the order the file first names them
+};
+
+/// Every message of the file, counted. Throws IoError as the readers do, and for an Imu or
+/// MagneticField message that does not decode (naming the file and the record's offset).
+LogContents read_log_contents(const std::string& path);
+
+}  // namespace imutrack::bags

@@ -1,0 +1,25 @@
+// Built with IMUTRACK_BAG_COMPRESSION=OFF: stored chunks only.
+#include <string>
+
+#include "imutrack/bags/chunk_decompression.hpp"
+
+namespace imutrack::bags {
+
+bool known_compression(std::string_view name) {
+  return name.empty() || name == "none";
+}
+
+void decompress_chunk(std::string_view compression, std::string_view compressed,
+                      std::uint64_t uncompressed_size, std::string& out) {
+  if (!known_compression(compression)) {
+    throw BadChunk("a " + std::string(compression) +
+                   " chunk: this imutrack was built without IMUTRACK_BAG_COMPRESSION");
+  }
+  if (compressed.size() != uncompressed_size) {
+    throw BadChunk("stored: " + std::to_string(compressed.size()) + " bytes, the chunk says " +
+                   std::to_string(uncompressed_size));
+  }
+  out.assign(compressed);
+}
+
+}  // namespace imutrack::bags

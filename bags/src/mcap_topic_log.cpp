@@ -1,0 +1,33 @@
+#include "mcap_topic_log.hpp"
+
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack::bags {
+
+bool McapTopicLog::next(TopicMessage& message) {
+  while (reader_.next(item_)) {
+    if (const auto* m = std::get_if<mcap::Message>(&item_.record)) {
+      const auto topic = topic_of_channel_.find(m->channel_id);
+      if (topic == topic_of_channel_.end()) {
+        throw IoError::in_file(path(), "byte " + std::to_string(item_.offset) +
+                                           " (Message): channel " + std::to_string(m->channel_id) +
+                                           " has no Channel record before it");
+      }
+      message.topic = topic->second;
+      message.receive_time_ns = m->log_time_ns;
+      message.data = m->data;
+      message.offset = item_.offset;
+      return true;
+    }
+    if (const auto* s = std::get_if<mcap::Schema>(&item_.record)) {
+      schema_names_[s->id] = std::string(s->name);
+    } else if (const auto* c = std::get_if<mcap::Channel>(&item_.record)) {
+      const auto schema = schema_names_.find(c->schema_id);
+      const std::string type = schema == schema_names_.end() ? "" : schema->second;
+      topic_of_channel_[c->id] = topic_index(c->topic, type, c->message_encoding);
+    }
+  }
+  return false;
+}
+
+}  // namespace imutrack::bags

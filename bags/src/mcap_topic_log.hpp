@@ -1,0 +1,23 @@
+// An MCAP file's messages as a TopicLog: each channel's topic, typed by its schema's name.
+#pragma once
+
+#include <unordered_map>
+
+#include "imutrack/bags/mcap_reader.hpp"
+#include "imutrack/bags/topic_log.hpp"
+
+namespace imutrack::bags {
+
+class McapTopicLog final : public TopicLog {
+ public:
+  explicit McapTopicLog(const std::string& path) : TopicLog(path), reader_(path) {}
+  bool next(TopicMessage& message) override;
+
+ private:
+  McapReader reader_;
+  McapReader::Item item_;
+  std::unordered_map<std::uint16_t, std::string> schema_names_;
+  std::unordered_map<std::uint16_t, std::uint32_t> topic_of_channel_;
+};
+
+}  // namespace imutrack::bags

@@ -1,0 +1,181 @@
+#include "ros1_bag_topic_log.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <optional>
+
+#include "imutrack/bags/byte_cursor.hpp"
+#include "imutrack/bags/chunk_decompression.hpp"
+#include "imutrack/logs/io_error.hpp"
+
+namespace imutrack::bags {
+
+namespace {
+
+// The record kinds of bag format 2.0 (the "op" header field).
+enum class Op : std::uint8_t {
+  message_data = 0x02,
+  bag_header = 0x03,
+  index_data = 0x04,
+  chunk = 0x05,
+  chunk_info = 0x06,
+  connection = 0x07,
+};
+
+// A header field's value ("name=value" fields, each prefixed by its length).
+std::optional<std::string_view> field(std::string_view header, std::string_view name) {
+  ByteCursor fields(header);
+  while (!fields.empty()) {
+    const std::string_view f = fields.prefixed32("header field");
+    const std::size_t equals = f.find('=');
+    if (equals == std::string_view::npos) throw CutRecord("a header field without '='");
+    if (f.substr(0, equals) == name) return f.substr(equals + 1);
+  }
+  return std::nullopt;
+}
+
+std::string_view required(std::string_view header, std::string_view name) {
+  const auto value = field(header, name);
+  if (!value) throw CutRecord("no \"" + std::string(name) + "\" field in the record's header");
+  return *value;
+}
+
+template <typename T>
+T number_field(std::string_view header, std::string_view name) {
+  const std::string_view bytes = required(header, name);
+  if (bytes.size() != sizeof(T)) {
+    throw CutRecord("field \"" + std::string(name) + "\" has " + std::to_string(bytes.size()) +
+                    " bytes, expected " + std::to_string(sizeof(T)));
+  }
+  return ByteCursor(bytes).number<T>(name.data());
+}
+
+}  // namespace
+
+Ros1BagTopicLog::Ros1BagTopicLog(const std::string& path)
+    : TopicLog(path), file_(nullptr, std::fclose) {
+  refuse_impossible_path(path);
+  file_.reset(std::fopen(path.c_str(), "rb"));
+  if (!file_) throw IoError::in_file(path, std::string("cannot open: ") + std::strerror(errno));
+  char version[kRos1BagVersionLine.size()];
+  if (std::fread(version, 1, sizeof version, file_.get()) != sizeof version ||
+      std::string_view(version, sizeof version) != kRos1BagVersionLine) {
+    throw IoError::in_file(path,
+                           "not a ROS 1 bag of format 2.0 (it does not start with "
+                           "\"#ROSBAG V2.0\")");
+  }
+  at_ = sizeof version;
+}
+
+void Ros1BagTopicLog::fail(std::uint64_t offset, const std::string& what) const {
+  throw IoError::in_file(path(), "byte " + std::to_string(offset) + ": " + what);
+}
+
+bool Ros1BagTopicLog::next(TopicMessage& message) {
+  for (;;) {
+    Record record;
+    if (in_chunk_) {
+      const std::uint64_t offset = chunk_at_;
+      if (next_in_chunk(record)) {
+        try {
+          if (take(record, chunk_offset_, message)) return true;
+        } catch (const CutRecord& e) {
+          fail(chunk_offset_, "byte " + std::to_string(offset) + " of its chunk: " + e.what());
+        }
+        continue;
+      }
+    }
+    const std::uint64_t offset = at_;
+    if (!next_top_level(record)) return false;
+    try {
+      if (number_field<std::uint8_t>(record.header, "op") == static_cast<std::uint8_t>(Op::chunk)) {
+        open_chunk(record, offset);
+      } else if (take(record, offset, message)) {
+        return true;
+      }
+    } catch (const CutRecord& e) {
+      fail(offset, e.what());
+    }
+  }
+}
+
+bool Ros1BagTopicLog::next_top_level(Record& record) {
+  const std::uint64_t offset = at_;
+  char length_bytes[4];
+  const std::size_t got = std::fread(length_bytes, 1, sizeof length_bytes, file_.get());
+  if (got == 0 && std::feof(file_.get())) return false;
+  auto read = [&](std::size_t n, std::size_t into) {
+    if (n > (std::size_t{1} << 32)) fail(offset, "a record of " + std::to_string(n) + " bytes");
+    record_bytes_.resize(into + n);
+    if (std::fread(record_bytes_.data() + into, 1, n, file_.get()) != n) {
+      fail(offset, "the file is cut short in the middle of a record");
+    }
+  };
+  if (got != sizeof length_bytes) fail(offset, "the file is cut short in a record's length");
+  std::uint32_t header_length, data_length;
+  std::memcpy(&header_length, length_bytes, 4);
+  read(header_length + std::size_t{4}, 0);
+  std::memcpy(&data_length, record_bytes_.data() + header_length, 4);
+  read(data_length, header_length + std::size_t{4});
+  at_ += 8 + std::uint64_t{header_length} + data_length;
+  const std::string_view bytes(record_bytes_);
+  record.header = bytes.substr(0, header_length);
+  record.data = bytes.substr(header_length + 4);
+  return true;
+}
+
+bool Ros1BagTopicLog::next_in_chunk(Record& record) {
+  if (chunk_at_ == chunk_.size()) {
+    in_chunk_ = false;
+    return false;
+  }
+  ByteCursor cursor(std::string_view(chunk_).substr(chunk_at_));
+  try {
+    record.header = cursor.prefixed32("record header");
+    record.data = cursor.prefixed32("record data");
+  } catch (const CutRecord& e) {
+    fail(chunk_offset_, "byte " + std::to_string(chunk_at_) + " of its chunk: " + e.what());
+  }
+  chunk_at_ += cursor.offset();
+  return true;
+}
+
+void Ros1BagTopicLog::open_chunk(const Record& record, std::uint64_t offset) {
+  const std::string_view compression = required(record.header, "compression");
+  const auto size = number_field<std::uint32_t>(record.header, "size");
+  try {
+    decompress_chunk(compression, record.data, size, chunk_);
+  } catch (const BadChunk& e) {
+    fail(offset, std::string("chunk: ") + e.what());
+  }
+  chunk_at_ = 0;
+  chunk_offset_ = offset;
+  in_chunk_ = true;
+}
+
+bool Ros1BagTopicLog::take(const Record& record, std::uint64_t offset, TopicMessage& message) {
+  const auto op = number_field<std::uint8_t>(record.header, "op");
+  if (op == static_cast<std::uint8_t>(Op::connection)) {
+    const auto connection = number_field<std::uint32_t>(record.header, "conn");
+    // The topic and type are in the record's data, itself a header of name=value fields.
+    topic_of_connection_[connection] =
+        topic_index(required(record.header, "topic"), required(record.data, "type"), "ros1");
+    return false;
+  }
+  if (op != static_cast<std::uint8_t>(Op::message_data)) return false;  // index, chunk info
+  const auto connection = number_field<std::uint32_t>(record.header, "conn");
+  const auto topic = topic_of_connection_.find(connection);
+  if (topic == topic_of_connection_.end()) {
+    throw CutRecord("a message of connection " + std::to_string(connection) +
+                    ", which no connection record before it names");
+  }
+  ByteCursor time(required(record.header, "time"));
+  const std::uint64_t sec = time.u32("time"), nsec = time.u32("time");
+  message.topic = topic->second;
+  message.receive_time_ns = sec * 1'000'000'000u + nsec;
+  message.data = record.data;
+  message.offset = offset;
+  return true;
+}
+
+}  // namespace imutrack::bags

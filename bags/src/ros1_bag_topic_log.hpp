@@ -1,0 +1,44 @@
+// A ROS 1 bag (format 2.0, http://wiki.ros.org/Bags/Format/2.0) read front to back as a
+// TopicLog: its chunks opened in turn (none, bz2 or lz4), each connection's topic and type taken
+// from its connection record, the index records after the chunks passed over.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include "imutrack/bags/topic_log.hpp"
+
+namespace imutrack::bags {
+
+inline constexpr std::string_view kRos1BagVersionLine = "#ROSBAG V2.0\n";
+
+class Ros1BagTopicLog final : public TopicLog {
+ public:
+  explicit Ros1BagTopicLog(const std::string& path);
+  bool next(TopicMessage& message) override;
+
+ private:
+  /// One record: its header's fields (name=value) and its data.
+  struct Record {
+    std::string_view header, data;
+  };
+  bool next_top_level(Record& record);
+  bool next_in_chunk(Record& record);
+  /// Handles a record; true when it is a message (then in message).
+  bool take(const Record& record, std::uint64_t offset, TopicMessage& message);
+  void open_chunk(const Record& record, std::uint64_t offset);
+  [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const;
+
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::uint64_t at_ = 0;
+  std::string record_bytes_, chunk_;
+  std::size_t chunk_at_ = 0;
+  std::uint64_t chunk_offset_ = 0;
+  bool in_chunk_ = false;
+  std::unordered_map<std::uint32_t, std::uint32_t> topic_of_connection_;
+};
+
+}  // namespace imutrack::bags

@@ -1,0 +1,204 @@
+#!/usr/bin/python3
+"""Writes one sample log three ways for the tests: as a CSV, as ROS 1 bags (Debian's
+python3-rosbag and python3-sensor-msgs, not imutrack's code) and as ROS 2 MCAP files (CDR
+messages and MCAP records packed here by the specification, chunks compressed with
+python3-zstandard and python3-lz4).
+
+  make_robotics_logs.py SAMPLE_LOG ROWS OUT_DIR [--zero-stamps]
+
+The CSV's times are the bag's stamps as imutrack reads them, (stamp - first stamp) / 1e9 in
+double, and its magnetometer the messages' tesla times 1e6: the same doubles both ways.
+"""
+import gzip
+import struct
+import sys
+import zlib
+
+START_NS = 1_700_000_000 * 10**9  # 2023-11-14T22:13:20Z
+
+
+def read_samples(path, rows):
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt") as f:
+        lines = [l for l in f if not l.startswith("#")]
+    header = lines[0].strip().split(",")
+    out = []
+    for line in lines[1 : rows + 1]:
+        v = dict(zip(header, map(float, line.strip().split(","))))
+        out.append(v)
+    return out
+
+
+def stamps(samples):
+    return [START_NS + round(s["t_s"] * 1e9) for s in samples]
+
+
+def write_csv(path, samples, ns):
+    with open(path, "w") as f:
+        f.write("t_s,gx,gy,gz,ax,ay,az,mx,my,mz\n")
+        for s, t in zip(samples, ns):
+            mag = [repr((s[k] * 1e-6) * 1e6) for k in ("mx", "my", "mz")]
+            f.write(",".join([repr((t - ns[0]) / 1e9)] +
+                             [repr(s[k]) for k in ("gx", "gy", "gz", "ax", "ay", "az")] + mag) + "\n")
+
+
+def write_bags(out_dir, samples, ns, zero_stamps):
+    import rosbag
+    import rospy
+    from sensor_msgs.msg import Imu, MagneticField
+
+    for compression in ("none", "bz2", "lz4"):
+        with rosbag.Bag(f"{out_dir}/log_{compression}.bag", "w", compression=compression) as bag:
+            for s, t in zip(samples, ns):
+                stamp = rospy.Time(0) if zero_stamps else rospy.Time(t // 10**9, t % 10**9)
+                received = rospy.Time((t + 250_000) // 10**9, (t + 250_000) % 10**9)
+                imu = Imu()
+                imu.header.stamp = stamp
+                imu.header.frame_id = "imu_link"
+                imu.orientation_covariance[0] = -1.0
+                imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z = (
+                    s["gx"], s["gy"], s["gz"])
+                a = imu.linear_acceleration
+                a.x, a.y, a.z = s["ax"], s["ay"], s["az"]
+                bag.write("/imu/data", imu, t=received)
+                mag = MagneticField()
+                mag.header.stamp = stamp
+                mag.header.frame_id = "imu_link"
+                m = mag.magnetic_field
+                m.x, m.y, m.z = s["mx"] * 1e-6, s["my"] * 1e-6, s["mz"] * 1e-6
+                bag.write("/imu/mag", mag, t=received)
+            # A topic imutrack does not read, to be listed and passed over.
+            from std_msgs.msg import String
+            bag.write("/notes", String(data="rest then motion"), t=received)
+
+
+# CDR (little-endian, encapsulation 00 01): each number aligned to its size from the start of
+# the message after the 4-byte encapsulation header.
+class Cdr:
+    def __init__(self):
+        self.b = bytearray()
+
+    def align(self, n):
+        self.b += b"\0" * ((-len(self.b)) % n)
+
+    def u32(self, v):
+        self.align(4)
+        self.b += struct.pack("<I", v)
+
+    def i32(self, v):
+        self.align(4)
+        self.b += struct.pack("<i", v)
+
+    def f64(self, *vs):
+        for v in vs:
+            self.align(8)
+            self.b += struct.pack("<d", v)
+
+    def string(self, s):
+        data = s.encode() + b"\0"
+        self.u32(len(data))
+        self.b += data
+
+    def header(self, t):
+        self.i32(t // 10**9)
+        self.u32(t % 10**9)
+        self.string("imu_link")
+
+    def bytes(self):
+        return b"\x00\x01\x00\x00" + bytes(self.b)
+
+
+def cdr_imu(s, t):
+    c = Cdr()
+    c.header(t)
+    c.f64(0, 0, 0, 1)  # orientation x, y, z, w
+    c.f64(-1.0, *[0.0] * 8)  # none (REP 145)
+    c.f64(s["gx"], s["gy"], s["gz"])
+    c.f64(*[0.0] * 9)
+    c.f64(s["ax"], s["ay"], s["az"])
+    c.f64(*[0.0] * 9)
+    return c.bytes()
+
+
+def cdr_mag(s, t):
+    c = Cdr()
+    c.header(t)
+    c.f64(s["mx"] * 1e-6, s["my"] * 1e-6, s["mz"] * 1e-6)
+    c.f64(*[0.0] * 9)
+    return c.bytes()
+
+
+def record(opcode, body):
+    return struct.pack("<BQ", opcode, len(body)) + body
+
+
+def string(s):
+    b = s.encode()
+    return struct.pack("<I", len(b)) + b
+
+
+def write_mcap(path, samples, ns, compression, summary):
+    magic = b"\x89MCAP0\r\n"
+    schemas = [(1, "sensor_msgs/msg/Imu"), (2, "sensor_msgs/msg/MagneticField")]
+    channels = [(1, 1, "/imu/data"), (2, 2, "/imu/mag")]
+    out = bytearray(magic + record(0x01, string("ros2") + string("make_robotics_logs.py")))
+    schema_records = b"".join(
+        record(0x03, struct.pack("<H", i) + string(name) + string("ros2msg") + string(""))
+        for i, name in schemas)
+    channel_records = b"".join(
+        record(0x04, struct.pack("<HH", i, s) + string(topic) + string("cdr") +
+               struct.pack("<I", 0)) for i, s, topic in channels)
+    chunk_indexes = []
+    per_chunk = 1000
+    for first in range(0, len(samples), per_chunk):
+        inner = bytearray(schema_records + channel_records if first == 0 else b"")
+        seq = 0
+        for s, t in zip(samples[first : first + per_chunk], ns[first : first + per_chunk]):
+            for channel, data in ((1, cdr_imu(s, t)), (2, cdr_mag(s, t))):
+                seq += 1
+                inner += record(0x05, struct.pack("<HIQQ", channel, seq, t + 250_000, t) + data)
+        if compression == "zstd":
+            import zstandard
+            packed = zstandard.ZstdCompressor().compress(bytes(inner))
+        elif compression == "lz4":
+            import lz4.frame
+            packed = lz4.frame.compress(bytes(inner))
+        else:
+            packed = bytes(inner)
+        start, end = ns[first], ns[min(first + per_chunk, len(ns)) - 1]
+        offset = len(out)
+        out += record(0x06, struct.pack("<QQQI", start, end, len(inner), zlib.crc32(inner)) +
+                      string(compression) + struct.pack("<Q", len(packed)) + packed)
+        chunk_indexes.append((start, end, offset, len(out) - offset, compression, len(packed),
+                              len(inner)))
+    out += record(0x0F, struct.pack("<I", zlib.crc32(out)))
+    summary_start = len(out) if summary else 0
+    if summary:
+        out += schema_records + channel_records
+        for start, end, offset, length, comp, packed, inner in chunk_indexes:
+            out += record(0x08, struct.pack("<QQQQ", start, end, offset, length) +
+                          struct.pack("<I", 0) + struct.pack("<Q", 0) + string(comp) +
+                          struct.pack("<QQ", packed, inner))
+    footer_start = len(out)
+    footer = struct.pack("<BQQQ", 0x02, 20, summary_start, 0)
+    crc = zlib.crc32(bytes(out[summary_start or footer_start :]) + footer)
+    out += footer + struct.pack("<I", crc) + magic
+    with open(path, "wb") as f:
+        f.write(out)
+
+
+def main():
+    log, rows, out_dir = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    zero_stamps = "--zero-stamps" in sys.argv
+    samples = read_samples(log, rows)
+    ns = stamps(samples)
+    write_csv(f"{out_dir}/log.csv", samples, ns)
+    write_bags(out_dir, samples, ns, zero_stamps)
+    for compression in ("", "zstd", "lz4"):
+        for summary in (True, False):
+            name = f"log_{compression or 'none'}{'' if summary else '_nosummary'}.mcap"
+            write_mcap(f"{out_dir}/{name}", samples, ns, compression, summary)
+
+
+if __name__ == "__main__":
+    main()
