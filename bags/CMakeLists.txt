@@ -3,6 +3,11 @@
 # IMUTRACK_BAG_COMPRESSION; without it, stored chunks only.
 imutrack_library(bags
   $<IF:$<BOOL:${IMUTRACK_BAG_COMPRESSION}>,src/chunk_decompression.cpp,src/chunk_decompression_absent.cpp>
+  $<IF:$<BOOL:${IMUTRACK_BAG_COMPRESSION}>,src/chunk_compression.cpp,src/chunk_compression_absent.cpp>
+  src/mcap_writer.cpp
+  src/ros2_messages.cpp
+  src/mcap_estimate_writer.cpp
+  src/mapped_file.cpp
   src/mcap_records.cpp
   src/mcap_reader.cpp
   src/mcap_topic_log.cpp
@@ -11,7 +16,8 @@ imutrack_library(bags
   src/imu_messages.cpp
   src/topic_statistics.cpp
   src/topic_sample_source.cpp
-  src/log_samples.cpp)
+  src/log_samples.cpp
+  src/message_truth_source.cpp)
 target_link_libraries(imutrack_bags PUBLIC imutrack::tracker imutrack::logs PRIVATE ZLIB::ZLIB)
 if(IMUTRACK_BAG_COMPRESSION)
   pkg_check_modules(libzstd REQUIRED IMPORTED_TARGET libzstd)

@@ -24,7 +24,8 @@ imutrack_library(daemon
   src/device_connection.cpp
   src/bias_request.cpp
   src/daemon.cpp)
-target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::drivers
+target_link_libraries(imutrack_daemon PUBLIC imutrack::tracker imutrack::logs imutrack::bags
+                      imutrack::drivers
                       nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 if(IMUTRACK_SYSTEMD)

@@ -36,8 +36,9 @@ imutrack_test_binary(tracker unit
 target_link_libraries(tracker_tests PRIVATE imutrack::replay)
 
 imutrack_test_binary(bags unit
-  mcap_conformance_test.cpp)
-target_link_libraries(bags_tests PRIVATE imutrack::bags nlohmann_json::nlohmann_json)
+  mcap_conformance_test.cpp
+  mcap_writer_test.cpp)
+target_link_libraries(bags_tests PRIVATE imutrack::bags nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 imutrack_test_binary(logs unit
   sample_log_test.cpp
@@ -104,6 +105,7 @@ imutrack_test_binary(cli e2e
   watch_cli_test.cpp
   tum_handoff_test.cpp
   robotics_logs_cli_test.cpp
+  mcap_recording_test.cpp
   parameter_table_test.cpp
   $<$<BOOL:${IMUTRACK_CALIBRATION}>:calibration_handoff_test.cpp>)
 target_link_libraries(cli_tests PRIVATE imutrack::replay imutrack::calibration ZLIB::ZLIB)

@@ -27,7 +27,7 @@ expect "imutrack re" "replay"
 expect "imutrack ca" "calibrate capture"
 expect "imutrack calibrate " "bias mag multipos"
 expect "imutrack calibrate m" "mag multipos"
-expect "imutrack replay --tr" "--truth --truth-output"
+expect "imutrack replay --tr" "--truth --truth-from-message --truth-output"
 expect "imutrack replay log.csv --seg" "--segments"
 expect "imutrack replay -" "$("$imutrack" replay --help | grep -Eo '^  (-[[:alnum:]],)?--[[:alnum:]-]+' |
   tr ',' '\n' | tr -d ' ' | sort | xargs)"

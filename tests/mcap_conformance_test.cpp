@@ -181,16 +181,24 @@ std::string error_reading(const std::string& path) {
 TEST(McapConformance, ABadCrcACutFileAndAWrongMagicNameTheFileAndTheOffset) {
   testing::TempDir dir;
   const std::string chunked = "OneMessage/OneMessage-ch-chx-mx-pad-rch-rsh-st-sum.mcap";
-  // A byte of the chunk's records (its message's data, 1, 2, 3) changed: the chunk's CRC fails.
+  // A byte of the chunk's records (its message's data, 1, 2, 3) changed: the data section's CRC
+  // fails; with that CRC zeroed ("not computed"), the chunk's own.
   {
     std::ifstream in(kConformance / chunked, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
     const std::size_t data = bytes.find(std::string("\x01\x02\x03", 3), 28);
     ASSERT_NE(data, std::string::npos);
-    const std::string path = broken_copy(dir, chunked, data, 1);
+    ++bytes[data];
+    const std::string path = dir.write("broken.mcap", bytes);
     EXPECT_EQ(error_reading(path), path +
-                                       ": byte 28 (Chunk): its records' CRC is 3660125308, "
-                                       "the chunk says 3631196709");
+                                       ": byte 226 (DataEnd): the data section's CRC is "
+                                       "2106521540, the file says 670025892");
+    ASSERT_EQ(bytes[226], 0x0F);
+    bytes.replace(226 + 9, 4, std::string(4, '\0'));
+    const std::string without = dir.write("without.mcap", bytes);
+    EXPECT_EQ(error_reading(without), without +
+                                          ": byte 28 (Chunk): its records' CRC is 3660125308, "
+                                          "the chunk says 3631196709");
   }
   // Cut in the middle of the summary.
   {

@@ -41,7 +41,7 @@ TEST(ReplayOptionsCheck, EachContradictionIsRefusedByTheFieldsItInvolves) {
   o.log_path = "log.csv";
   EXPECT_EQ(refusal(o), "accepted");
   o.segments_path = "segments.csv";
-  EXPECT_EQ(refusal(o), "segments_path | needs {truth_path}");
+  EXPECT_EQ(refusal(o), "segments_path | needs {truth_path} or {truth_from_message}");
   o = {};
   o.log_path = "log.csv";
   o.at_path = "times.csv";

@@ -1,7 +1,8 @@
 // ROS 1 bags and MCAP files end to end: the same 3,000 samples of BROAD trial 07 written as a
 // CSV, as bags by Debian's python3-rosbag (stored, bz2, lz4) and as ROS 2 MCAP files packed by
-// the specification in Python (stored, zstd, lz4; with and without a summary). tests/bags/
-// make_robotics_logs.py writes them; none of imutrack's code does.
+// the specification in Python (stored, zstd, lz4; with and without a summary), the IMU messages
+// carrying the trial's optical truth as their orientation. tests/bags/make_robotics_logs.py
+// writes them; none of imutrack's code does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +21,8 @@ using testing::TempDir;
 
 const std::string kTrial =
     std::string(IMUTRACK_SOURCE_DIR) + "/recordings/broad/07_undisturbed_fast_rotation_B.csv.gz";
+const std::string kTruth = std::string(IMUTRACK_SOURCE_DIR) +
+                           "/recordings/broad/07_undisturbed_fast_rotation_B_truth.csv.gz";
 const std::string kMaker = std::string(IMUTRACK_SOURCE_DIR) + "/tests/bags/make_robotics_logs.py";
 
 std::string contents(const std::string& path) {
@@ -31,8 +34,8 @@ class RoboticsLogs : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir;
-    const auto made =
-        run_command("/usr/bin/python3 " + kMaker + " " + kTrial + " 3000 " + dir_->path().string());
+    const auto made = run_command("/usr/bin/python3 " + kMaker + " " + kTrial + " 3000 " +
+                                  dir_->path().string() + " --orientation " + kTruth);
     ASSERT_EQ(made.exit_code, 0) << made.err;
   }
   static void TearDownTestSuite() {
@@ -114,31 +117,108 @@ TEST_F(RoboticsLogs, CalibrateBiasAndAllanOfABagEqualTheCsvs) {
 TEST_F(RoboticsLogs, DecodeWritesTheTopicsAsASampleLogThatReplaysTheSame) {
   const auto r = run_imutrack("decode " + file("log_lz4.mcap") + " -o " + file("decoded.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(contents(file("decoded.csv")).find("# start_utc: 2023-11-14T22:13:20.000000000Z\n"),
+  EXPECT_NE(contents(file("decoded.csv")).find("# start: 2023-11-14T22:13:20.000000000Z\n"),
             std::string::npos);
   ASSERT_EQ(run_imutrack("replay " + file("decoded.csv") + " -o " + file("d.csv")).exit_code, 0);
   ASSERT_EQ(run_imutrack("replay " + file("log.csv") + " -o " + file("c.csv")).exit_code, 0);
   EXPECT_TRUE(contents(file("d.csv")) == contents(file("c.csv")));
 }
 
+// The line of the topics table that starts with the topic's name, its columns one space apart.
+std::string row_of(const std::string& table, const std::string& topic) {
+  const auto at = table.find("\n" + topic + " ");
+  if (at == std::string::npos) return "no row for " + topic;
+  std::string row = table.substr(at + 1, table.find('\n', at + 1) - at - 1), single;
+  for (const char c : row) {
+    if (c != ' ' || single.empty() || single.back() != ' ') single += c;
+  }
+  return single;
+}
+
 TEST_F(RoboticsLogs, TopicsListsTypeCountAndRate) {
   const auto r = run_imutrack("topics " + file("log_bz2.bag"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.substr(0, r.out.find('\n') + 1), file("log_bz2.bag") + ": ROS 1 bag, 3 topics\n");
-  EXPECT_NE(r.out.find("/imu/data                sensor_msgs/Imu                  ros1           "
-                       "3000    285.714  samples\n"),
-            std::string::npos)
-      << r.out;
-  EXPECT_NE(
-      r.out.find("/notes                   std_msgs/String                  ros1              "
-                 "1      0.000  -\n"),
-      std::string::npos)
-      << r.out;
+  EXPECT_EQ(row_of(r.out, "/imu/data"),
+            "/imu/data sensor_msgs/Imu ros1 3000 285.714 samples; orientation in 2209");
+  EXPECT_EQ(row_of(r.out, "/imu/mag"),
+            "/imu/mag sensor_msgs/MagneticField ros1 3000 285.714 magnetometer");
+  EXPECT_EQ(row_of(r.out, "/notes"), "/notes std_msgs/String ros1 1 0.000 -");
   const auto m = run_imutrack("topics " + file("log_zstd_nosummary.mcap"));
-  EXPECT_NE(m.out.find("/imu/mag                 sensor_msgs/msg/MagneticField    cdr            "
-                       "3000    285.714  magnetometer\n"),
-            std::string::npos)
-      << m.out;
+  EXPECT_EQ(row_of(m.out, "/imu/mag"),
+            "/imu/mag sensor_msgs/msg/MagneticField cdr 3000 285.714 magnetometer");
+}
+
+// The device's own orientation in its messages is a truth to score against: the same score, to
+// the digit, as the same orientations given as a truth log.
+TEST_F(RoboticsLogs, TruthFromTheMessagesScoresAsTheTruthLogDoes) {
+  for (const std::string mode : {"--mode 9d", "--mode 6d --offline"}) {
+    const auto csv =
+        run_imutrack("replay " + file("log.csv") + " --truth " + file("truth.csv") + " " + mode);
+    ASSERT_EQ(csv.exit_code, 0) << csv.err;
+    const std::string score = csv.out.substr(csv.out.find("scored "));
+    EXPECT_NE(score.find("scored 2209 of 2209 valid truth rows"), std::string::npos) << score;
+    for (const char* log : {"log_none.bag", "log_lz4_nosummary.mcap"}) {
+      const auto own = run_imutrack("replay " + file(log) + " --truth-from-message " + mode);
+      ASSERT_EQ(own.exit_code, 0) << own.err;
+      EXPECT_EQ(own.out.substr(own.out.find("scored ")), score) << log << " " << mode;
+    }
+  }
+  const auto csv = run_imutrack("replay " + file("log.csv") + " --truth-from-message");
+  EXPECT_EQ(csv.exit_code, 2);
+  EXPECT_EQ(csv.err, "imutrack replay: --truth-from-message: needs a ROS 1 bag or MCAP file: " +
+                         file("log.csv") + " has no IMU messages\n");
+}
+
+// replay --batch scores every bag and MCAP file of a folder against its own messages.
+TEST_F(RoboticsLogs, ABatchScoresEachBagAgainstItsOwnMessages) {
+  const auto csv = run_imutrack("replay " + file("log.csv") + " --truth " + file("truth.csv"));
+  const auto score = [](const std::string& out) {
+    const auto at = out.find("RMS error: total ");
+    return out.substr(at + 17, 5);
+  };
+  const auto batch = run_imutrack("replay --batch " + dir_->path().string() +
+                                  " --truth-from-message -j 2 --table " + file("table.csv"));
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const std::string table = contents(file("table.csv"));
+  for (const char* log : kLogs) {
+    const auto at = table.find(std::string("\n") + log + ",3000,9d,2209,");
+    ASSERT_NE(at, std::string::npos) << log << "\n" << table;
+    EXPECT_NE(table.substr(at, table.find('\n', at + 1) - at).find("," + score(csv.out) + ","),
+              std::string::npos)
+        << table;
+  }
+  EXPECT_EQ(table.find("\nlog,"), std::string::npos) << "the CSV has no NAME_truth beside it";
+}
+
+// replay --format mcap: the estimates and the readings as ROS 2 messages at the log's UTC start
+// plus t. Its readings replay again as the log they came from did, to the bit.
+TEST_F(RoboticsLogs, AnMcapReplayWritesReplaysAgain) {
+  const std::string out = file("estimates.mcap");
+  const auto r =
+      run_imutrack("replay " + file("log_lz4.bag") + " --mode 6d --format mcap -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto topics = run_imutrack("topics " + out);
+  EXPECT_EQ(row_of(topics.out, "/imutrack/orientation"),
+            "/imutrack/orientation geometry_msgs/msg/QuaternionStamped cdr 3000 285.714 -");
+  EXPECT_EQ(row_of(topics.out, "/imutrack/imu"),
+            "/imutrack/imu sensor_msgs/msg/Imu cdr 3000 285.714 samples; orientation in 3000");
+  EXPECT_EQ(row_of(topics.out, "/imu/data"),
+            "/imu/data sensor_msgs/msg/Imu cdr 3000 285.714 samples");
+  const auto again =
+      run_imutrack("replay " + out + " --topic /imu/data --mode 6d -o " + file("again.csv"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("t = 0 at 2023-11-14T22:13:20.000000000Z"), std::string::npos)
+      << again.out;
+  ASSERT_EQ(run_imutrack("replay " + file("log.csv") + " --mode 6d -o " + file("c.csv")).exit_code,
+            0);
+  EXPECT_TRUE(contents(file("again.csv")) == contents(file("c.csv")));
+  // Two Imu topics: which is the samples must be said.
+  const auto two = run_imutrack("replay " + out);
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_EQ(two.err, "imutrack replay: --topic: " + out +
+                         " has several sensor_msgs/Imu topics (/imutrack/imu, /imu/data): name "
+                         "one\n");
 }
 
 TEST_F(RoboticsLogs, ATopicItLacksOrOfAnotherTypeIsOneLine) {

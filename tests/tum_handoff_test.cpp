@@ -125,7 +125,9 @@ TEST(TumHandoff, TheTruthOutputNeedsATruthAndAFileOfItsOwn) {
   const auto alone =
       testing::run_imutrack("replay " + t + ".csv.gz --truth-output " + dir.file("truth.csv"));
   EXPECT_EQ(alone.exit_code, 2);
-  EXPECT_NE(alone.err.find("--truth-output requires --truth"), std::string::npos) << alone.err;
+  EXPECT_NE(alone.err.find("--truth-output: needs --truth or --truth-from-message"),
+            std::string::npos)
+      << alone.err;
   const auto same =
       testing::run_imutrack("replay " + t + ".csv.gz --truth " + t + "_truth.csv.gz -o " +
                             dir.file("x") + " --truth-output " + dir.file("x"));

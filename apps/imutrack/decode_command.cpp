@@ -35,7 +35,7 @@ int export_topics(const DecodeArguments& a) {
   std::vector<std::pair<std::string, std::string>> metadata{
       {"source", a.options.log_path},
       {"topic", topics.imu.info.name},
-      {"start_utc", utc_iso8601_ns(topics.origin_ns)},
+      {"start", utc_iso8601_ns(topics.origin_ns)},
       {"time", topics.by_receive_time ? "receive times" : "header stamps"}};
   if (topics.mag) metadata.emplace_back("mag_topic", topics.mag->info.name);
   std::optional<SampleLogWriter> writer;

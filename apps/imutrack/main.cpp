@@ -49,6 +49,8 @@ std::string features_not_built() {
       {IMUTRACK_WITH_WEB, "the web view, --http (IMUTRACK_WEB=OFF)"},
       {IMUTRACK_WITH_MQTT, "MQTT, --mqtt (IMUTRACK_MQTT=OFF)"},
       {IMUTRACK_WITH_SYSTEMD, "systemd readiness and socket activation (IMUTRACK_SYSTEMD=OFF)"},
+      {IMUTRACK_WITH_BAG_COMPRESSION,
+       "compressed bag and MCAP chunks (IMUTRACK_BAG_COMPRESSION=OFF)"},
   };
   std::string missing;
   for (const auto& [built, what] : features) {

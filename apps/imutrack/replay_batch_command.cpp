@@ -25,7 +25,7 @@ int run_batch_command(const ReplayOptions& options, const BatchArguments& batch)
   }
   std::vector<BatchEntry> entries;
   try {
-    entries = find_batch_entries(batch.paths);
+    entries = find_batch_entries(batch.paths, options.truth_from_message);
   } catch (const OptionError& e) {
     throw cli::UsageError(e.spelled([](std::string_view) { return std::string("--batch"); }));
   }

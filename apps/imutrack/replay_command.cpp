@@ -117,6 +117,7 @@ std::string replay_flag(std::string_view field) {
       {"protocol_options", "--columns"},
       {"tracker.mode", "--mode"},
       {"imu_topic", "--topic"},
+      {"truth_from_message", "--truth-from-message"},
       {"mag_topic", "--mag-topic"},
   };
   const auto it = flags.find(field);
@@ -161,9 +162,10 @@ int run_replay_command(ReplayArguments& args) {
   if (args.batch.jobs != 0 || !args.batch.table.empty()) {
     throw cli::UsageError("-j and --table go with --batch");
   }
-  opt.format = args.format == "jsonl" ? OrientationFormat::jsonl
-               : args.format == "tum" ? OrientationFormat::tum
-                                      : OrientationFormat::csv;
+  opt.format = args.format == "jsonl"  ? OrientationFormat::jsonl
+               : args.format == "tum"  ? OrientationFormat::tum
+               : args.format == "mcap" ? OrientationFormat::mcap
+                                       : OrientationFormat::csv;
   ReplayReport report;
   {
     // On a terminal: the samples read, then --offline's smoothing, done of total.
@@ -242,13 +244,15 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->excludes(init);
   auto* truth = cmd->add_option("--truth", o.truth_path,
                                 "Truth log t_s,qw,qx,qy,qz (nan allowed): print RMS error angles");
+  cmd->add_flag("--truth-from-message", o.truth_from_message,
+                "Score against the orientation a bag's or MCAP file's IMU messages carry (the "
+                "device's own estimate) instead of a truth log")
+      ->excludes(truth);
   cmd->add_option("--truth-output", o.truth_output_path,
                   "Also write the truth rows that were scored, in the output's --format and the "
-                  "estimates' world frame (as the score aligned them): for evo")
-      ->needs(truth);
+                  "estimates' world frame (as the score aligned them): for evo");
   cmd->add_option("--segments", o.segments_path,
-                  "Score only inside these segments (t_start_s,t_end_s per row)")
-      ->needs(truth);
+                  "Score only inside these segments (t_start_s,t_end_s per row)");
   cmd->add_option("--align", args->align,
                   "first: rotate the world frame onto the truth at the first scored row "
                   "(gyro-only and 6d heading is arbitrary); none: score as is; auto: none in 9d, "
@@ -270,8 +274,10 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->check(cli::positive_number);
   cmd->add_option("--format", args->format,
                   "Output format: csv (the columns above), jsonl (one JSON object per line), tum "
-                  "(t tx ty tz qx qy qz qw, space-separated, for evo)")
-      ->check(CLI::IsMember({"csv", "jsonl", "tum"}))
+                  "(t tx ty tz qx qy qz qw, space-separated, for evo), mcap (ROS 2 "
+                  "QuaternionStamped and Imu messages at the log's UTC start plus t, for "
+                  "Foxglove, PlotJuggler, ros2 bag)")
+      ->check(CLI::IsMember({"csv", "jsonl", "tum", "mcap"}))
       ->default_str("csv");
   cmd->add_option("--svg", o.svg_path,
                   "Draw the run as SVG: with --truth the error (total, heading, inclination) "

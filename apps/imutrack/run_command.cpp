@@ -189,7 +189,9 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->check(cli::octal_mode);
   cli::add_web_options(*cmd, a->web, "127.0.0.1:2949");
   cli::add_mqtt_options(*cmd, a->mqtt);
-  cmd->add_option("--record", c.record_path, "Write the decoded samples to this sample log");
+  cmd->add_option("--record", c.record_path,
+                  "Write the decoded samples to this sample log (or, NAME.mcap, the samples "
+                  "and estimates as ROS 2 messages in an MCAP file)");
   cmd->add_option("--capture", c.capture_path, "Write the received bytes to this raw capture");
   cmd->add_option("--state-file", c.state_path,
                   "Keep what the tracker learns about the sensor (gyro bias, noise, scale) here: "

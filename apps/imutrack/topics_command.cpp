@@ -34,10 +34,10 @@ std::function<int()> add_topics_command(CLI::App& app) {
     const bags::LogContents contents = bags::read_log_contents(*log);
     std::printf("%s: %s, %zu topics\n", log->c_str(), bags::log_format_name(contents.format),
                 contents.topics.size());
-    std::printf("%-24s %-32s %-8s %10s %10s  %s\n", "topic", "type", "encoding", "messages",
+    std::printf("%-24s %-36s %-8s %10s %10s  %s\n", "topic", "type", "encoding", "messages",
                 "rate_Hz", "read as");
     for (const bags::TopicStatistics& t : contents.topics) {
-      std::printf("%-24s %-32s %-8s %10llu %10.3f  %s\n", t.info.name.c_str(), t.info.type.c_str(),
+      std::printf("%-24s %-36s %-8s %10llu %10.3f  %s\n", t.info.name.c_str(), t.info.type.c_str(),
                   t.info.encoding_name.c_str(), static_cast<unsigned long long>(t.count),
                   t.rate_hz(), remark(t).c_str());
     }

@@ -1,56 +1,115 @@
 #include "imutrack/bags/chunk_decompression.hpp"
+#include "imutrack/logs/io_error.hpp"
 
 #include <bzlib.h>
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <memory>
 
 namespace imutrack::bags {
 
 namespace {
 
-void zstd(std::string_view in, std::string& out) {
-  const std::size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
-  if (ZSTD_isError(n)) throw BadChunk(std::string("zstd: ") + ZSTD_getErrorName(n));
-  if (n != out.size()) {
-    throw BadChunk("zstd: " + std::to_string(n) + " bytes, the chunk says " +
-                   std::to_string(out.size()));
+// Where a decompressor writes: a buffer that grows as it is filled, up to the size the chunk
+// claims, so that a corrupted size costs no more memory than the data really decompresses to.
+// One byte more than the claim is room for a decompressor to finish its frame (a checksum after
+// the last byte) or to show that the chunk holds more.
+class GrowingOutput {
+ public:
+  GrowingOutput(std::string& out, std::uint64_t claimed, std::size_t compressed)
+      : out_(out), claimed_(claimed), limit_(claimed + 1) {
+    constexpr std::uint64_t kFirstBytes = 1 << 16, kFirstRatio = 8;
+    out_.resize(std::min(limit_, std::max(kFirstBytes, kFirstRatio * compressed)));
+  }
+  char* next() { return out_.data() + written_; }
+  std::size_t room() const { return out_.size() - written_; }
+  void wrote(std::size_t n) { written_ += n; }
+  /// More room, while under the claimed size.
+  bool grow() {
+    if (out_.size() >= limit_) return false;
+    out_.resize(std::min<std::uint64_t>(limit_, 2 * out_.size()));
+    return true;
+  }
+  /// More room or, at the claimed size, the error of a chunk that holds more.
+  void grow_or_fail(const char* codec) {
+    if (!grow()) {
+      throw BadChunk(std::string(codec) + ": more than the " + std::to_string(claimed_) +
+                     " bytes the chunk says");
+    }
+  }
+  void finish(const char* codec) {
+    if (written_ != claimed_) {
+      throw BadChunk(std::string(codec) + ": " + std::to_string(written_) +
+                     " bytes, the chunk says " + std::to_string(claimed_));
+    }
+    out_.resize(written_);
+  }
+
+ private:
+  std::string& out_;
+  std::uint64_t claimed_, limit_;
+  std::size_t written_ = 0;
+};
+
+void zstd(std::string_view in, GrowingOutput& out) {
+  const std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> context(ZSTD_createDCtx(),
+                                                                     ZSTD_freeDCtx);
+  if (!context) throw BadChunk("zstd: no decompression context");
+  ZSTD_inBuffer input{in.data(), in.size(), 0};
+  for (;;) {
+    if (out.room() == 0) out.grow_or_fail("zstd");
+    ZSTD_outBuffer output{out.next(), out.room(), 0};
+    const std::size_t hint = ZSTD_decompressStream(context.get(), &output, &input);
+    if (ZSTD_isError(hint)) throw BadChunk(std::string("zstd: ") + ZSTD_getErrorName(hint));
+    out.wrote(output.pos);
+    if (hint == 0 && input.pos == input.size) return;  // the last frame's end
+    if (input.pos == input.size && output.pos < output.size) {
+      throw BadChunk("zstd: the frame is cut short");
+    }
   }
 }
 
-void lz4(std::string_view in, std::string& out) {
+void lz4(std::string_view in, GrowingOutput& out) {
   LZ4F_dctx* raw = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
     throw BadChunk("lz4: no decompression context");
   }
   const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> context(
       raw, LZ4F_freeDecompressionContext);
-  std::size_t read = 0, written = 0;
-  while (read < in.size()) {
-    std::size_t in_size = in.size() - read, out_size = out.size() - written;
-    const std::size_t hint = LZ4F_decompress(context.get(), out.data() + written, &out_size,
-                                             in.data() + read, &in_size, nullptr);
+  std::size_t read = 0;
+  for (;;) {
+    if (out.room() == 0) out.grow_or_fail("lz4");
+    std::size_t in_size = in.size() - read, out_size = out.room();
+    const std::size_t hint =
+        LZ4F_decompress(context.get(), out.next(), &out_size, in.data() + read, &in_size, nullptr);
     if (LZ4F_isError(hint)) throw BadChunk(std::string("lz4: ") + LZ4F_getErrorName(hint));
     read += in_size;
-    written += out_size;
-    if (hint == 0) break;  // the frame's end
-    if (in_size == 0 && out_size == 0) throw BadChunk("lz4: the frame is cut short");
-  }
-  if (written != out.size()) {
-    throw BadChunk("lz4: " + std::to_string(written) + " bytes, the chunk says " +
-                   std::to_string(out.size()));
+    out.wrote(out_size);
+    if (hint == 0) return;  // the frame's end
+    if (read == in.size() && out.room() > 0) throw BadChunk("lz4: the frame is cut short");
   }
 }
 
-void bz2(std::string_view in, std::string& out) {
-  auto size = static_cast<unsigned int>(out.size());
-  const int rc = BZ2_bzBuffToBuffDecompress(out.data(), &size, const_cast<char*>(in.data()),
-                                            static_cast<unsigned int>(in.size()), 0, 0);
-  if (rc != BZ_OK) throw BadChunk("bz2: error " + std::to_string(rc));
-  if (size != out.size()) {
-    throw BadChunk("bz2: " + std::to_string(size) + " bytes, the chunk says " +
-                   std::to_string(out.size()));
+void bz2(std::string_view in, GrowingOutput& out) {
+  bz_stream stream{};
+  if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) throw BadChunk("bz2: no decompression state");
+  const std::unique_ptr<bz_stream, decltype(&BZ2_bzDecompressEnd)> end(&stream,
+                                                                       BZ2_bzDecompressEnd);
+  stream.next_in = const_cast<char*>(in.data());
+  stream.avail_in = static_cast<unsigned int>(in.size());
+  for (;;) {
+    if (out.room() == 0) out.grow_or_fail("bz2");
+    const auto room = static_cast<unsigned int>(std::min<std::size_t>(out.room(), 1u << 30));
+    stream.next_out = out.next();
+    stream.avail_out = room;
+    const int rc = BZ2_bzDecompress(&stream);
+    out.wrote(room - stream.avail_out);
+    if (rc == BZ_STREAM_END) return;
+    if (rc != BZ_OK) throw BadChunk("bz2: error " + std::to_string(rc));
+    if (stream.avail_in == 0 && stream.avail_out > 0)
+      throw BadChunk("bz2: the stream is cut short");
   }
 }
 
@@ -60,8 +119,8 @@ bool known_compression(std::string_view name) {
   return name.empty() || name == "none" || name == "zstd" || name == "lz4" || name == "bz2";
 }
 
-void decompress_chunk(std::string_view compression, std::string_view compressed,
-                      std::uint64_t uncompressed_size, std::string& out) {
+std::string_view decompress_chunk(std::string_view compression, std::string_view compressed,
+                                  std::uint64_t uncompressed_size, std::string& out) {
   // A size no chunk has is a corrupted length, not a reason to ask for terabytes.
   constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 32;
   if (uncompressed_size > kMaxChunkBytes) {
@@ -69,28 +128,29 @@ void decompress_chunk(std::string_view compression, std::string_view compressed,
                    " bytes (at most 4 GiB)");
   }
   if (!known_compression(compression)) {
-    throw BadChunk("an unknown compression \"" + std::string(compression) +
-                   "\" (expected none, zstd, lz4 or bz2)");
+    throw BadChunk("an unknown compression " + quote_field(compression) +
+                   " (expected none, zstd, lz4 or bz2)");
   }
   if (compression.empty() || compression == "none") {
     if (compressed.size() != uncompressed_size) {
       throw BadChunk("stored: " + std::to_string(compressed.size()) + " bytes, the chunk says " +
                      std::to_string(uncompressed_size));
     }
-    out.assign(compressed);
-    return;
+    return compressed;
   }
-  out.resize(uncompressed_size);
+  GrowingOutput output(out, uncompressed_size, compressed.size());
   if (compression == "zstd") {
-    zstd(compressed, out);
+    zstd(compressed, output);
+    output.finish("zstd");
   } else if (compression == "lz4") {
-    lz4(compressed, out);
+    lz4(compressed, output);
+    output.finish("lz4");
   } else {
-    if (uncompressed_size > 0xFFFFFFFFu || compressed.size() > 0xFFFFFFFFu) {
-      throw BadChunk("bz2: a chunk over 4 GiB");
-    }
-    bz2(compressed, out);
+    if (compressed.size() > 0xFFFFFFFFu) throw BadChunk("bz2: a chunk over 4 GiB");
+    bz2(compressed, output);
+    output.finish("bz2");
   }
+  return out;
 }
 
 }  // namespace imutrack::bags

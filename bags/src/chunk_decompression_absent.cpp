@@ -2,6 +2,7 @@
 #include <string>
 
 #include "imutrack/bags/chunk_decompression.hpp"
+#include "imutrack/logs/io_error.hpp"
 
 namespace imutrack::bags {
 
@@ -9,17 +10,18 @@ bool known_compression(std::string_view name) {
   return name.empty() || name == "none";
 }
 
-void decompress_chunk(std::string_view compression, std::string_view compressed,
-                      std::uint64_t uncompressed_size, std::string& out) {
+std::string_view decompress_chunk(std::string_view compression, std::string_view compressed,
+                                  std::uint64_t uncompressed_size, std::string& out) {
   if (!known_compression(compression)) {
-    throw BadChunk("a " + std::string(compression) +
+    throw BadChunk("a " + quote_field(compression) +
                    " chunk: this imutrack was built without IMUTRACK_BAG_COMPRESSION");
   }
   if (compressed.size() != uncompressed_size) {
     throw BadChunk("stored: " + std::to_string(compressed.size()) + " bytes, the chunk says " +
                    std::to_string(uncompressed_size));
   }
-  out.assign(compressed);
+  (void)out;
+  return compressed;
 }
 
 }  // namespace imutrack::bags

@@ -1,6 +1,6 @@
 #include "imutrack/bags/imu_messages.hpp"
 
-#include <bit>
+#include <array>
 #include <cstring>
 
 #include "imutrack/bags/byte_cursor.hpp"
@@ -36,16 +36,16 @@ class MessageFields {
     if (big_endian_) value = swapped(value);
     return value;
   }
-  double f64(const char* field) { return number<double>(field); }
-  Eigen::Vector3d vector3(const char* field) {
-    const double x = f64(field), y = f64(field);
-    return {x, y, f64(field)};
+  /// n float64 fields in a row (one bounds check: they are contiguous in both serializations).
+  template <std::size_t N>
+  void doubles(std::array<double, N>& out, const char* fields) {
+    align(8);
+    std::memcpy(out.data(), cursor_.take(8 * N, fields).data(), 8 * N);
+    if (big_endian_) {
+      for (double& v : out) v = swapped(v);
+    }
   }
   void skip_string(const char* field) { cursor_.take(number<std::uint32_t>(field), field); }
-  void skip_doubles(int n, const char* field) {
-    align(8);
-    cursor_.take(8 * static_cast<std::uint64_t>(n), field);
-  }
 
   // std_msgs/Header: ROS 1 has a seq before the stamp; ROS 2 has none.
   Stamp header(MessageEncoding encoding) {
@@ -99,24 +99,28 @@ ImuMessageType imu_message_type(std::string_view type_name) {
 void decode_imu(std::string_view data, MessageEncoding encoding, ImuMessage& out) {
   MessageFields m(data, encoding);
   out.stamp = m.header(encoding);
-  // geometry_msgs/Quaternion is x, y, z, w on the wire.
-  const double x = m.f64("orientation"), y = m.f64("orientation"), z = m.f64("orientation");
-  out.orientation = Eigen::Quaterniond(m.f64("orientation"), x, y, z);
+  // orientation (x, y, z, w on the wire), angular_velocity and linear_acceleration, each with
+  // its 3x3 covariance after it.
+  constexpr std::size_t kOrientation = 0, kOrientationCovariance = 4, kRate = 13,
+                        kAcceleration = 25, kAccelerationCovariance = 28;
+  std::array<double, 37> v;
+  m.doubles(v, "orientation, angular_velocity, linear_acceleration and their covariances");
+  out.orientation = Eigen::Quaterniond(v[kOrientation + 3], v[kOrientation], v[kOrientation + 1],
+                                       v[kOrientation + 2]);
   // A zero quaternion is a message whose publisher left the field as constructed.
-  out.has_orientation =
-      m.f64("orientation_covariance") != -1.0 && out.orientation.squaredNorm() > 0.5;
-  m.skip_doubles(8, "orientation_covariance");
-  out.angular_velocity_rad_s = m.vector3("angular_velocity");
-  m.skip_doubles(9, "angular_velocity_covariance");
-  out.linear_acceleration_m_s2 = m.vector3("linear_acceleration");
-  out.has_linear_acceleration = m.f64("linear_acceleration_covariance") != -1.0;
+  out.has_orientation = v[kOrientationCovariance] != -1.0 && out.orientation.squaredNorm() > 0.5;
+  out.angular_velocity_rad_s = {v[kRate], v[kRate + 1], v[kRate + 2]};
+  out.linear_acceleration_m_s2 = {v[kAcceleration], v[kAcceleration + 1], v[kAcceleration + 2]};
+  out.has_linear_acceleration = v[kAccelerationCovariance] != -1.0;
 }
 
 void decode_magnetic_field(std::string_view data, MessageEncoding encoding,
                            MagneticFieldMessage& out) {
   MessageFields m(data, encoding);
   out.stamp = m.header(encoding);
-  out.field_T = m.vector3("magnetic_field");
+  std::array<double, 3> v;
+  m.doubles(v, "magnetic_field");
+  out.field_T = {v[0], v[1], v[2]};
 }
 
 }  // namespace imutrack::bags

@@ -7,6 +7,7 @@
 #include "imutrack/bags/byte_cursor.hpp"
 #include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "mapped_file.hpp"
 
 namespace imutrack::bags {
 
@@ -14,8 +15,9 @@ namespace {
 
 constexpr std::size_t kRecordPrefix = 9;  // opcode (1) and length (8)
 
-unsigned long crc_of(unsigned long crc, const char* bytes, std::size_t n) {
-  return crc32_z(crc, reinterpret_cast<const Bytef*>(bytes), n);
+std::uint32_t crc_of(std::string_view bytes) {
+  return static_cast<std::uint32_t>(
+      crc32_z(crc32_z(0, nullptr, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
 }
 
 const char* name_of(std::uint8_t opcode) {
@@ -28,61 +30,65 @@ const char* name_of(std::uint8_t opcode) {
 
 }  // namespace
 
-McapReader::McapReader(std::string path) : path_(std::move(path)), file_(nullptr, std::fclose) {
-  refuse_impossible_path(path_);
-  file_.reset(std::fopen(path_.c_str(), "rb"));
-  if (!file_) throw IoError::in_file(path_, std::string("cannot open: ") + std::strerror(errno));
-  char magic[mcap::kMagic.size()];
-  if (std::fread(magic, 1, sizeof magic, file_.get()) != sizeof magic ||
-      std::string_view(magic, sizeof magic) != mcap::kMagic) {
+McapReader::McapReader(const std::string& path, Crcs crcs)
+    : path_(path),
+      file_(std::make_unique<MappedFile>(path)),
+      bytes_(file_->bytes()),
+      check_crcs_(crcs == Crcs::checked) {
+  if (!bytes_.starts_with(mcap::kMagic)) {
     throw IoError::in_file(path_, "not an MCAP file (it does not start with MCAP's magic bytes)");
   }
-  data_crc_ = crc_of(crc32_z(0, nullptr, 0), magic, sizeof magic);
-  at_ = sizeof magic;
+  at_ = mcap::kMagic.size();
+  data_crc_at_end_ = check_crcs_ && has_data_section_crc();
 }
+
+// Whether the DataEnd before the summary (or the footer) carries a CRC: the footer and the
+// DataEnd sit at offsets the footer gives, so this costs two reads of a few bytes. A file cut
+// short has neither, and says no.
+bool McapReader::has_data_section_crc() const {
+  constexpr std::size_t kFooterRecord = kRecordPrefix + 20, kDataEndRecord = kRecordPrefix + 4;
+  if (bytes_.size() < 2 * mcap::kMagic.size() + kFooterRecord + kDataEndRecord) return false;
+  const std::size_t footer = bytes_.size() - mcap::kMagic.size() - kFooterRecord;
+  if (bytes_[footer] != static_cast<char>(mcap::Opcode::footer)) return false;
+  std::uint64_t summary_start;
+  std::memcpy(&summary_start, bytes_.data() + footer + kRecordPrefix, sizeof summary_start);
+  const std::uint64_t data_end = (summary_start != 0 ? summary_start : footer) - kDataEndRecord;
+  if (data_end >= footer || bytes_[data_end] != static_cast<char>(mcap::Opcode::data_end)) {
+    return false;
+  }
+  std::uint32_t crc;
+  std::memcpy(&crc, bytes_.data() + data_end + kRecordPrefix, sizeof crc);
+  return crc != 0;
+}
+
+McapReader::~McapReader() = default;
 
 void McapReader::fail(std::uint64_t offset, const char* record, const std::string& what) const {
   throw IoError::in_file(path_, "byte " + std::to_string(offset) + " (" + record + "): " + what);
 }
 
-void McapReader::read_exact(char* into, std::size_t n, const char* what,
-                            std::uint64_t record_offset) {
-  const std::size_t got = std::fread(into, 1, n, file_.get());
-  if (got != n) {
-    fail(record_offset, what,
-         "the file is cut short: " + std::to_string(n) + " bytes needed, " + std::to_string(got) +
-             " left");
-  }
-  if (!past_data_end_) data_crc_ = crc_of(data_crc_, into, n);
-  if (past_data_end_) summary_crc_ = crc_of(summary_crc_, into, n);
-  at_ += n;
-}
-
 bool McapReader::next(Item& item) {
   if (in_chunk_ && next_in_chunk(item)) return true;
   if (done_) return false;
-  char prefix[kRecordPrefix];
   const std::uint64_t offset = at_;
-  const unsigned long crc_before = data_crc_;
-  read_exact(prefix, sizeof prefix, "record", offset);
-  const auto opcode = static_cast<std::uint8_t>(prefix[0]);
+  const std::uint64_t left = bytes_.size() - offset;
+  if (left < kRecordPrefix) {
+    fail(offset, "record",
+         "the file is cut short: " + std::to_string(kRecordPrefix) + " bytes needed, " +
+             std::to_string(left) + " left");
+  }
+  const auto opcode = static_cast<std::uint8_t>(bytes_[offset]);
   std::uint64_t length;
-  std::memcpy(&length, prefix + 1, sizeof length);
-  if (length > (std::uint64_t{1} << 32)) {
+  std::memcpy(&length, bytes_.data() + offset + 1, sizeof length);
+  if (length > left - kRecordPrefix) {
     fail(offset, name_of(opcode),
-         "a length of " + std::to_string(length) + " bytes (at most 4 GiB)");
+         "the file is cut short: " + std::to_string(length) + " bytes needed, " +
+             std::to_string(left - kRecordPrefix) + " left");
   }
-  if (opcode == static_cast<std::uint8_t>(mcap::Opcode::data_end)) {
-    data_crc_ = crc_before;  // the data section's CRC ends before the DataEnd record
-    past_data_end_ = true;
-    summary_start_ = at_ + length;
-  }
-  read_body(opcode, length, offset);
-  if (opcode == static_cast<std::uint8_t>(mcap::Opcode::data_end)) {
-    summary_crc_ = crc32_z(0, nullptr, 0);  // the summary starts after the DataEnd
-  }
+  const std::string_view body = bytes_.substr(offset + kRecordPrefix, length);
+  at_ = offset + kRecordPrefix + length;
   try {
-    item.record = mcap::parse_record(opcode, body_);
+    item.record = mcap::parse_record(opcode, body);
   } catch (const CutRecord& e) {
     fail(offset, name_of(opcode), e.what());
   }
@@ -98,52 +104,18 @@ bool McapReader::next(Item& item) {
   return true;
 }
 
-void McapReader::read_body(std::uint8_t opcode, std::uint64_t length, std::uint64_t offset) {
-  body_.resize(length);
-  // The summary's CRC ends with the footer's summary_offset_start field: its first 16 bytes.
-  constexpr std::size_t kFooterCrcBytes = 16;
-  if (opcode == static_cast<std::uint8_t>(mcap::Opcode::footer) && length >= kFooterCrcBytes) {
-    read_exact(body_.data(), kFooterCrcBytes, "Footer", offset);
-    summary_crc_at_footer_ = summary_crc_;
-    read_exact(body_.data() + kFooterCrcBytes, length - kFooterCrcBytes, "Footer", offset);
-  } else {
-    read_exact(body_.data(), body_.size(), name_of(opcode), offset);
-  }
-}
-
-void McapReader::check_crcs(const Item& item) {
-  if (const auto* end = std::get_if<mcap::DataEnd>(&item.record)) {
-    if (end->data_section_crc != 0 && end->data_section_crc != data_crc_) {
-      fail(item.offset, "DataEnd",
-           "the data section's CRC is " + std::to_string(data_crc_) + ", the file says " +
-               std::to_string(end->data_section_crc));
-    }
-  }
-  if (const auto* footer = std::get_if<mcap::Footer>(&item.record)) {
-    done_ = true;
-    // This reader's CRC began after the DataEnd: it is the summary's when the summary starts
-    // there, or is empty.
-    const bool summary_from_data_end =
-        footer->summary_start == 0 || footer->summary_start == summary_start_;
-    if (footer->summary_crc != 0 && past_data_end_ && summary_from_data_end &&
-        footer->summary_crc != summary_crc_at_footer_) {
-      fail(item.offset, "Footer",
-           "the summary's CRC is " + std::to_string(summary_crc_at_footer_) + ", the file says " +
-               std::to_string(footer->summary_crc));
-    }
-    check_end();
-  }
-}
-
 void McapReader::open_chunk(const mcap::Chunk& chunk) {
   try {
-    decompress_chunk(chunk.compression, chunk.records, chunk.uncompressed_size, chunk_records_);
+    chunk_records_ =
+        decompress_chunk(chunk.compression, chunk.records, chunk.uncompressed_size, scratch_);
   } catch (const BadChunk& e) {
     fail(chunk_offset_, "Chunk", e.what());
   }
-  if (chunk.uncompressed_crc != 0) {
-    const unsigned long crc =
-        crc_of(crc32_z(0, nullptr, 0), chunk_records_.data(), chunk_records_.size());
+  // A stored chunk's records are bytes of the data section: its CRC, when checked at the end,
+  // covers them already.
+  const bool stored = chunk_records_.data() == chunk.records.data();
+  if (check_crcs_ && chunk.uncompressed_crc != 0 && !(stored && data_crc_at_end_)) {
+    const std::uint32_t crc = crc_of(chunk_records_);
     if (crc != chunk.uncompressed_crc) {
       fail(chunk_offset_, "Chunk",
            "its records' CRC is " + std::to_string(crc) + ", the chunk says " +
@@ -160,7 +132,7 @@ bool McapReader::next_in_chunk(Item& item) {
     return false;
   }
   const std::uint64_t offset = chunk_at_;
-  ByteCursor cursor(std::string_view(chunk_records_).substr(offset));
+  ByteCursor cursor(chunk_records_.substr(offset));
   std::uint8_t opcode = 0;
   try {
     opcode = cursor.u8("record opcode");
@@ -181,13 +153,45 @@ bool McapReader::next_in_chunk(Item& item) {
   return true;
 }
 
-void McapReader::check_end() {
-  char magic[mcap::kMagic.size()];
-  read_exact(magic, sizeof magic, "closing magic", at_);
-  if (std::string_view(magic, sizeof magic) != mcap::kMagic) {
-    fail(at_ - sizeof magic, "closing magic", "not MCAP's magic bytes");
+void McapReader::check_crcs(const Item& item) {
+  if (const auto* end = std::get_if<mcap::DataEnd>(&item.record)) {
+    // The data section's CRC: every byte from the magic to the DataEnd record.
+    const std::uint32_t crc = check_crcs_ && end->data_section_crc != 0
+                                  ? crc_of(bytes_.substr(0, item.offset))
+                                  : end->data_section_crc;
+    if (crc != end->data_section_crc) {
+      fail(item.offset, "DataEnd",
+           "the data section's CRC is " + std::to_string(crc) + ", the file says " +
+               std::to_string(end->data_section_crc));
+    }
   }
-  if (std::fgetc(file_.get()) != EOF) fail(at_, "end", "bytes after the closing magic");
+  if (const auto* footer = std::get_if<mcap::Footer>(&item.record)) {
+    done_ = true;
+    // The summary's CRC: from its start (or the footer's, without one) to the footer's
+    // summary_offset_start field, inclusive.
+    constexpr std::uint64_t kFooterCrcBytes = kRecordPrefix + 16;
+    const std::uint64_t from = footer->summary_start != 0 ? footer->summary_start : item.offset;
+    if (check_crcs_ && footer->summary_crc != 0 && from <= item.offset) {
+      const std::uint32_t crc = crc_of(bytes_.substr(from, item.offset + kFooterCrcBytes - from));
+      if (crc != footer->summary_crc) {
+        fail(item.offset, "Footer",
+             "the summary's CRC is " + std::to_string(crc) + ", the file says " +
+                 std::to_string(footer->summary_crc));
+      }
+    }
+    check_end();
+  }
+}
+
+void McapReader::check_end() {
+  const std::string_view rest = bytes_.substr(at_);
+  if (!rest.starts_with(mcap::kMagic)) {
+    fail(at_, "closing magic",
+         rest.size() < mcap::kMagic.size() ? "the file is cut short" : "not MCAP's magic bytes");
+  }
+  if (rest.size() > mcap::kMagic.size()) {
+    fail(at_ + mcap::kMagic.size(), "end", "bytes after the closing magic");
+  }
 }
 
 }  // namespace imutrack::bags

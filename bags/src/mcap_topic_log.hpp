@@ -10,7 +10,8 @@ namespace imutrack::bags {
 
 class McapTopicLog final : public TopicLog {
  public:
-  explicit McapTopicLog(const std::string& path) : TopicLog(path), reader_(path) {}
+  McapTopicLog(const std::string& path, McapReader::Crcs crcs)
+      : TopicLog(path), reader_(path, crcs) {}
   bool next(TopicMessage& message) override;
 
  private:

@@ -1,12 +1,11 @@
 #include "ros1_bag_topic_log.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <optional>
 
 #include "imutrack/bags/byte_cursor.hpp"
 #include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "mapped_file.hpp"
 
 namespace imutrack::bags {
 
@@ -53,19 +52,16 @@ T number_field(std::string_view header, std::string_view name) {
 }  // namespace
 
 Ros1BagTopicLog::Ros1BagTopicLog(const std::string& path)
-    : TopicLog(path), file_(nullptr, std::fclose) {
-  refuse_impossible_path(path);
-  file_.reset(std::fopen(path.c_str(), "rb"));
-  if (!file_) throw IoError::in_file(path, std::string("cannot open: ") + std::strerror(errno));
-  char version[kRos1BagVersionLine.size()];
-  if (std::fread(version, 1, sizeof version, file_.get()) != sizeof version ||
-      std::string_view(version, sizeof version) != kRos1BagVersionLine) {
+    : TopicLog(path), file_(std::make_unique<MappedFile>(path)), bytes_(file_->bytes()) {
+  if (!bytes_.starts_with(kRos1BagVersionLine)) {
     throw IoError::in_file(path,
                            "not a ROS 1 bag of format 2.0 (it does not start with "
                            "\"#ROSBAG V2.0\")");
   }
-  at_ = sizeof version;
+  at_ = kRos1BagVersionLine.size();
 }
+
+Ros1BagTopicLog::~Ros1BagTopicLog() = default;
 
 void Ros1BagTopicLog::fail(std::uint64_t offset, const std::string& what) const {
   throw IoError::in_file(path(), "byte " + std::to_string(offset) + ": " + what);
@@ -100,27 +96,15 @@ bool Ros1BagTopicLog::next(TopicMessage& message) {
 }
 
 bool Ros1BagTopicLog::next_top_level(Record& record) {
-  const std::uint64_t offset = at_;
-  char length_bytes[4];
-  const std::size_t got = std::fread(length_bytes, 1, sizeof length_bytes, file_.get());
-  if (got == 0 && std::feof(file_.get())) return false;
-  auto read = [&](std::size_t n, std::size_t into) {
-    if (n > (std::size_t{1} << 32)) fail(offset, "a record of " + std::to_string(n) + " bytes");
-    record_bytes_.resize(into + n);
-    if (std::fread(record_bytes_.data() + into, 1, n, file_.get()) != n) {
-      fail(offset, "the file is cut short in the middle of a record");
-    }
-  };
-  if (got != sizeof length_bytes) fail(offset, "the file is cut short in a record's length");
-  std::uint32_t header_length, data_length;
-  std::memcpy(&header_length, length_bytes, 4);
-  read(header_length + std::size_t{4}, 0);
-  std::memcpy(&data_length, record_bytes_.data() + header_length, 4);
-  read(data_length, header_length + std::size_t{4});
-  at_ += 8 + std::uint64_t{header_length} + data_length;
-  const std::string_view bytes(record_bytes_);
-  record.header = bytes.substr(0, header_length);
-  record.data = bytes.substr(header_length + 4);
+  if (at_ == bytes_.size()) return false;
+  ByteCursor cursor(bytes_.substr(at_));
+  try {
+    record.header = cursor.prefixed32("record header");
+    record.data = cursor.prefixed32("record data");
+  } catch (const CutRecord&) {
+    fail(at_, "the file is cut short in the middle of a record");
+  }
+  at_ += cursor.offset();
   return true;
 }
 
@@ -129,7 +113,7 @@ bool Ros1BagTopicLog::next_in_chunk(Record& record) {
     in_chunk_ = false;
     return false;
   }
-  ByteCursor cursor(std::string_view(chunk_).substr(chunk_at_));
+  ByteCursor cursor(chunk_.substr(chunk_at_));
   try {
     record.header = cursor.prefixed32("record header");
     record.data = cursor.prefixed32("record data");
@@ -144,7 +128,7 @@ void Ros1BagTopicLog::open_chunk(const Record& record, std::uint64_t offset) {
   const std::string_view compression = required(record.header, "compression");
   const auto size = number_field<std::uint32_t>(record.header, "size");
   try {
-    decompress_chunk(compression, record.data, size, chunk_);
+    chunk_ = decompress_chunk(compression, record.data, size, scratch_);
   } catch (const BadChunk& e) {
     fail(offset, std::string("chunk: ") + e.what());
   }

@@ -3,7 +3,6 @@
 // from its connection record, the index records after the chunks passed over.
 #pragma once
 
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -13,11 +12,14 @@
 
 namespace imutrack::bags {
 
+class MappedFile;
+
 inline constexpr std::string_view kRos1BagVersionLine = "#ROSBAG V2.0\n";
 
 class Ros1BagTopicLog final : public TopicLog {
  public:
   explicit Ros1BagTopicLog(const std::string& path);
+  ~Ros1BagTopicLog() override;
   bool next(TopicMessage& message) override;
 
  private:
@@ -32,9 +34,11 @@ class Ros1BagTopicLog final : public TopicLog {
   void open_chunk(const Record& record, std::uint64_t offset);
   [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const;
 
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::unique_ptr<MappedFile> file_;
+  std::string_view bytes_;  // the whole file
   std::uint64_t at_ = 0;
-  std::string record_bytes_, chunk_;
+  std::string scratch_;  // a compressed chunk's records
+  std::string_view chunk_;
   std::size_t chunk_at_ = 0;
   std::uint64_t chunk_offset_ = 0;
   bool in_chunk_ = false;

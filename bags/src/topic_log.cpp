@@ -27,6 +27,14 @@ std::uint32_t TopicLog::topic_index(std::string_view name, std::string_view type
   return static_cast<std::uint32_t>(topics_.size() - 1);
 }
 
+std::string shown(std::string_view name) {
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) return quote_field(name);
+  }
+  return std::string(name);
+}
+
 LogFormat sniff_log_format(const std::string& path) {
   if (path == "-") return LogFormat::csv;
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
@@ -51,10 +59,11 @@ const char* log_format_name(LogFormat format) {
   }
 }
 
-std::unique_ptr<TopicLog> open_topic_log(const std::string& path) {
+std::unique_ptr<TopicLog> open_topic_log(const std::string& path, CrcChecks crcs) {
   switch (sniff_log_format(path)) {
     case LogFormat::mcap:
-      return std::make_unique<McapTopicLog>(path);
+      return std::make_unique<McapTopicLog>(
+          path, crcs == CrcChecks::all ? McapReader::Crcs::checked : McapReader::Crcs::trusted);
     case LogFormat::ros1_bag:
       return std::make_unique<Ros1BagTopicLog>(path);
     default:

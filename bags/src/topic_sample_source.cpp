@@ -15,7 +15,7 @@ std::string listing(const LogContents& contents, ImuMessageType kind) {
   std::string list;
   for (const TopicStatistics& t : contents.topics) {
     if (t.kind != kind) continue;
-    list += (list.empty() ? "" : ", ") + t.info.name;
+    list += (list.empty() ? "" : ", ") + shown(t.info.name);
   }
   return list.empty() ? "none" : list;
 }
@@ -25,12 +25,12 @@ const TopicStatistics& named_topic(const LogContents& contents, const std::strin
   for (const TopicStatistics& t : contents.topics) {
     if (t.info.name != name) continue;
     if (t.kind != kind) {
-      throw OptionError(field, name + " in " + contents.path + " is " + t.info.type + " (" +
-                                   t.info.encoding_name + "), not " + type);
+      throw OptionError(field, shown(name) + " in " + contents.path + " is " + shown(t.info.type) +
+                                   " (" + shown(t.info.encoding_name) + "), not " + type);
     }
     return t;
   }
-  throw OptionError(field, "no topic " + name + " in " + contents.path + " (its " + type +
+  throw OptionError(field, "no topic " + shown(name) + " in " + contents.path + " (its " + type +
                                " topics: " + listing(contents, kind) + ")");
 }
 
@@ -77,7 +77,7 @@ ChosenTopics choose_topics(const LogContents& contents, const TopicSelection& se
   }
   if (chosen.imu.count == 0) {
     throw OptionError("imu_topic",
-                      chosen.imu.info.name + " in " + contents.path + " has no message");
+                      shown(chosen.imu.info.name) + " in " + contents.path + " has no message");
   }
   if (selection.mag_topic == "none") {
   } else if (!selection.mag_topic.empty()) {
@@ -90,8 +90,8 @@ ChosenTopics choose_topics(const LogContents& contents, const TopicSelection& se
   return chosen;
 }
 
-TopicSampleSource::TopicSampleSource(const std::string& path, ChosenTopics topics)
-    : log_(open_topic_log(path)), topics_(std::move(topics)) {}
+TopicSampleSource::TopicSampleSource(const std::string& path, ChosenTopics topics, CrcChecks crcs)
+    : log_(open_topic_log(path, crcs)), topics_(std::move(topics)) {}
 
 double TopicSampleSource::seconds(std::int64_t ns) const {
   // In integer ns first: a double of ns since 1970 keeps only a quarter of a microsecond.
@@ -101,13 +101,15 @@ double TopicSampleSource::seconds(std::int64_t ns) const {
 // The next IMU message, taking in the magnetometer messages before it.
 bool TopicSampleSource::read_imu(ImuMessage& imu) {
   while (log_->next(message_)) {
-    if (imu_index_ == UINT32_MAX || mag_index_ == UINT32_MAX) {
-      const TopicInfo& info = log_->topics()[message_.topic];
+    // A topic is named once (TopicLog::topic_index): look at each new one only.
+    for (; topics_seen_ < log_->topics().size(); ++topics_seen_) {
+      const TopicInfo& info = log_->topics()[topics_seen_];
+      const auto index = static_cast<std::uint32_t>(topics_seen_);
       if (info.name == topics_.imu.info.name && info.type == topics_.imu.info.type) {
-        imu_index_ = message_.topic;
+        imu_index_ = index;
       } else if (topics_.mag && info.name == topics_.mag->info.name &&
                  info.type == topics_.mag->info.type) {
-        mag_index_ = message_.topic;
+        mag_index_ = index;
       }
     }
     const auto when = [&](Stamp stamp) {
@@ -126,8 +128,8 @@ bool TopicSampleSource::read_imu(ImuMessage& imu) {
         mags_.push(next_mag_);
       }
     } catch (const CutRecord& e) {
-      throw IoError(log_->where(message_) + ": " + log_->topics()[message_.topic].name + ": " +
-                    e.what());
+      throw IoError(log_->where(message_) + ": " + shown(log_->topics()[message_.topic].name) +
+                    ": " + e.what());
     }
   }
   return false;
@@ -182,8 +184,9 @@ std::string TopicSampleSource::time_note() const {
 
 std::unique_ptr<TopicSampleSource> open_topic_samples(const std::string& path,
                                                       const TopicSelection& selection) {
-  return std::make_unique<TopicSampleSource>(path,
-                                             choose_topics(read_log_contents(path), selection));
+  // The first pass (read_log_contents) checks the file's CRCs; this one need not again.
+  return std::make_unique<TopicSampleSource>(
+      path, choose_topics(read_log_contents(path), selection), CrcChecks::already_done);
 }
 
 }  // namespace imutrack::bags

@@ -21,8 +21,8 @@ Stamp stamp_of(const TopicLog& log, const TopicMessage& m, TopicStatistics& topi
     decode_magnetic_field(m.data, topic.info.encoding, mag);
     return mag.stamp;
   } catch (const CutRecord& e) {
-    throw IoError(log.where(m) + ": a " + topic.info.type + " message on " + topic.info.name +
-                  ": " + e.what());
+    throw IoError(log.where(m) + ": a " + topic.info.type + " message on " +
+                  shown(topic.info.name) + ": " + e.what());
   }
 }
 

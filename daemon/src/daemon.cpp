@@ -191,6 +191,7 @@ void Daemon::on_sample(const DeviceSample& s) {
   if (placed.placement != DeviceTimeline::Placement::unplaced) recorder_->record_sample(sample);
 
   const Estimate& e = tracker_.update(sample);
+  if (placed.placement != DeviceTimeline::Placement::unplaced) recorder_->record_estimate(e);
   if (e.status & kStatusRejected) return;
   ++samples_;
   latest_ = e;

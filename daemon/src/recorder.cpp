@@ -1,5 +1,8 @@
 #include "imutrack/daemon/recorder.hpp"
 
+#include <chrono>
+#include <cmath>
+
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/utc_time.hpp"
 
@@ -25,7 +28,31 @@ void Recorder::open() {
   }
 }
 
+Recorder::~Recorder() {
+  try {
+    close_mcap();
+  } catch (const IoError&) {
+    // A recording that cannot be completed keeps what reached the disk.
+  }
+}
+
+void Recorder::close_mcap() {
+  if (mcap_) mcap_->close();
+  mcap_.reset();
+}
+
 void Recorder::open_sample_log(const ImuSample& first) {
+  if (record_path_.ends_with(".mcap")) {
+    // Absolute times: this sample is now, and t = 0 is its time before it.
+    const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                    std::chrono::system_clock::now().time_since_epoch())
+                                    .count();
+    mcap_ = std::make_unique<bags::McapEstimateWriter>(std::move(*pending_samples_file_),
+                                                       now_ns - std::llround(first.t_s * 1e9),
+                                                       bags::McapEstimateWriter::Readings::written);
+    pending_samples_file_.reset();
+    return;
+  }
   Metadata metadata = metadata_;
   metadata.emplace_back("start", utc_now_iso8601());
   samples_ = std::make_unique<SampleLogWriter>(
@@ -43,6 +70,11 @@ void Recorder::reopen() {
     failure = e.what();
   }
   samples_.reset();
+  try {
+    close_mcap();
+  } catch (const IoError& e) {
+    failure = e.what();
+  }
   capture_.reset();
   pending_samples_file_.reset();
   samples_file_path_.clear();
@@ -58,6 +90,7 @@ void Recorder::reopen() {
 void Recorder::flush() {
   try {
     if (samples_) samples_->flush();
+    if (mcap_) mcap_->flush();
     if (capture_) capture_->flush();
   } catch (const IoError& e) {
     error_ = e.what();

@@ -1,5 +1,7 @@
 #include "imutrack/logs/orientation_writer.hpp"
 
+#include <stdexcept>
+
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -37,12 +39,17 @@ const char* orientation_format_name(OrientationFormat format) {
       return "jsonl";
     case OrientationFormat::tum:
       return "tum";
+    case OrientationFormat::mcap:
+      return "mcap";
   }
   return "csv";
 }
 
 OrientationWriter::OrientationWriter(std::string path, OrientationFormat format, bool euler)
     : out_(std::move(path)), format_(format), euler_(euler) {
+  if (format_ == OrientationFormat::mcap) {
+    throw std::invalid_argument("OrientationWriter writes lines: mcap is McapEstimateWriter's");
+  }
   if (format_ == OrientationFormat::csv) {
     out_.write_line(euler_ ? std::string(kCsvHeader) + ",roll_deg,pitch_deg,yaw_deg" : kCsvHeader);
   } else if (format_ == OrientationFormat::tum) {
@@ -106,6 +113,7 @@ void OrientationWriter::write(const Estimate& e) {
       break;
     }
     case OrientationFormat::tum:
+    case OrientationFormat::mcap:  // refused by the constructor
       p = tum::append_line(p, e.t_s, e.q);
       break;
   }

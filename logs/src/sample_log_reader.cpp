@@ -1,5 +1,7 @@
 #include "imutrack/logs/sample_log_reader.hpp"
 
+#include "imutrack/logs/utc_time.hpp"
+
 #include <algorithm>
 
 namespace imutrack {
@@ -9,6 +11,7 @@ SampleLogReader::SampleLogReader(std::string path, const ColumnLayout* columns,
     : table_(std::move(path), kExpected), time_order_(time_order) {
   for (const auto& [key, value] : table_.metadata()) {
     if (key == "mag_unit") mag_unit_ = value;
+    if (key == "start") utc_start_ns_ = parse_utc_iso8601_ns(value);
   }
   if (columns) {
     if (!columns->has_time) {

@@ -1,5 +1,7 @@
 #include "imutrack/logs/truth_writer.hpp"
 
+#include <stdexcept>
+
 #include <utility>
 
 #include "imutrack/logs/csv_numbers.hpp"
@@ -14,6 +16,9 @@ constexpr std::size_t kMaxLineBytes = 8 * 34 + 32;  // 8 numbers and jsonl's nam
 
 TruthWriter::TruthWriter(std::string path, OrientationFormat format)
     : out_(std::move(path)), format_(format) {
+  if (format_ == OrientationFormat::mcap) {
+    throw std::invalid_argument("TruthWriter writes lines: csv, jsonl or tum");
+  }
   if (format_ == OrientationFormat::csv) out_.write_line(kCsvHeader);
   if (format_ == OrientationFormat::tum) out_.write_line(tum::kHeader);
 }
@@ -39,6 +44,7 @@ void TruthWriter::write(double t_s, const Eigen::Quaterniond& q) {
       p = append_text(p - 1, "]}");
       break;
     case OrientationFormat::tum:
+    case OrientationFormat::mcap:  // refused by the constructor
       p = tum::append_line(p, t_s, q);
       break;
   }

@@ -30,4 +30,18 @@ std::string utc_iso8601_ns(std::int64_t ns_since_1970) {
   return full;
 }
 
+std::optional<std::int64_t> parse_utc_iso8601_ns(std::string_view text) {
+  std::tm utc{};
+  const std::string s(text);
+  const char* end = strptime(s.c_str(), "%Y-%m-%dT%H:%M:%S", &utc);
+  if (!end) return std::nullopt;
+  std::int64_t ns = 0;
+  if (*end == '.') {
+    std::int64_t scale = 100'000'000;
+    for (++end; *end >= '0' && *end <= '9'; ++end, scale /= 10) ns += (*end - '0') * scale;
+  }
+  if (std::string_view(end) != "Z") return std::nullopt;
+  return std::int64_t{timegm(&utc)} * 1'000'000'000 + ns;
+}
+
 }  // namespace imutrack

@@ -125,10 +125,11 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
                 const std::string& calibration, const std::string& columns,
                 const std::string& format, bool euler, double rate_hz, const std::string& svg,
                 const std::string& truth_output, const std::string& time, bool estimates,
-                const std::string& topic, const std::string& mag_topic) {
+                const std::string& topic, const std::string& mag_topic, bool truth_from_message) {
   ReplayOptions o;
   o.log_path = log;
   o.topics = {topic, mag_topic};
+  o.truth_from_message = truth_from_message;
   const std::optional<TimeBase> time_base = parse_time_base(time);
   if (!time_base)
     throw py::value_error("time: expected auto, as-given or regular, got \"" + time + "\"");
@@ -139,8 +140,10 @@ py::dict replay(const std::string& log, const std::string& truth, const std::str
     o.format = OrientationFormat::jsonl;
   } else if (format == "tum") {
     o.format = OrientationFormat::tum;
+  } else if (format == "mcap") {
+    o.format = OrientationFormat::mcap;
   } else if (format != "csv") {
-    throw py::value_error("format: expected csv, jsonl or tum, got \"" + format + "\"");
+    throw py::value_error("format: expected csv, jsonl, tum or mcap, got \"" + format + "\"");
   }
   o.euler = euler;
   o.rate_hz = rate_hz;
@@ -490,7 +493,7 @@ void bind_logs_and_calibration(py::module_& m) {
         py::arg("calibration") = "", py::arg("columns") = "", py::arg("format") = "csv",
         py::arg("euler") = false, py::arg("rate_hz") = 0.0, py::arg("svg") = "",
         py::arg("truth_output") = "", py::arg("time") = "auto", py::arg("estimates") = true,
-        py::arg("topic") = "", py::arg("mag_topic") = "",
+        py::arg("topic") = "", py::arg("mag_topic") = "", py::arg("truth_from_message") = false,
         "`imutrack replay` from Python: the same pipeline and scores (total_deg, heading_deg, "
         "inclination_deg when a truth log is given); truth_output is --truth-output, time is "
         "--time (time_column says what a re-timing found). With estimates (the default), every "

@@ -18,9 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// NAME for NAME.csv or NAME.csv.gz; empty for any other file name.
+// NAME for NAME.csv, NAME.csv.gz, NAME.bag or NAME.mcap; empty for any other file name.
 std::string log_name(const std::string& file_name) {
-  for (const std::string suffix : {".csv.gz", ".csv"}) {
+  for (const std::string suffix : {".csv.gz", ".csv", ".bag", ".mcap"}) {
     if (file_name.size() > suffix.size() && file_name.ends_with(suffix)) {
       return file_name.substr(0, file_name.size() - suffix.size());
     }
@@ -32,15 +32,25 @@ bool is_companion(const std::string& name) {
   return name.ends_with("_truth") || name.ends_with("_movement_segments");
 }
 
-// The entry for the log at path, if NAME_truth.csv[.gz] is beside it.
-bool entry_for(const fs::path& path, BatchEntry& entry) {
+// The entry for the log at path, if NAME_truth.csv[.gz] is beside it, or (truth_from_message) if
+// it is a bag or MCAP file, scored against its own messages.
+bool entry_for(const fs::path& path, BatchEntry& entry, bool truth_from_message) {
   const std::string name = log_name(path.filename().string());
   if (name.empty() || is_companion(name)) return false;
   const fs::path dir = path.parent_path();
+  // A bag or MCAP file keeps its extension in the table: NAME.bag and NAME.mcap may lie side
+  // by side.
+  const std::string extension = path.extension().string();
+  const bool topics = extension == ".bag" || extension == ".mcap";
+  const std::string shown_name = topics ? name + extension : name;
+  if (truth_from_message && topics) {
+    entry = {shown_name, path.string(), "", ""};
+    return true;
+  }
   for (const char* ext : {".csv.gz", ".csv"}) {
     const fs::path truth = dir / (name + "_truth" + ext);
     if (fs::is_regular_file(truth)) {
-      entry.name = name;
+      entry.name = shown_name;
       entry.log_path = path.string();
       entry.truth_path = truth.string();
       const fs::path segments = dir / (name + "_movement_segments.csv");
@@ -140,7 +150,8 @@ std::string fixed(double v, int decimals) {
 
 }  // namespace
 
-std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths) {
+std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths,
+                                           bool truth_from_message) {
   std::vector<BatchEntry> entries;
   for (const std::string& p : paths) {
     std::error_code ec;
@@ -148,11 +159,13 @@ std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths
     if (fs::is_directory(status)) {
       for (const fs::directory_entry& f : fs::directory_iterator(p)) {
         BatchEntry e;
-        if (f.is_regular_file() && entry_for(f.path(), e)) entries.push_back(e);
+        if (f.is_regular_file() && entry_for(f.path(), e, truth_from_message)) {
+          entries.push_back(e);
+        }
       }
     } else if (fs::is_regular_file(status)) {
       BatchEntry e;
-      if (!entry_for(p, e)) {
+      if (!entry_for(p, e, truth_from_message)) {
         throw IoError::in_file(p, "no NAME_truth.csv[.gz] beside this log to score it against");
       }
       entries.push_back(e);
@@ -186,6 +199,7 @@ std::vector<BatchResult> run_batch(const std::vector<BatchEntry>& entries,
       ReplayOptions o = options;
       o.log_path = r.entry.log_path;
       o.truth_path = r.entry.truth_path;
+      o.truth_from_message = options.truth_from_message && o.truth_path.empty();
       o.segments_path = r.entry.segments_path;
       o.pipelined = false;  // the batch's threads are the parallelism
       try {

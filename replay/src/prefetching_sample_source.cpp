@@ -60,6 +60,7 @@ struct PrefetchingSampleSource::Shared {
 PrefetchingSampleSource::PrefetchingSampleSource(std::unique_ptr<SampleSource> source,
                                                  std::size_t batch_size, std::size_t batches) {
   columns_note_ = source->columns_note();  // known from the header, before any row
+  utc_start_ns_ = source->utc_start_ns();
   shared_ = std::make_shared<Shared>(std::move(source), batch_size, batches);
   std::thread([shared = shared_] { shared->read_then_exit(); }).detach();
 }

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "imutrack/bags/log_samples.hpp"
+#include "imutrack/bags/message_truth_source.hpp"
 #include "imutrack/drivers/serial/raw_capture.hpp"
 #include "imutrack/drivers/timing/decoded_sample_source.hpp"
 #include "imutrack/logs/csv_numbers.hpp"
@@ -51,13 +52,25 @@ RestBiasAccumulator mean_gyro_over_window(const ReplayOptions& options, TimeWind
   return rest;
 }
 
-Eigen::Quaterniond first_valid_truth(const std::string& truth_path) {
-  TruthLogReader truth(truth_path);
+// The truth to score against: the truth log, or the log's own IMU messages.
+std::unique_ptr<TruthSource> open_truth(const ReplayOptions& options) {
+  if (options.truth_from_message) {
+    return std::make_unique<bags::MessageTruthSource>(options.log_path, options.topics);
+  }
+  return std::make_unique<TruthLogReader>(options.truth_path);
+}
+
+Eigen::Quaterniond first_valid_truth(const ReplayOptions& options) {
+  const auto truth = open_truth(options);
   TruthSample row;
-  while (truth.next(row)) {
+  while (truth->next(row)) {
     if (row.valid) return row.q;
   }
-  throw IoError::in_file(truth_path, "no valid (non-nan) row in the truth log to start from");
+  if (options.truth_from_message) {
+    throw IoError::in_file(options.log_path, "no IMU message with an orientation to start from");
+  }
+  throw IoError::in_file(options.truth_path,
+                         "no valid (non-nan) row in the truth log to start from");
 }
 
 // A mode asked for explicitly needs the readings it corrects with.
@@ -130,7 +143,7 @@ TrackerParams tracker_params_for(const ReplayOptions& options, ReplayReport& rep
     report.bias_window_samples = rest.count();
     report.bias_window_stddev_rad_s = rest.stddev_rad_s();
   }
-  if (options.init_from_truth) params.initial_orientation = first_valid_truth(options.truth_path);
+  if (options.init_from_truth) params.initial_orientation = first_valid_truth(options);
   return params;
 }
 
@@ -171,13 +184,14 @@ void smooth_into(ForwardBackwardSmoother& smoother, WriteBehindOutputs& outputs,
 
 // The live tracker over the log, sample by sample, into the outputs.
 void track_into(const ReplayOptions& options, const TrackerParams& params, SampleSource& reader,
-                WriteBehindOutputs& outputs, ReplayReport& report, const ReplayProgress& progress) {
+                WriteBehindOutputs& outputs, bool with_readings, ReplayReport& report,
+                const ReplayProgress& progress) {
   Tracker tracker(params);
   for (ImuSample sample; reader.next(sample);) {
     if (tracker.counters().samples == 0) check_mode_has_readings(options, sample);
     const Estimate& e = tracker.update(sample);  // resolves an automatic mode
     if (options.on_estimate) options.on_estimate(e);
-    outputs.consume(e, tracker.mode());
+    outputs.consume(e, tracker.mode(), with_readings ? &sample : nullptr);
     if (progress && tracker.counters().samples % kReplayProgressEvery == 0)
       progress("reading", tracker.counters().samples, 0);
   }
@@ -203,10 +217,11 @@ ReplayReport run_replay(const ReplayOptions& asked, const ReplayProgress& progre
   if (options.pipelined && !options.protocol.empty()) {  // a log's is read ahead already
     reader = std::make_unique<PrefetchingSampleSource>(std::move(reader));
   }
+  report.utc_start_ns = reader->utc_start_ns();
   std::unique_ptr<TruthScorer> scorer;
-  if (!options.truth_path.empty()) {
-    scorer =
-        std::make_unique<TruthScorer>(options.truth_path, options.segments_path, options.alignment);
+  if (!options.truth_path.empty() || options.truth_from_message) {
+    scorer = std::make_unique<TruthScorer>(open_truth(options), options.segments_path,
+                                           options.alignment);
   }
   std::unique_ptr<QueryTimesReader> queries;
   if (!options.at_path.empty()) queries = std::make_unique<QueryTimesReader>(options.at_path);
@@ -223,7 +238,7 @@ ReplayReport run_replay(const ReplayOptions& asked, const ReplayProgress& progre
     if (smoother) {
       smooth_into(*smoother, writing, report, progress, options.on_estimate);
     } else {
-      track_into(options, params, *reader, writing, report, progress);
+      track_into(options, params, *reader, writing, outputs.wants_readings(), report, progress);
     }
     writing.finish();
   }

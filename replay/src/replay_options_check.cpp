@@ -2,6 +2,7 @@
 // other, and outputs that would destroy an input. Each refusal names the fields (OptionError).
 #include <cmath>
 
+#include "imutrack/bags/topic_log.hpp"
 #include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/output_paths.hpp"
 #include "imutrack/replay/replay.hpp"
@@ -21,8 +22,10 @@ void check_outputs(const ReplayOptions& o) {
     throw OptionError("svg_path", "{svg_path} and {output_path} name the same file: " + o.svg_path);
   const std::string& truth_out = o.truth_output_path;
   if (truth_out.empty()) return;
-  if (o.truth_path.empty())
-    throw OptionError("truth_output_path", "needs {truth_path}: there is no truth to write");
+  if (o.truth_path.empty() && !o.truth_from_message) {
+    throw OptionError("truth_output_path",
+                      "needs {truth_path} or {truth_from_message}: there is no truth to write");
+  }
   if (truth_out == o.output_path || truth_out == o.svg_path) {
     throw OptionError("truth_output_path",
                       std::string("names the same file as {") +
@@ -35,6 +38,12 @@ void check_outputs(const ReplayOptions& o) {
 void check_output_shape(const ReplayOptions& o) {
   if (o.euler && o.format == OrientationFormat::tum)
     throw OptionError("euler", "the tum format has no room for Euler angles (csv or jsonl)");
+  if (o.euler && o.format == OrientationFormat::mcap)
+    throw OptionError("euler", "an MCAP file holds quaternions: Euler angles are csv's or jsonl's");
+  if (o.format == OrientationFormat::mcap && !o.truth_output_path.empty()) {
+    throw OptionError("truth_output_path",
+                      "is written as csv, jsonl or tum, not mcap: give {format} one of those");
+  }
   if ((o.rate_hz > 0 || o.euler) && o.output_path.empty())
     throw OptionError(o.rate_hz > 0 ? "rate_hz" : "euler",
                       "shapes the output: give {output_path} (a file, or - for standard output)");
@@ -56,10 +65,18 @@ void validate(const ReplayOptions& o) {
   check_output_shape(o);
   if (o.bias_window && o.log_path == "-")
     throw OptionError("bias_window", "reads the log twice and cannot be used with standard input");
-  if (o.init_from_truth && o.truth_path.empty())
-    throw OptionError("init_from_truth", "needs {truth_path}");
-  if (!o.segments_path.empty() && o.truth_path.empty())
-    throw OptionError("segments_path", "needs {truth_path}");
+  const bool has_truth = !o.truth_path.empty() || o.truth_from_message;
+  if (o.init_from_truth && !has_truth)
+    throw OptionError("init_from_truth", "needs {truth_path} or {truth_from_message}");
+  if (!o.segments_path.empty() && !has_truth)
+    throw OptionError("segments_path", "needs {truth_path} or {truth_from_message}");
+  if (o.truth_from_message && !o.truth_path.empty())
+    throw OptionError("truth_from_message", "{truth_path} and {truth_from_message}: give one");
+  if (o.truth_from_message &&
+      (!o.protocol.empty() || bags::sniff_log_format(o.log_path) == bags::LogFormat::csv)) {
+    throw OptionError("truth_from_message",
+                      "needs a ROS 1 bag or MCAP file: " + o.log_path + " has no IMU messages");
+  }
   if (!o.columns.empty() && !o.protocol.empty())
     throw OptionError("columns", "a " + o.protocol +
                                      " capture has no columns (columns are for sample logs; for "

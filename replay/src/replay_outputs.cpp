@@ -69,7 +69,12 @@ ReplayOutputs::ReplayOutputs(const ReplayOptions& options, ReplayReport& report,
       scorer_(std::move(scorer)),
       queries_(std::move(queries)),
       gridded_(options.rate_hz > 0) {
-  if (!options.output_path.empty()) {
+  if (!options.output_path.empty() && options.format == OrientationFormat::mcap) {
+    mcap_ = std::make_unique<bags::McapEstimateWriter>(
+        OutputFile(options.output_path, OutputMode::replace), report.utc_start_ns.value_or(0),
+        options.offline ? bags::McapEstimateWriter::Readings::left_out
+                        : bags::McapEstimateWriter::Readings::written);
+  } else if (!options.output_path.empty()) {
     writer_ =
         std::make_unique<OrientationWriter>(options.output_path, options.format, options.euler);
   }
@@ -119,23 +124,29 @@ void ReplayOutputs::write_rows(const Estimate& e) {
       if (report_.rows_written >= kMostRowsPerSample * consumed_ + kRowsBeforeTheRateBound) {
         throw OptionError("rate_hz", rate_beyond_bound(options_, report_, e.t_s, consumed_));
       }
-      if (writer_) writer_->write(resampler_.at(query_t_));
+      write_estimate(resampler_.at(query_t_));
       ++report_.rows_written;
       query_t_ = grid_time(++grid_k_);
     }
   } else if (queries_) {
     while (query_pending_ && query_t_ <= resampler_.newest_t()) {
-      if (writer_) writer_->write(resampler_.at(query_t_));
+      write_estimate(resampler_.at(query_t_));
       ++report_.rows_written;
       query_pending_ = queries_->next(query_t_);
     }
-  } else if (writer_) {
-    writer_->write(e);
+  } else if (writer_ || mcap_) {
+    write_estimate(e);
     ++report_.rows_written;
   }
 }
 
-void ReplayOutputs::consume(const Estimate& e, TrackingMode mode) {
+void ReplayOutputs::write_estimate(const Estimate& e) {
+  if (writer_) writer_->write(e);
+  if (mcap_) mcap_->write(e);
+}
+
+void ReplayOutputs::consume(const Estimate& e, TrackingMode mode, const ImuSample* reading) {
+  if (reading && mcap_) mcap_->write_reading(*reading);
   if (e.status & kStatusRejected) return;
   if (first_) start(e, mode);
   resampler_.push(e);
@@ -149,7 +160,7 @@ void ReplayOutputs::finish() {
   // Query times after the last estimate cannot be interpolated; they are still answered, so the
   // output has one row per query. (The grid of --rate ends at the last estimate.)
   while (query_pending_ && !gridded_) {
-    if (writer_) writer_->write(EstimateResampler::out_of_range(query_t_));
+    write_estimate(EstimateResampler::out_of_range(query_t_));
     ++report_.rows_written;
     query_pending_ = queries_->next(query_t_);
   }
@@ -157,6 +168,7 @@ void ReplayOutputs::finish() {
   // at their paths stays), and the caller says why (why_nothing_integrated).
   const bool answered = why_nothing_integrated(options_, report_).empty();
   if (writer_ && answered) writer_->close();
+  if (mcap_ && answered) mcap_->close();
   if (truth_out_ && answered) truth_out_->close();
   if (scorer_) report_.score = scorer_->take();
   if (plot_ && answered)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "imutrack/bags/mcap_estimate_writer.hpp"
 #include "imutrack/logs/orientation_writer.hpp"
 #include "imutrack/logs/query_times_reader.hpp"
 #include "imutrack/logs/truth_writer.hpp"
@@ -25,7 +26,11 @@ class ReplayOutputs {
 
   /// One estimate, in time order; a refused sample's is skipped. Throws OptionError (rate_hz)
   /// when the --rate grid outgrows the log.
-  void consume(const Estimate& e, TrackingMode mode);
+  /// reading, when given (wants_readings()), is the sample e is of: written before it.
+  void consume(const Estimate& e, TrackingMode mode, const ImuSample* reading = nullptr);
+  /// Whether an output records the input readings too (--format mcap, live): consume()'s caller
+  /// then hands them over.
+  bool wants_readings() const { return mcap_ != nullptr && !options_.offline; }
 
   /// After the last estimate: query times past it are answered out of range, the outputs are
   /// completed (or abandoned when nothing was integrated), and the score goes into the report.
@@ -42,7 +47,10 @@ class ReplayOutputs {
   ReplayReport& report_;
   std::unique_ptr<TruthScorer> scorer_;
   std::unique_ptr<QueryTimesReader> queries_;
+  /// The orientation output: writer_ for the line formats, mcap_ for mcap.
+  void write_estimate(const Estimate& e);
   std::unique_ptr<OrientationWriter> writer_;
+  std::unique_ptr<bags::McapEstimateWriter> mcap_;
   std::unique_ptr<TruthWriter> truth_out_;
   std::unique_ptr<ReplayPlot> plot_;
   EstimateResampler resampler_;

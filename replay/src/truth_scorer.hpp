@@ -3,6 +3,7 @@
 // when there are.
 #pragma once
 
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -18,9 +19,9 @@ namespace imutrack {
 
 class TruthScorer {
  public:
-  TruthScorer(const std::string& truth_path, const std::string& segments_path,
+  TruthScorer(std::unique_ptr<TruthSource> truth, const std::string& segments_path,
               ScoreAlignment alignment)
-      : truth_(truth_path), alignment_(alignment) {
+      : truth_(std::move(truth)), alignment_(alignment) {
     if (!segments_path.empty()) segments_ = read_movement_segments(segments_path);
     score_.segments = segments_.size();
     advance();
@@ -51,7 +52,7 @@ class TruthScorer {
 
  private:
   void advance() {
-    pending_ = truth_.next(row_);
+    pending_ = truth_->next(row_);
     if (pending_) {
       ++score_.truth_rows;
       if (row_.valid) ++score_.truth_valid_rows;
@@ -91,7 +92,7 @@ class TruthScorer {
     score_.mag_rejected_rows += (e.status & kStatusMagRejected) != 0;
   }
 
-  TruthLogReader truth_;
+  std::unique_ptr<TruthSource> truth_;
   std::vector<TimeSegment> segments_;
   ScoreAlignment alignment_;
   TruthSample row_;

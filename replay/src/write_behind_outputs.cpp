@@ -29,19 +29,22 @@ void WriteBehindOutputs::write_until_the_end() {
   std::vector<Item> batch;
   try {
     while (queue_->next(batch)) {
-      for (const Item& item : batch) outputs_.consume(item.estimate, item.mode);
+      for (const Item& item : batch) {
+        outputs_.consume(item.estimate, item.mode, item.reading ? &*item.reading : nullptr);
+      }
     }
   } catch (...) {
     queue_->stop(std::current_exception());
   }
 }
 
-void WriteBehindOutputs::consume(const Estimate& e, TrackingMode mode) {
+void WriteBehindOutputs::consume(const Estimate& e, TrackingMode mode, const ImuSample* reading) {
   if (!queue_) {
-    outputs_.consume(e, mode);
+    outputs_.consume(e, mode, reading);
     return;
   }
-  batch_.push_back({e, mode});
+  batch_.push_back({e, mode, std::nullopt});
+  if (reading) batch_.back().reading = *reading;
   if (batch_.size() == queue_->batch_size()) hand_on();
 }
 

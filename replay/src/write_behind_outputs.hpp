@@ -24,7 +24,9 @@ class WriteBehindOutputs {
   WriteBehindOutputs& operator=(const WriteBehindOutputs&) = delete;
 
   /// One estimate, in time order (as ReplayOutputs::consume). Throws what the writer threw.
-  void consume(const Estimate& e, TrackingMode mode);
+  /// reading: the sample the estimate is of, for an output that records readings too
+  /// (ReplayOutputs::wants_readings()); null otherwise.
+  void consume(const Estimate& e, TrackingMode mode, const ImuSample* reading = nullptr);
   /// After the last estimate: waits until the writer has consumed every one, and throws what it
   /// threw. The caller then finishes the outputs.
   void finish();
@@ -33,6 +35,7 @@ class WriteBehindOutputs {
   struct Item {
     Estimate estimate;
     TrackingMode mode;
+    std::optional<ImuSample> reading;
   };
   void write_until_the_end();
   void hand_on();

@@ -4,7 +4,10 @@ python3-rosbag and python3-sensor-msgs, not imutrack's code) and as ROS 2 MCAP f
 messages and MCAP records packed here by the specification, chunks compressed with
 python3-zstandard and python3-lz4).
 
-  make_robotics_logs.py SAMPLE_LOG ROWS OUT_DIR [--zero-stamps]
+  make_robotics_logs.py SAMPLE_LOG ROWS OUT_DIR [--zero-stamps] [--orientation TRUTH_LOG]
+
+With --orientation, each Imu message carries the truth log's row of its time as its own
+orientation (a nan row as none, REP 145), and truth.csv is that truth on the CSV's times.
 
 The CSV's times are the bag's stamps as imutrack reads them, (stamp - first stamp) / 1e9 in
 double, and its magnetometer the messages' tesla times 1e6: the same doubles both ways.
@@ -29,6 +32,17 @@ def read_samples(path, rows):
     return out
 
 
+def read_truth(path, rows):
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt") as f:
+        lines = [l for l in f if not l.startswith("#")][1 : rows + 1]
+    return [tuple(map(float, l.strip().split(",")[1:5])) for l in lines]  # w, x, y, z
+
+
+def has(q):
+    return q is not None and q[0] == q[0]  # not nan
+
+
 def stamps(samples):
     return [START_NS + round(s["t_s"] * 1e9) for s in samples]
 
@@ -42,20 +56,32 @@ def write_csv(path, samples, ns):
                              [repr(s[k]) for k in ("gx", "gy", "gz", "ax", "ay", "az")] + mag) + "\n")
 
 
-def write_bags(out_dir, samples, ns, zero_stamps):
+def write_truth(path, truth, ns):
+    with open(path, "w") as f:
+        f.write("t_s,qw,qx,qy,qz\n")
+        for q, t in zip(truth, ns):
+            f.write(",".join([repr((t - ns[0]) / 1e9)] + [repr(v) for v in q]) + "\n")
+
+
+def write_bags(out_dir, samples, ns, zero_stamps, truth):
     import rosbag
     import rospy
     from sensor_msgs.msg import Imu, MagneticField
 
     for compression in ("none", "bz2", "lz4"):
         with rosbag.Bag(f"{out_dir}/log_{compression}.bag", "w", compression=compression) as bag:
-            for s, t in zip(samples, ns):
+            for k, (s, t) in enumerate(zip(samples, ns)):
                 stamp = rospy.Time(0) if zero_stamps else rospy.Time(t // 10**9, t % 10**9)
                 received = rospy.Time((t + 250_000) // 10**9, (t + 250_000) % 10**9)
                 imu = Imu()
                 imu.header.stamp = stamp
                 imu.header.frame_id = "imu_link"
-                imu.orientation_covariance[0] = -1.0
+                q = truth[k] if truth else None
+                if has(q):
+                    o = imu.orientation
+                    o.w, o.x, o.y, o.z = q
+                else:
+                    imu.orientation_covariance[0] = -1.0
                 imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z = (
                     s["gx"], s["gy"], s["gz"])
                 a = imu.linear_acceleration
@@ -108,11 +134,15 @@ class Cdr:
         return b"\x00\x01\x00\x00" + bytes(self.b)
 
 
-def cdr_imu(s, t):
+def cdr_imu(s, t, q):
     c = Cdr()
     c.header(t)
-    c.f64(0, 0, 0, 1)  # orientation x, y, z, w
-    c.f64(-1.0, *[0.0] * 8)  # none (REP 145)
+    if has(q):
+        c.f64(q[1], q[2], q[3], q[0])  # orientation x, y, z, w
+        c.f64(*[0.0] * 9)
+    else:
+        c.f64(0, 0, 0, 1)
+        c.f64(-1.0, *[0.0] * 8)  # none (REP 145)
     c.f64(s["gx"], s["gy"], s["gz"])
     c.f64(*[0.0] * 9)
     c.f64(s["ax"], s["ay"], s["az"])
@@ -137,7 +167,7 @@ def string(s):
     return struct.pack("<I", len(b)) + b
 
 
-def write_mcap(path, samples, ns, compression, summary):
+def write_mcap(path, samples, ns, compression, summary, truth):
     magic = b"\x89MCAP0\r\n"
     schemas = [(1, "sensor_msgs/msg/Imu"), (2, "sensor_msgs/msg/MagneticField")]
     channels = [(1, 1, "/imu/data"), (2, 2, "/imu/mag")]
@@ -153,8 +183,9 @@ def write_mcap(path, samples, ns, compression, summary):
     for first in range(0, len(samples), per_chunk):
         inner = bytearray(schema_records + channel_records if first == 0 else b"")
         seq = 0
-        for s, t in zip(samples[first : first + per_chunk], ns[first : first + per_chunk]):
-            for channel, data in ((1, cdr_imu(s, t)), (2, cdr_mag(s, t))):
+        for k in range(first, min(first + per_chunk, len(samples))):
+            s, t, q = samples[k], ns[k], truth[k] if truth else None
+            for channel, data in ((1, cdr_imu(s, t, q)), (2, cdr_mag(s, t))):
                 seq += 1
                 inner += record(0x05, struct.pack("<HIQQ", channel, seq, t + 250_000, t) + data)
         if compression == "zstd":
@@ -190,14 +221,19 @@ def write_mcap(path, samples, ns, compression, summary):
 def main():
     log, rows, out_dir = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     zero_stamps = "--zero-stamps" in sys.argv
+    truth = None
+    if "--orientation" in sys.argv:
+        truth = read_truth(sys.argv[sys.argv.index("--orientation") + 1], rows)
     samples = read_samples(log, rows)
     ns = stamps(samples)
     write_csv(f"{out_dir}/log.csv", samples, ns)
-    write_bags(out_dir, samples, ns, zero_stamps)
+    if truth:
+        write_truth(f"{out_dir}/truth.csv", truth, ns)
+    write_bags(out_dir, samples, ns, zero_stamps, truth)
     for compression in ("", "zstd", "lz4"):
         for summary in (True, False):
             name = f"log_{compression or 'none'}{'' if summary else '_nosummary'}.mcap"
-            write_mcap(f"{out_dir}/{name}", samples, ns, compression, summary)
+            write_mcap(f"{out_dir}/{name}", samples, ns, compression, summary, truth)
 
 
 if __name__ == "__main__":

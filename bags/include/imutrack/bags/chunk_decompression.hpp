@@ -18,10 +18,10 @@ class BadChunk : public std::runtime_error {
 /// "" or "none" (stored), "zstd", "lz4", "bz2".
 bool known_compression(std::string_view name);
 
-/// compressed, decompressed by the named method into out, which must come to exactly
-/// uncompressed_size bytes (both formats record it). out's capacity is reused from call to call.
-/// Throws BadChunk.
-void decompress_chunk(std::string_view compression, std::string_view compressed,
-                      std::uint64_t uncompressed_size, std::string& out);
+/// compressed, decompressed by the named method, which must come to exactly uncompressed_size
+/// bytes (both formats record it): a view of scratch, whose capacity is reused from call to call,
+/// or of compressed itself when the chunk is stored. Throws BadChunk.
+std::string_view decompress_chunk(std::string_view compression, std::string_view compressed,
+                                  std::uint64_t uncompressed_size, std::string& scratch);
 
 }  // namespace imutrack::bags

@@ -6,13 +6,14 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <memory>
 #include <string>
 
 #include "imutrack/bags/mcap_records.hpp"
 
 namespace imutrack::bags {
+
+class MappedFile;
 
 class McapReader {
  public:
@@ -25,8 +26,12 @@ class McapReader {
     std::uint64_t offset_in_chunk = 0;
   };
 
+  /// Whether to compute the CRCs: a second pass over a file already checked need not.
+  enum class Crcs : bool { checked, trusted };
+
   /// Opens path and checks its leading magic. Throws IoError naming the file.
-  explicit McapReader(std::string path);
+  explicit McapReader(const std::string& path, Crcs crcs = Crcs::checked);
+  ~McapReader();
 
   /// The next record; false after the Footer and the closing magic. Views in item stay valid
   /// until the next call. Throws IoError "file: byte N (Record): what" on a cut record, a bad
@@ -37,24 +42,22 @@ class McapReader {
 
  private:
   bool next_in_chunk(Item& item);
-  void read_exact(char* into, std::size_t n, const char* what, std::uint64_t record_offset);
   void open_chunk(const mcap::Chunk& chunk);
-  void read_body(std::uint8_t opcode, std::uint64_t length, std::uint64_t offset);
   void check_crcs(const Item& item);
   void check_end();
+  bool has_data_section_crc() const;
   [[noreturn]] void fail(std::uint64_t offset, const char* record, const std::string& what) const;
 
   std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
-  std::uint64_t at_ = 0;  // the next byte's offset in the file
-  std::string body_;      // the last top-level record's body
-  std::string chunk_records_;
+  std::unique_ptr<MappedFile> file_;
+  std::string_view bytes_;  // the whole file
+  bool check_crcs_ = true;
+  bool data_crc_at_end_ = false;  // the DataEnd has a CRC, which the reader will check
+  std::uint64_t at_ = 0;          // the next record's offset in the file
+  std::string scratch_;           // a compressed chunk's records
+  std::string_view chunk_records_;
   std::uint64_t chunk_offset_ = 0, chunk_at_ = 0;
   bool in_chunk_ = false, done_ = false;
-  // CRC-32 of every byte so far (the data section's, until the DataEnd) and of the summary.
-  unsigned long data_crc_ = 0, summary_crc_ = 0, summary_crc_at_footer_ = 0;
-  bool past_data_end_ = false;
-  std::uint64_t summary_start_ = 0;
 };
 
 }  // namespace imutrack::bags

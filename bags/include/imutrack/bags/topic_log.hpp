@@ -52,6 +52,10 @@ class TopicLog {
   std::vector<TopicInfo> topics_;
 };
 
+/// A name from a file as a diagnostic shows it: as it is, or quoted with its control bytes
+/// escaped when it has any (an error stays one line, whatever the file holds).
+std::string shown(std::string_view name);
+
 /// The formats a log may be in, told by its first bytes.
 enum class LogFormat : unsigned char { csv, ros1_bag, mcap };
 /// "-" and anything that is neither a bag nor an MCAP (a CSV, plain or gzip) are csv. A file
@@ -59,7 +63,10 @@ enum class LogFormat : unsigned char { csv, ros1_bag, mcap };
 LogFormat sniff_log_format(const std::string& path);
 const char* log_format_name(LogFormat format);
 
+/// What a reader checks: every CRC the file has, or not those of a file a first pass checked.
+enum class CrcChecks : bool { all, already_done };
+
 /// Opens a bag or an MCAP file (by its first bytes). Throws IoError for one that is neither.
-std::unique_ptr<TopicLog> open_topic_log(const std::string& path);
+std::unique_ptr<TopicLog> open_topic_log(const std::string& path, CrcChecks crcs = CrcChecks::all);
 
 }  // namespace imutrack::bags

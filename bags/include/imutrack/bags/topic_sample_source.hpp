@@ -43,11 +43,13 @@ ChosenTopics choose_topics(const LogContents& contents, const TopicSelection& se
 
 class TopicSampleSource final : public SampleSource {
  public:
-  TopicSampleSource(const std::string& path, ChosenTopics topics);
+  /// crcs: already_done when a first pass over the file (read_log_contents) checked them.
+  TopicSampleSource(const std::string& path, ChosenTopics topics, CrcChecks crcs = CrcChecks::all);
 
   bool next(ImuSample& sample) override;
   std::string columns_note() const override;
   std::string time_note() const override;
+  std::optional<std::int64_t> utc_start_ns() const override { return topics_.origin_ns; }
 
   const ChosenTopics& topics() const { return topics_; }
   /// The last IMU message's own orientation (valid when it had one): --truth-from-message.
@@ -60,6 +62,7 @@ class TopicSampleSource final : public SampleSource {
   std::unique_ptr<TopicLog> log_;
   ChosenTopics topics_;
   std::uint32_t imu_index_ = UINT32_MAX, mag_index_ = UINT32_MAX;
+  std::size_t topics_seen_ = 0;  ///< of log_->topics(), matched against the two above
   TopicMessage message_;
   ImuMessage pending_imu_, next_imu_, last_imu_;
   bool has_pending_ = false;

@@ -21,9 +21,11 @@
 
 namespace imutrack {
 
-enum class OrientationFormat { csv, jsonl, tum };
+/// mcap is not a line format: bags/mcap_estimate_writer.hpp writes it, and OrientationWriter
+/// refuses it.
+enum class OrientationFormat { csv, jsonl, tum, mcap };
 
-/// "csv", "jsonl", "tum".
+/// "csv", "jsonl", "tum", "mcap".
 const char* orientation_format_name(OrientationFormat format);
 
 class OrientationWriter {

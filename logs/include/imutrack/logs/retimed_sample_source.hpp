@@ -18,6 +18,7 @@ class RetimedSampleSource final : public SampleSource {
   bool next(ImuSample& sample) override;
   std::string cut_last_row() const override { return source_->cut_last_row(); }
   std::string columns_note() const override { return source_->columns_note(); }
+  std::optional<std::int64_t> utc_start_ns() const override { return source_->utc_start_ns(); }
   /// After the end: where the source's times came from, if it says (a bag's stamps), then what
   /// the fit found and did (describe()); empty when neither has anything to say.
   std::string time_note() const override {

@@ -50,6 +50,8 @@ class SampleLogReader final : public SampleSource {
   std::string columns_note() const override { return columns_note_; }
   /// The magnetometer's unit: "uT", or as the log's `# mag_unit:` or the layout says.
   const std::string& mag_unit() const { return mag_unit_; }
+  /// The log's `# start:` metadata (ISO 8601 UTC, as recordings write it), when it has one.
+  std::optional<std::int64_t> utc_start_ns() const override { return utc_start_ns_; }
   const std::string& path() const { return table_.path(); }
   std::size_t line_number() const { return table_.line_number(); }
 
@@ -70,6 +72,7 @@ class SampleLogReader final : public SampleSource {
   std::array<double, 3> mag_to_si_{1.0, 1.0, 1.0};
   std::string columns_note_;
   std::string mag_unit_ = "uT";
+  std::optional<std::int64_t> utc_start_ns_;
   std::vector<double> row_;
   TimeColumnOrder time_order_;
 };

@@ -1,6 +1,8 @@
 // Samples one at a time, from a sample log or from decoded bytes: what replay and the daemon read.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "imutrack/tracker/imu_sample.hpp"
@@ -21,6 +23,9 @@ class SampleSource {
   /// After the end: how the input's time column was re-timed (RetimedSampleSource); empty when
   /// its times were used as they are.
   virtual std::string time_note() const { return {}; }
+  /// The recording's t = 0 as ns since 1970 (UTC), when the input says: a sample log's
+  /// `# start:` metadata, a bag's first stamp. Known before the first sample.
+  virtual std::optional<std::int64_t> utc_start_ns() const { return std::nullopt; }
 };
 
 }  // namespace imutrack

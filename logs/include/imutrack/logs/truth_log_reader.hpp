@@ -18,12 +18,20 @@ struct TruthSample {
   bool valid = false;  ///< false where the row has a nan
 };
 
-class TruthLogReader {
+/// Truth rows one at a time, in time order: a truth log, or a bag's own orientation messages.
+class TruthSource {
+ public:
+  virtual ~TruthSource() = default;
+  /// The next row; false at the end. Throws IoError on bad input.
+  virtual bool next(TruthSample& sample) = 0;
+};
+
+class TruthLogReader final : public TruthSource {
  public:
   static constexpr const char* kExpected = "a truth log with columns t_s,qw,qx,qy,qz";
 
   explicit TruthLogReader(std::string path);
-  bool next(TruthSample& sample);
+  bool next(TruthSample& sample) override;
   const std::string& path() const { return table_.path(); }
 
  private:

@@ -18,16 +18,19 @@
 namespace imutrack {
 
 struct BatchEntry {
-  std::string name;           ///< NAME: the log's file name without .csv[.gz]
-  std::string log_path;       ///< NAME.csv or NAME.csv.gz
-  std::string truth_path;     ///< NAME_truth.csv[.gz]
+  std::string name;           ///< NAME: the log's file name without .csv[.gz] (NAME.bag, NAME.mcap)
+  std::string log_path;       ///< NAME.csv, NAME.csv.gz, NAME.bag or NAME.mcap
+  std::string truth_path;     ///< NAME_truth.csv[.gz]; empty: scored against its own messages
   std::string segments_path;  ///< NAME_movement_segments.csv, or empty
 };
 
-/// The logs of a dataset, sorted by name: each path is a folder (its NAME.csv[.gz] that have
-/// truth beside them) or a log (which must have truth beside it). Throws IoError for a path that
-/// does not exist, a log without truth, or when no log with truth is found at all.
-std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths);
+/// The logs of a dataset, sorted by name: each path is a folder (its NAME.csv[.gz], NAME.bag and
+/// NAME.mcap that have truth beside them) or a log (which must have truth beside it). With
+/// truth_from_message, every bag and MCAP file is a log scored against its own IMU messages
+/// (ReplayOptions::truth_from_message) unless it has a truth log beside it. Throws IoError for a
+/// path that does not exist, a log without truth, or when no log with truth is found at all.
+std::vector<BatchEntry> find_batch_entries(const std::vector<std::string>& paths,
+                                           bool truth_from_message = false);
 
 struct BatchResult {
   BatchEntry entry;

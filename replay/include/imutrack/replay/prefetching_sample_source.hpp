@@ -28,6 +28,7 @@ class PrefetchingSampleSource final : public SampleSource {
   std::string cut_last_row() const override;
   std::string time_note() const override;
   std::string columns_note() const override { return columns_note_; }
+  std::optional<std::int64_t> utc_start_ns() const override { return utc_start_ns_; }
 
  private:
   struct Shared;
@@ -35,6 +36,7 @@ class PrefetchingSampleSource final : public SampleSource {
   std::vector<ImuSample> current_;
   std::size_t position_ = 0;
   std::string columns_note_;
+  std::optional<std::int64_t> utc_start_ns_;
 };
 
 }  // namespace imutrack

@@ -56,7 +56,10 @@ struct ReplayOptions {
   std::optional<TimeWindow> bias_window;
   bool init_from_truth = false;  ///< initial orientation: the truth's first valid row
   std::string truth_path;        ///< truth log to score against; empty: no scoring
-  std::string segments_path;     ///< score only inside these segments; empty: every valid row
+  /// Score against the orientation the log's own IMU messages carry (a bag or MCAP file's
+  /// sensor_msgs/Imu orientation, bags/message_truth_source.hpp) instead of a truth log.
+  bool truth_from_message = false;
+  std::string segments_path;  ///< score only inside these segments; empty: every valid row
   /// The truth rows that were scored, turned into the estimates' world frame by the alignment
   /// the score used, written in `format` (truth_writer.hpp): what evo compares the output with.
   /// Needs truth_path; empty: none.
@@ -99,6 +102,9 @@ struct ReplayScore {
 
 struct ReplayReport {
   TrackerCounters counters;
+  /// The log's t = 0 in UTC, ns since 1970, when it says (SampleSource::utc_start_ns): the MCAP
+  /// output's times are this plus t (1970 plus t without it).
+  std::optional<std::int64_t> utc_start_ns;
   TrackingMode mode = TrackingMode::gyro;           ///< the mode the tracker used
   ScoreAlignment alignment = ScoreAlignment::none;  ///< the alignment used (automatic resolved)
   /// The bias the tracker subtracted at the end (in 6D and 9D, as learned), raw units
