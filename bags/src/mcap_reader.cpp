@@ -1,34 +1,14 @@
 #include "imutrack/bags/mcap_reader.hpp"
 
-#include <zlib.h>
-
 #include <cstring>
 
 #include "imutrack/bags/byte_cursor.hpp"
 #include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "mapped_file.hpp"
+#include "mcap_crc.hpp"
 
 namespace imutrack::bags {
-
-namespace {
-
-constexpr std::size_t kRecordPrefix = 9;  // opcode (1) and length (8)
-
-std::uint32_t crc_of(std::string_view bytes) {
-  return static_cast<std::uint32_t>(
-      crc32_z(crc32_z(0, nullptr, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
-}
-
-const char* name_of(std::uint8_t opcode) {
-  static constexpr const char* kNames[] = {
-      "record",   "Header",        "Footer",        "Schema",     "Channel",         "Message",
-      "Chunk",    "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics",
-      "Metadata", "MetadataIndex", "SummaryOffset", "DataEnd"};
-  return opcode < std::size(kNames) ? kNames[opcode] : "record";
-}
-
-}  // namespace
 
 McapReader::McapReader(const std::string& path, Crcs crcs)
     : path_(path),
@@ -46,18 +26,20 @@ McapReader::McapReader(const std::string& path, Crcs crcs)
 // DataEnd sit at offsets the footer gives, so this costs two reads of a few bytes. A file cut
 // short has neither, and says no.
 bool McapReader::has_data_section_crc() const {
-  constexpr std::size_t kFooterRecord = kRecordPrefix + 20, kDataEndRecord = kRecordPrefix + 4;
+  constexpr std::size_t kFooterRecord = mcap::kRecordPrefixBytes + 20,
+                        kDataEndRecord = mcap::kRecordPrefixBytes + 4;
   if (bytes_.size() < 2 * mcap::kMagic.size() + kFooterRecord + kDataEndRecord) return false;
   const std::size_t footer = bytes_.size() - mcap::kMagic.size() - kFooterRecord;
   if (bytes_[footer] != static_cast<char>(mcap::Opcode::footer)) return false;
   std::uint64_t summary_start;
-  std::memcpy(&summary_start, bytes_.data() + footer + kRecordPrefix, sizeof summary_start);
+  std::memcpy(&summary_start, bytes_.data() + footer + mcap::kRecordPrefixBytes,
+              sizeof summary_start);
   const std::uint64_t data_end = (summary_start != 0 ? summary_start : footer) - kDataEndRecord;
   if (data_end >= footer || bytes_[data_end] != static_cast<char>(mcap::Opcode::data_end)) {
     return false;
   }
   std::uint32_t crc;
-  std::memcpy(&crc, bytes_.data() + data_end + kRecordPrefix, sizeof crc);
+  std::memcpy(&crc, bytes_.data() + data_end + mcap::kRecordPrefixBytes, sizeof crc);
   return crc != 0;
 }
 
@@ -72,25 +54,25 @@ bool McapReader::next(Item& item) {
   if (done_) return false;
   const std::uint64_t offset = at_;
   const std::uint64_t left = bytes_.size() - offset;
-  if (left < kRecordPrefix) {
+  if (left < mcap::kRecordPrefixBytes) {
     fail(offset, "record",
-         "the file is cut short: " + std::to_string(kRecordPrefix) + " bytes needed, " +
+         "the file is cut short: " + std::to_string(mcap::kRecordPrefixBytes) + " bytes needed, " +
              std::to_string(left) + " left");
   }
   const auto opcode = static_cast<std::uint8_t>(bytes_[offset]);
   std::uint64_t length;
   std::memcpy(&length, bytes_.data() + offset + 1, sizeof length);
-  if (length > left - kRecordPrefix) {
-    fail(offset, name_of(opcode),
+  if (length > left - mcap::kRecordPrefixBytes) {
+    fail(offset, mcap::opcode_name(opcode),
          "the file is cut short: " + std::to_string(length) + " bytes needed, " +
-             std::to_string(left - kRecordPrefix) + " left");
+             std::to_string(left - mcap::kRecordPrefixBytes) + " left");
   }
-  const std::string_view body = bytes_.substr(offset + kRecordPrefix, length);
-  at_ = offset + kRecordPrefix + length;
+  const std::string_view body = bytes_.substr(offset + mcap::kRecordPrefixBytes, length);
+  at_ = offset + mcap::kRecordPrefixBytes + length;
   try {
     item.record = mcap::parse_record(opcode, body);
   } catch (const CutRecord& e) {
-    fail(offset, name_of(opcode), e.what());
+    fail(offset, mcap::opcode_name(opcode), e.what());
   }
   item.offset = offset;
   item.in_chunk = false;
@@ -115,7 +97,7 @@ void McapReader::open_chunk(const mcap::Chunk& chunk) {
   // covers them already.
   const bool stored = chunk_records_.data() == chunk.records.data();
   if (check_crcs_ && chunk.uncompressed_crc != 0 && !(stored && data_crc_at_end_)) {
-    const std::uint32_t crc = crc_of(chunk_records_);
+    const std::uint32_t crc = crc32_of(chunk_records_);
     if (crc != chunk.uncompressed_crc) {
       fail(chunk_offset_, "Chunk",
            "its records' CRC is " + std::to_string(crc) + ", the chunk says " +
@@ -144,7 +126,7 @@ bool McapReader::next_in_chunk(Item& item) {
                       : mcap::parse_record(opcode, body);
   } catch (const CutRecord& e) {
     fail(chunk_offset_, "Chunk",
-         "byte " + std::to_string(offset) + " of its records (" + name_of(opcode) +
+         "byte " + std::to_string(offset) + " of its records (" + mcap::opcode_name(opcode) +
              "): " + e.what());
   }
   item.offset = chunk_offset_;
@@ -157,7 +139,7 @@ void McapReader::check_crcs(const Item& item) {
   if (const auto* end = std::get_if<mcap::DataEnd>(&item.record)) {
     // The data section's CRC: every byte from the magic to the DataEnd record.
     const std::uint32_t crc = check_crcs_ && end->data_section_crc != 0
-                                  ? crc_of(bytes_.substr(0, item.offset))
+                                  ? crc32_of(bytes_.substr(0, item.offset))
                                   : end->data_section_crc;
     if (crc != end->data_section_crc) {
       fail(item.offset, "DataEnd",
@@ -169,10 +151,10 @@ void McapReader::check_crcs(const Item& item) {
     done_ = true;
     // The summary's CRC: from its start (or the footer's, without one) to the footer's
     // summary_offset_start field, inclusive.
-    constexpr std::uint64_t kFooterCrcBytes = kRecordPrefix + 16;
+    constexpr std::uint64_t kFooterCrcBytes = mcap::kRecordPrefixBytes + 16;
     const std::uint64_t from = footer->summary_start != 0 ? footer->summary_start : item.offset;
     if (check_crcs_ && footer->summary_crc != 0 && from <= item.offset) {
-      const std::uint32_t crc = crc_of(bytes_.substr(from, item.offset + kFooterCrcBytes - from));
+      const std::uint32_t crc = crc32_of(bytes_.substr(from, item.offset + kFooterCrcBytes - from));
       if (crc != footer->summary_crc) {
         fail(item.offset, "Footer",
              "the summary's CRC is " + std::to_string(crc) + ", the file says " +

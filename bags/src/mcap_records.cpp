@@ -199,12 +199,18 @@ Record parse_record(std::uint8_t opcode, std::string_view body) {
   }
 }
 
-const char* record_name(const Record& record) {
+const char* opcode_name(std::uint8_t opcode) {
   static constexpr const char* kNames[] = {
-      "Header",        "Footer",        "Schema",     "Channel",         "Message",    "Chunk",
-      "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics", "Metadata",
-      "MetadataIndex", "SummaryOffset", "DataEnd",    "Unknown"};
-  return kNames[record.index()];
+      "record",   "Header",        "Footer",        "Schema",     "Channel",         "Message",
+      "Chunk",    "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics",
+      "Metadata", "MetadataIndex", "SummaryOffset", "DataEnd"};
+  return opcode < std::size(kNames) ? kNames[opcode] : "record";
+}
+
+const char* record_name(const Record& record) {
+  // The alternatives are in opcode order, from Header (1); Unknown is last.
+  if (std::holds_alternative<Unknown>(record)) return "Unknown";
+  return opcode_name(static_cast<std::uint8_t>(record.index() + 1));
 }
 
 }  // namespace imutrack::bags::mcap

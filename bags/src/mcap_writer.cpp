@@ -1,21 +1,18 @@
 #include "imutrack/bags/mcap_writer.hpp"
 
-#include <zlib.h>
-
 #include "byte_appender.hpp"
 #include "imutrack/bags/chunk_compression.hpp"
 #include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "mcap_crc.hpp"
 
 namespace imutrack::bags {
 
 namespace {
 
-constexpr std::size_t kRecordPrefix = 9;
-
 std::string record(mcap::Opcode opcode, std::string_view body) {
   std::string r;
-  r.reserve(kRecordPrefix + body.size());
+  r.reserve(mcap::kRecordPrefixBytes + body.size());
   ByteAppender(r).u8(static_cast<std::uint8_t>(opcode)).u64(body.size()).bytes(body);
   return r;
 }
@@ -34,16 +31,10 @@ std::string count_map(const std::map<std::uint16_t, std::uint64_t>& map) {
   return entries;
 }
 
-std::uint32_t crc_of(unsigned long crc, std::string_view bytes) {
-  return static_cast<std::uint32_t>(
-      crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
-}
-
 }  // namespace
 
 McapWriter::McapWriter(OutputFile out, Options options)
     : out_(std::move(out)), options_(std::move(options)) {
-  data_crc_ = crc32_z(0, nullptr, 0);
   emit(mcap::kMagic);
   std::string header;
   ByteAppender(header).prefixed32(options_.profile).prefixed32(options_.library);
@@ -53,7 +44,7 @@ McapWriter::McapWriter(OutputFile out, Options options)
 
 void McapWriter::emit(std::string_view bytes) {
   out_.write_all(bytes);
-  data_crc_ = crc_of(data_crc_, bytes);
+  data_crc_ = crc32_of(bytes, data_crc_);
   written_ += bytes.size();
 }
 
@@ -118,7 +109,7 @@ void McapWriter::flush_chunk() {
       .u64(chunk_start_ns_)
       .u64(chunk_end_ns_)
       .u64(chunk_.size())
-      .u32(crc_of(crc32_z(0, nullptr, 0), chunk_))
+      .u32(crc32_of(chunk_))
       .prefixed32(chunk_compression_written())
       .prefixed64(compressed_);
   emit_record(mcap::Opcode::chunk, body);
@@ -178,7 +169,7 @@ void McapWriter::close() {
   closed_ = true;
   flush_chunk();
   std::string data_end;
-  ByteAppender(data_end).u32(static_cast<std::uint32_t>(data_crc_));
+  ByteAppender(data_end).u32(data_crc_);
   emit_record(mcap::Opcode::data_end, data_end);
 
   // The summary: schemas, channels, statistics and chunk indexes, each group's place in a
@@ -204,8 +195,7 @@ void McapWriter::close() {
   std::string footer;
   ByteAppender(footer).u8(static_cast<std::uint8_t>(mcap::Opcode::footer)).u64(8 + 8 + 4);
   ByteAppender(footer).u64(summary_start).u64(summary_offset_start);
-  const std::uint32_t summary_crc =
-      crc_of(crc_of(crc32_z(0, nullptr, 0), groups + offsets), footer);
+  const std::uint32_t summary_crc = crc32_of(footer, crc32_of(groups + offsets));
   ByteAppender(footer).u32(summary_crc);
   emit(groups);
   emit(offsets);

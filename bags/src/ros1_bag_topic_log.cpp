@@ -95,16 +95,22 @@ bool Ros1BagTopicLog::next(TopicMessage& message) {
   }
 }
 
+Ros1BagTopicLog::Record Ros1BagTopicLog::record_at(std::string_view bytes, std::uint64_t& at) {
+  ByteCursor cursor(bytes.substr(at));
+  Record record;
+  record.header = cursor.prefixed32("record header");
+  record.data = cursor.prefixed32("record data");
+  at += cursor.offset();
+  return record;
+}
+
 bool Ros1BagTopicLog::next_top_level(Record& record) {
   if (at_ == bytes_.size()) return false;
-  ByteCursor cursor(bytes_.substr(at_));
   try {
-    record.header = cursor.prefixed32("record header");
-    record.data = cursor.prefixed32("record data");
+    record = record_at(bytes_, at_);
   } catch (const CutRecord&) {
     fail(at_, "the file is cut short in the middle of a record");
   }
-  at_ += cursor.offset();
   return true;
 }
 
@@ -113,14 +119,11 @@ bool Ros1BagTopicLog::next_in_chunk(Record& record) {
     in_chunk_ = false;
     return false;
   }
-  ByteCursor cursor(chunk_.substr(chunk_at_));
   try {
-    record.header = cursor.prefixed32("record header");
-    record.data = cursor.prefixed32("record data");
+    record = record_at(chunk_, chunk_at_);
   } catch (const CutRecord& e) {
     fail(chunk_offset_, "byte " + std::to_string(chunk_at_) + " of its chunk: " + e.what());
   }
-  chunk_at_ += cursor.offset();
   return true;
 }
 

@@ -27,6 +27,8 @@ class Ros1BagTopicLog final : public TopicLog {
   struct Record {
     std::string_view header, data;
   };
+  /// The record at byte at of bytes; at moves past it. Throws CutRecord.
+  static Record record_at(std::string_view bytes, std::uint64_t& at);
   bool next_top_level(Record& record);
   bool next_in_chunk(Record& record);
   /// Handles a record; true when it is a message (then in message).
@@ -39,7 +41,7 @@ class Ros1BagTopicLog final : public TopicLog {
   std::uint64_t at_ = 0;
   std::string scratch_;  // a compressed chunk's records
   std::string_view chunk_;
-  std::size_t chunk_at_ = 0;
+  std::uint64_t chunk_at_ = 0;
   std::uint64_t chunk_offset_ = 0;
   bool in_chunk_ = false;
   std::unordered_map<std::uint32_t, std::uint32_t> topic_of_connection_;

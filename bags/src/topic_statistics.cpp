@@ -38,6 +38,18 @@ void count_stamp(TopicStatistics& topic, Stamp stamp, std::uint64_t n) {
   topic.last_stamp_ns = stamp.ns;
 }
 
+// The topics the log has named since the last call, counted from none.
+void add_new_topics(const TopicLog& log, LogContents& contents) {
+  for (std::size_t i = contents.topics.size(); i < log.topics().size(); ++i) {
+    TopicStatistics topic;
+    topic.info = log.topics()[i];
+    // A type imutrack reads, in a serialization it can decode.
+    topic.kind = topic.info.encoding == MessageEncoding::other ? ImuMessageType::other
+                                                               : imu_message_type(topic.info.type);
+    contents.topics.push_back(std::move(topic));
+  }
+}
+
 }  // namespace
 
 double TopicStatistics::rate_hz() const {
@@ -53,27 +65,14 @@ LogContents read_log_contents(const std::string& path) {
   const auto log = open_topic_log(path);
   TopicMessage m;
   while (log->next(m)) {
-    for (std::size_t i = contents.topics.size(); i < log->topics().size(); ++i) {
-      TopicStatistics topic;
-      topic.info = log->topics()[i];
-      topic.kind = topic.info.encoding == MessageEncoding::other
-                       ? ImuMessageType::other
-                       : imu_message_type(topic.info.type);
-      contents.topics.push_back(std::move(topic));
-    }
+    add_new_topics(*log, contents);
     TopicStatistics& topic = contents.topics[m.topic];
     if (++topic.count == 1) topic.first_receive_ns = m.receive_time_ns;
     topic.last_receive_ns = m.receive_time_ns;
     if (topic.kind != ImuMessageType::other)
       count_stamp(topic, stamp_of(*log, m, topic), topic.count);
   }
-  // Topics named but with no message (a connection record alone).
-  for (std::size_t i = contents.topics.size(); i < log->topics().size(); ++i) {
-    TopicStatistics topic;
-    topic.info = log->topics()[i];
-    topic.kind = imu_message_type(topic.info.type);
-    contents.topics.push_back(std::move(topic));
-  }
+  add_new_topics(*log, contents);  // named, but with no message (a connection record alone)
   return contents;
 }
 

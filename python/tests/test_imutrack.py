@@ -374,3 +374,19 @@ def test_a_time_column_rounded_by_its_logger_is_re_timed_as_on_the_command_line(
         imutrack.replay(str(rounded), time="as-given")
     with pytest.raises(ValueError, match="time: expected auto, as-given or regular"):
         imutrack.replay(str(rounded), time="fixed")
+
+
+def test_a_bag_and_an_mcap_file_read_as_the_same_samples_as_their_csv(tmp_path):
+    # Written by Debian's rosbag and by the MCAP specification in Python, not by imutrack.
+    subprocess.run(["/usr/bin/python3", str(SOURCE / "tests/bags/make_robotics_logs.py"),
+                    str(BROAD / "07_undisturbed_fast_rotation_B.csv.gz"), "500", str(tmp_path)],
+                   check=True)
+    csv = imutrack.read_sample_log(str(tmp_path / "log.csv"))
+    for name in ("log_lz4.bag", "log_zstd.mcap"):
+        log = imutrack.read_sample_log(str(tmp_path / name), topic="/imu/data")
+        for key in ("t", "gyro", "accel", "mag"):
+            np.testing.assert_array_equal(log[key], csv[key])
+        scored = imutrack.replay(str(tmp_path / name), mode="6d", estimates=False)
+        assert scored["samples"] == 500
+    with pytest.raises(ValueError, match="topic: no topic /nope"):
+        imutrack.read_sample_log(str(tmp_path / "log_lz4.bag"), topic="/nope")

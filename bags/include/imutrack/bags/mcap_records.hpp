@@ -2,6 +2,7 @@
 // Byte fields are views into the record they came from: valid while it is.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -14,6 +15,8 @@ namespace imutrack::bags::mcap {
 
 /// The 8 bytes at the start and at the end of every MCAP file.
 inline constexpr std::string_view kMagic{"\x89MCAP0\r\n", 8};
+/// What comes before every record's body: its opcode (1 byte) and its length (8).
+inline constexpr std::size_t kRecordPrefixBytes = 9;
 
 enum class Opcode : std::uint8_t {
   header = 0x01,
@@ -124,5 +127,7 @@ Message parse_message(std::string_view body);
 
 /// "Header", "Message", ...: the spec's name of the record.
 const char* record_name(const Record& record);
+/// The same by opcode; "record" for one the spec does not define.
+const char* opcode_name(std::uint8_t opcode);
 
 }  // namespace imutrack::bags::mcap

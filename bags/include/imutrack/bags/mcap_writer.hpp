@@ -59,7 +59,7 @@ class McapWriter {
   OutputFile out_;
   Options options_;
   std::uint64_t written_ = 0;
-  unsigned long data_crc_ = 0;
+  std::uint32_t data_crc_ = 0;
   std::string schemas_, channels_;  // their records again, for the summary
   std::uint16_t schema_count_ = 0, channel_count_ = 0;
   std::string chunk_;  // the open chunk's records
