@@ -39,7 +39,7 @@ option(IMUTRACK_MQTT "Publishing to an MQTT broker, with libmosquitto: run --mqt
 option(IMUTRACK_SYSTEMD "Readiness, watchdog and socket activation under systemd, with libsystemd"
        ON)
 option(IMUTRACK_BAG_COMPRESSION
-       "Compressed chunks of ROS bags and MCAP files, with libzstd, liblz4 and libbz2" ON)
+       "Compressed chunks of ROS bags and MCAP files: libzstd, liblz4, libxxhash, libbz2" ON)
 option(IMUTRACK_PYTHON "The Python module, with pybind11 (needs IMUTRACK_CALIBRATION)" ON)
 # The benchmarks are for the developers: built when Google Benchmark is there.
 find_package(benchmark QUIET)

@@ -85,3 +85,6 @@ endif()
 
 add_executable(clockless_timing_bench clockless_timing_bench.cpp)
 target_link_libraries(clockless_timing_bench PRIVATE imutrack_test_support benchmark::benchmark)
+
+add_executable(log_reading_bench log_reading_bench.cpp)
+target_link_libraries(log_reading_bench PRIVATE imutrack::bags imutrack_warnings)

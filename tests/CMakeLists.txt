@@ -37,7 +37,10 @@ target_link_libraries(tracker_tests PRIVATE imutrack::replay)
 
 imutrack_test_binary(bags unit
   mcap_conformance_test.cpp
-  mcap_writer_test.cpp)
+  mcap_writer_test.cpp
+  topic_clock_test.cpp
+  log_index_test.cpp
+  imu_messages_test.cpp)
 target_link_libraries(bags_tests PRIVATE imutrack::bags nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 imutrack_test_binary(logs unit

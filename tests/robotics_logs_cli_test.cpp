@@ -1,11 +1,14 @@
 // ROS 1 bags and MCAP files end to end: the same 3,000 samples of BROAD trial 07 written as a
 // CSV, as bags by Debian's python3-rosbag (stored, bz2, lz4) and as ROS 2 MCAP files packed by
-// the specification in Python (stored, zstd, lz4; with and without a summary), the IMU messages
-// carrying the trial's optical truth as their orientation. tests/bags/make_robotics_logs.py
-// writes them; none of imutrack's code does.
+// the specification in Python (stored, zstd, lz4; with and without a summary; with every CRC and
+// with the chunk CRCs alone, as rosbag2's writer leaves them), the IMU messages carrying the
+// trial's optical truth as their orientation. tests/bags/make_robotics_logs.py writes them; none
+// of imutrack's code does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -55,7 +58,10 @@ const char* const kLogs[] = {"log_none.bag",
                              "log_lz4.mcap",
                              "log_none_nosummary.mcap",
                              "log_zstd_nosummary.mcap",
-                             "log_lz4_nosummary.mcap"};
+                             "log_lz4_nosummary.mcap",
+                             "log_none_chunkcrc.mcap",
+                             "log_zstd_chunkcrc.mcap",
+                             "log_lz4_chunkcrc.mcap"};
 
 TEST_F(RoboticsLogs, ReplayOfEveryBagAndMcapEqualsReplayOfTheCsvToTheBit) {
   for (const char* mode : {"9d", "6d"}) {
@@ -77,6 +83,20 @@ TEST_F(RoboticsLogs, ReplayOfEveryBagAndMcapEqualsReplayOfTheCsvToTheBit) {
           << r.out;
     }
   }
+}
+
+// A bag whose recorder never closed it has no index (index_pos 0 in its header): its messages
+// are counted first instead, with the same samples.
+TEST_F(RoboticsLogs, ABagWithoutItsIndexReplaysTheSame) {
+  std::string bag = contents(file("log_lz4.bag"));
+  const std::size_t field = bag.find("index_pos=");
+  ASSERT_NE(field, std::string::npos);
+  std::fill_n(bag.begin() + static_cast<std::ptrdiff_t>(field + 10), 8, '\0');
+  const std::string unindexed = dir_->write("unindexed.bag", bag);
+  ASSERT_EQ(run_imutrack("replay " + unindexed + " -o " + file("unindexed.csv")).exit_code, 0);
+  ASSERT_EQ(run_imutrack("replay " + file("log_lz4.bag") + " -o " + file("indexed.csv")).exit_code,
+            0);
+  EXPECT_EQ(contents(file("unindexed.csv")), contents(file("indexed.csv")));
 }
 
 TEST_F(RoboticsLogs, OfflineReplayOfABagEqualsTheCsvsToo) {
@@ -221,6 +241,35 @@ TEST_F(RoboticsLogs, AnMcapReplayWritesReplaysAgain) {
                          "one\n");
 }
 
+// --offline: the smoother hands out estimates alone, and the readings are read again from the
+// log beside them; a 9d replay of the MCAP file's readings is the CSV's, and its /imu/mag the
+// magnetometer's every reading. From standard input, which cannot be read twice, the estimates
+// alone.
+TEST_F(RoboticsLogs, AnOfflineMcapReplayWritesTheReadingsToo) {
+  const std::string out = file("offline.mcap");
+  ASSERT_EQ(run_imutrack("replay " + file("log_zstd.mcap") + " --offline --format mcap -o " + out)
+                .exit_code,
+            0);
+  const auto topics = run_imutrack("topics " + out);
+  EXPECT_EQ(row_of(topics.out, "/imu/data"),
+            "/imu/data sensor_msgs/msg/Imu cdr 3000 285.714 samples");
+  EXPECT_EQ(row_of(topics.out, "/imu/mag"),
+            "/imu/mag sensor_msgs/msg/MagneticField cdr 3000 285.714 magnetometer");
+  ASSERT_EQ(run_imutrack("replay " + out + " --topic /imu/data -o " + file("offline_again.csv"))
+                .exit_code,
+            0);
+  ASSERT_EQ(run_imutrack("replay " + file("log.csv") + " -o " + file("live.csv")).exit_code, 0);
+  EXPECT_TRUE(contents(file("offline_again.csv")) == contents(file("live.csv")));
+
+  const std::string piped = file("piped.mcap");
+  ASSERT_EQ(run_imutrack("replay - --offline --format mcap -o " + piped + " < " + file("log.csv"))
+                .exit_code,
+            0);
+  const auto piped_topics = run_imutrack("topics " + piped);
+  EXPECT_EQ(piped_topics.out.find("/imu/data"), std::string::npos) << piped_topics.out;
+  EXPECT_NE(row_of(piped_topics.out, "/imutrack/orientation"), "");
+}
+
 TEST_F(RoboticsLogs, ATopicItLacksOrOfAnotherTypeIsOneLine) {
   const auto none = run_imutrack("replay " + file("log_none.bag") + " --topic /nope");
   EXPECT_EQ(none.exit_code, 2);
@@ -244,6 +293,37 @@ TEST_F(RoboticsLogs, ACutFileNamesTheRecordsOffsetAndLeavesTheOutputAsItWas) {
   EXPECT_EQ(contents(out), "an earlier output\n");
 }
 
+// Read in one pass (its summary gives the topics), a file's CRCs are checked as its samples are
+// read: a changed byte in a stored chunk is caught at the DataEnd, after every sample was taken,
+// and the output that was there stays as it was.
+TEST_F(RoboticsLogs, AChangedByteIsCaughtByTheDataSectionsCrcInTheOnePass) {
+  std::string mcap = contents(file("log_none.mcap"));
+  mcap[mcap.size() / 3] ^= 1;
+  const std::string changed = dir_->write("changed.mcap", mcap);
+  const std::string out = dir_->write("kept.csv", "an earlier output\n");
+  const auto r = run_imutrack("replay " + changed + " -o " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.find("imutrack replay: error: " + changed + ": byte "), 0u) << r.err;
+  EXPECT_NE(r.err.find(" (DataEnd): the data section's CRC is "), std::string::npos) << r.err;
+  EXPECT_EQ(contents(out), "an earlier output\n");
+}
+
+// The lz4 frames rosbag writes end with the XXH32 checksum of their content, which imutrack
+// checks itself (liblz4's own check is told to skip it): a changed checksum is one line.
+TEST_F(RoboticsLogs, AnLz4FramesContentChecksumIsChecked) {
+  std::string bag = contents(file("log_lz4.bag"));
+  const std::size_t frame = bag.find("\x04\x22\x4d\x18");  // LZ4's frame magic, little-endian
+  ASSERT_NE(frame, std::string::npos);
+  std::uint32_t frame_bytes;  // the chunk record's data: the frame, its length before it
+  std::memcpy(&frame_bytes, bag.data() + frame - 4, 4);
+  bag[frame + frame_bytes - 1] ^= 0x40;  // the checksum's last byte
+  const auto r = run_imutrack("replay " + dir_->write("checksum.bag", bag) + " -o -");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(": chunk: lz4: the frame's content checksum is "), std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(RoboticsLogsStamps, ZeroStampsFallBackToTheReceiveTimesAndSaySo) {
   TempDir dir;
   const auto made = run_command("/usr/bin/python3 " + kMaker + " " + kTrial + " 500 " +
@@ -258,6 +338,28 @@ TEST(RoboticsLogsStamps, ZeroStampsFallBackToTheReceiveTimesAndSaySo) {
   // The receive times are the stamps 0.25 ms late: the same intervals, so the same samples.
   const std::string rows = contents(dir.file("o.csv"));
   EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 501);
+}
+
+// A device clock stepped 1 s back at sample 200: the stamps time the samples up to it, the
+// receive times from there, shifted to continue from the last stamp. The receive times are the
+// true stamps 0.25 ms late, so the times come out as the true stamps, and the replay as the CSV's.
+TEST(RoboticsLogsStamps, AStampBackInTimeSwitchesToTheReceiveTimesWithoutAJump) {
+  TempDir dir;
+  const auto made = run_command("/usr/bin/python3 " + kMaker + " " + kTrial + " 500 " +
+                                dir.path().string() + " --stamps-back-at 200");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  for (const char* bag : {"log_none.bag", "log_lz4.bag"}) {
+    const auto r = run_imutrack("replay " + dir.file(bag) + " -o " + dir.file("bag.csv"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("t_s: the header stamps for /imu/data's first 200 messages, then the "
+                         "recorder's receive times, continuing from them (/imu/data's message "
+                         "201's stamp goes back in time), t = 0 at 2023-11-14T22:13:20.000000000Z"),
+              std::string::npos)
+        << r.out;
+    ASSERT_EQ(
+        run_imutrack("replay " + dir.file("log.csv") + " -o " + dir.file("csv.csv")).exit_code, 0);
+    EXPECT_EQ(contents(dir.file("bag.csv")), contents(dir.file("csv.csv"))) << bag;
+  }
 }
 
 }  // namespace

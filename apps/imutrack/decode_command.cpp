@@ -35,8 +35,8 @@ int export_topics(const DecodeArguments& a) {
   std::vector<std::pair<std::string, std::string>> metadata{
       {"source", a.options.log_path},
       {"topic", topics.imu.info.name},
-      {"start", utc_iso8601_ns(topics.origin_ns)},
-      {"time", topics.by_receive_time ? "receive times" : "header stamps"}};
+      {"start", utc_iso8601_ns(samples->utc_start_ns().value_or(0))},
+      {"time", samples->on_receive_times() ? "receive times" : "header stamps"}};
   if (topics.mag) metadata.emplace_back("mag_topic", topics.mag->info.name);
   std::optional<SampleLogWriter> writer;
   std::uint64_t written = 0;

@@ -3,9 +3,11 @@
 
 #include <bzlib.h>
 #include <lz4frame.h>
+#include <xxhash.h>
 #include <zstd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <memory>
 
 namespace imutrack::bags {
@@ -24,6 +26,8 @@ class GrowingOutput {
     out_.resize(std::min(limit_, std::max(kFirstBytes, kFirstRatio * compressed)));
   }
   char* next() { return out_.data() + written_; }
+  const char* data() const { return out_.data(); }
+  std::size_t written() const { return written_; }
   std::size_t room() const { return out_.size() - written_; }
   void wrote(std::size_t n) { written_ += n; }
   /// More room, while under the claimed size.
@@ -53,15 +57,13 @@ class GrowingOutput {
   std::size_t written_ = 0;
 };
 
-void zstd(std::string_view in, GrowingOutput& out) {
-  const std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> context(ZSTD_createDCtx(),
-                                                                     ZSTD_freeDCtx);
-  if (!context) throw BadChunk("zstd: no decompression context");
+void zstd(ZSTD_DCtx* context, std::string_view in, GrowingOutput& out) {
+  ZSTD_DCtx_reset(context, ZSTD_reset_session_only);
   ZSTD_inBuffer input{in.data(), in.size(), 0};
   for (;;) {
     if (out.room() == 0) out.grow_or_fail("zstd");
     ZSTD_outBuffer output{out.next(), out.room(), 0};
-    const std::size_t hint = ZSTD_decompressStream(context.get(), &output, &input);
+    const std::size_t hint = ZSTD_decompressStream(context, &output, &input);
     if (ZSTD_isError(hint)) throw BadChunk(std::string("zstd: ") + ZSTD_getErrorName(hint));
     out.wrote(output.pos);
     if (hint == 0 && input.pos == input.size) return;  // the last frame's end
@@ -71,24 +73,37 @@ void zstd(std::string_view in, GrowingOutput& out) {
   }
 }
 
-void lz4(std::string_view in, GrowingOutput& out) {
-  LZ4F_dctx* raw = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
-    throw BadChunk("lz4: no decompression context");
-  }
-  const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> context(
-      raw, LZ4F_freeDecompressionContext);
-  std::size_t read = 0;
+// A frame's content checksum (XXH32 of its content, seed 0, the frame's last 4 bytes) is
+// checked here with libxxhash rather than by liblz4: Debian's liblz4 builds its copy of XXH32
+// auto-vectorized for SSE2, at a quarter of libxxhash's speed (1.7 against 6.4 GB/s here), which
+// made the check most of an lz4 bag's reading time.
+void lz4(LZ4F_dctx* context, std::string_view in, GrowingOutput& out) {
+  LZ4F_resetDecompressionContext(context);
+  LZ4F_frameInfo_t frame{};
+  std::size_t read = in.size();
+  const std::size_t header = LZ4F_getFrameInfo(context, &frame, in.data(), &read);
+  if (LZ4F_isError(header)) throw BadChunk(std::string("lz4: ") + LZ4F_getErrorName(header));
+  LZ4F_decompressOptions_t options{};
+  options.skipChecksums = 1;
+  const std::size_t start = out.written();
   for (;;) {
     if (out.room() == 0) out.grow_or_fail("lz4");
     std::size_t in_size = in.size() - read, out_size = out.room();
     const std::size_t hint =
-        LZ4F_decompress(context.get(), out.next(), &out_size, in.data() + read, &in_size, nullptr);
+        LZ4F_decompress(context, out.next(), &out_size, in.data() + read, &in_size, &options);
     if (LZ4F_isError(hint)) throw BadChunk(std::string("lz4: ") + LZ4F_getErrorName(hint));
     read += in_size;
     out.wrote(out_size);
-    if (hint == 0) return;  // the frame's end
+    if (hint == 0) break;  // the frame's end
     if (read == in.size() && out.room() > 0) throw BadChunk("lz4: the frame is cut short");
+  }
+  if (frame.contentChecksumFlag != LZ4F_contentChecksumEnabled) return;
+  std::uint32_t stored;
+  std::memcpy(&stored, in.data() + read - sizeof stored, sizeof stored);  // little-endian
+  const std::uint32_t computed = XXH32(out.data() + start, out.written() - start, 0);
+  if (computed != stored) {
+    throw BadChunk("lz4: the frame's content checksum is " + std::to_string(computed) +
+                   ", the frame says " + std::to_string(stored));
   }
 }
 
@@ -115,12 +130,37 @@ void bz2(std::string_view in, GrowingOutput& out) {
 
 }  // namespace
 
+struct ChunkScratch::Contexts {
+  std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> zstd{nullptr, ZSTD_freeDCtx};
+  std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> lz4{
+      nullptr, LZ4F_freeDecompressionContext};
+
+  ZSTD_DCtx* zstd_context() {
+    if (!zstd) zstd.reset(ZSTD_createDCtx());
+    if (!zstd) throw BadChunk("zstd: no decompression context");
+    return zstd.get();
+  }
+  LZ4F_dctx* lz4_context() {
+    if (!lz4) {
+      LZ4F_dctx* raw = nullptr;
+      if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
+        throw BadChunk("lz4: no decompression context");
+      }
+      lz4.reset(raw);
+    }
+    return lz4.get();
+  }
+};
+
+ChunkScratch::ChunkScratch() : contexts(std::make_unique<Contexts>()) {}
+ChunkScratch::~ChunkScratch() = default;
+
 bool known_compression(std::string_view name) {
   return name.empty() || name == "none" || name == "zstd" || name == "lz4" || name == "bz2";
 }
 
 std::string_view decompress_chunk(std::string_view compression, std::string_view compressed,
-                                  std::uint64_t uncompressed_size, std::string& out) {
+                                  std::uint64_t uncompressed_size, ChunkScratch& scratch) {
   // A size no chunk has is a corrupted length, not a reason to ask for terabytes.
   constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 32;
   if (uncompressed_size > kMaxChunkBytes) {
@@ -138,19 +178,19 @@ std::string_view decompress_chunk(std::string_view compression, std::string_view
     }
     return compressed;
   }
-  GrowingOutput output(out, uncompressed_size, compressed.size());
+  GrowingOutput output(scratch.bytes, uncompressed_size, compressed.size());
   if (compression == "zstd") {
-    zstd(compressed, output);
+    zstd(scratch.contexts->zstd_context(), compressed, output);
     output.finish("zstd");
   } else if (compression == "lz4") {
-    lz4(compressed, output);
+    lz4(scratch.contexts->lz4_context(), compressed, output);
     output.finish("lz4");
   } else {
     if (compressed.size() > 0xFFFFFFFFu) throw BadChunk("bz2: a chunk over 4 GiB");
     bz2(compressed, output);
     output.finish("bz2");
   }
-  return out;
+  return scratch.bytes;
 }
 
 }  // namespace imutrack::bags

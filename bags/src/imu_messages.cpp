@@ -1,6 +1,5 @@
 #include "imutrack/bags/imu_messages.hpp"
 
-#include <array>
 #include <cstring>
 
 #include "imutrack/bags/byte_cursor.hpp"
@@ -36,14 +35,17 @@ class MessageFields {
     if (big_endian_) value = swapped(value);
     return value;
   }
-  /// n float64 fields in a row (one bounds check: they are contiguous in both serializations).
-  template <std::size_t N>
-  void doubles(std::array<double, N>& out, const char* fields) {
+  /// n float64 fields in a row (one bounds check: they are contiguous in both serializations),
+  /// to be read by double_at.
+  std::string_view doubles(std::size_t n, const char* fields) {
     align(8);
-    std::memcpy(out.data(), cursor_.take(8 * N, fields).data(), 8 * N);
-    if (big_endian_) {
-      for (double& v : out) v = swapped(v);
-    }
+    return cursor_.take(8 * n, fields);
+  }
+  /// The i-th float64 of a span doubles() gave.
+  double double_at(std::string_view span, std::size_t i) const {
+    double value;
+    std::memcpy(&value, span.data() + 8 * i, 8);
+    return big_endian_ ? swapped(value) : value;
   }
   void skip_string(const char* field) { cursor_.take(number<std::uint32_t>(field), field); }
 
@@ -102,25 +104,25 @@ void decode_imu(std::string_view data, MessageEncoding encoding, ImuMessage& out
   // orientation (x, y, z, w on the wire), angular_velocity and linear_acceleration, each with
   // its 3x3 covariance after it.
   constexpr std::size_t kOrientation = 0, kOrientationCovariance = 4, kRate = 13,
-                        kAcceleration = 25, kAccelerationCovariance = 28;
-  std::array<double, 37> v;
-  m.doubles(v, "orientation, angular_velocity, linear_acceleration and their covariances");
-  out.orientation = Eigen::Quaterniond(v[kOrientation + 3], v[kOrientation], v[kOrientation + 1],
-                                       v[kOrientation + 2]);
+                        kAcceleration = 25, kAccelerationCovariance = 28, kDoubles = 37;
+  const std::string_view v = m.doubles(
+      kDoubles, "orientation, angular_velocity, linear_acceleration and their covariances");
+  const auto at = [&](std::size_t i) { return m.double_at(v, i); };
+  out.orientation = Eigen::Quaterniond(at(kOrientation + 3), at(kOrientation), at(kOrientation + 1),
+                                       at(kOrientation + 2));
   // A zero quaternion is a message whose publisher left the field as constructed.
-  out.has_orientation = v[kOrientationCovariance] != -1.0 && out.orientation.squaredNorm() > 0.5;
-  out.angular_velocity_rad_s = {v[kRate], v[kRate + 1], v[kRate + 2]};
-  out.linear_acceleration_m_s2 = {v[kAcceleration], v[kAcceleration + 1], v[kAcceleration + 2]};
-  out.has_linear_acceleration = v[kAccelerationCovariance] != -1.0;
+  out.has_orientation = at(kOrientationCovariance) != -1.0 && out.orientation.squaredNorm() > 0.5;
+  out.angular_velocity_rad_s = {at(kRate), at(kRate + 1), at(kRate + 2)};
+  out.linear_acceleration_m_s2 = {at(kAcceleration), at(kAcceleration + 1), at(kAcceleration + 2)};
+  out.has_linear_acceleration = at(kAccelerationCovariance) != -1.0;
 }
 
 void decode_magnetic_field(std::string_view data, MessageEncoding encoding,
                            MagneticFieldMessage& out) {
   MessageFields m(data, encoding);
   out.stamp = m.header(encoding);
-  std::array<double, 3> v;
-  m.doubles(v, "magnetic_field");
-  out.field_T = {v[0], v[1], v[2]};
+  const std::string_view v = m.doubles(3, "magnetic_field");
+  out.field_T = {m.double_at(v, 0), m.double_at(v, 1), m.double_at(v, 2)};
 }
 
 }  // namespace imutrack::bags

@@ -68,6 +68,7 @@ bool McapReader::next(Item& item) {
              std::to_string(left - mcap::kRecordPrefixBytes) + " left");
   }
   const std::string_view body = bytes_.substr(offset + mcap::kRecordPrefixBytes, length);
+  extend_data_crc(offset);
   at_ = offset + mcap::kRecordPrefixBytes + length;
   try {
     item.record = mcap::parse_record(opcode, body);
@@ -79,11 +80,18 @@ bool McapReader::next(Item& item) {
   item.offset_in_chunk = 0;
   if (const auto* chunk = std::get_if<mcap::Chunk>(&item.record)) {
     chunk_offset_ = offset;
+    extend_data_crc(at_);  // while the chunk's bytes are in the cache for its messages
     open_chunk(*chunk);
     return next(item);
   }
   check_crcs(item);
   return true;
+}
+
+void McapReader::extend_data_crc(std::uint64_t to) {
+  if (!data_crc_at_end_ || to <= data_crc_upto_) return;
+  data_crc_ = crc32_of(bytes_.substr(data_crc_upto_, to - data_crc_upto_), data_crc_);
+  data_crc_upto_ = to;
 }
 
 void McapReader::open_chunk(const mcap::Chunk& chunk) {
@@ -93,10 +101,10 @@ void McapReader::open_chunk(const mcap::Chunk& chunk) {
   } catch (const BadChunk& e) {
     fail(chunk_offset_, "Chunk", e.what());
   }
-  // A stored chunk's records are bytes of the data section: its CRC, when checked at the end,
-  // covers them already.
-  const bool stored = chunk_records_.data() == chunk.records.data();
-  if (check_crcs_ && chunk.uncompressed_crc != 0 && !(stored && data_crc_at_end_)) {
+  // The data section's CRC, when the file has one, covers the chunk's bytes as stored; the
+  // decompression of bytes that are intact is checked by its own size (and the codec's frame
+  // checks). Each byte is checked once: by that CRC, else by the chunk's own.
+  if (check_crcs_ && chunk.uncompressed_crc != 0 && !data_crc_at_end_) {
     const std::uint32_t crc = crc32_of(chunk_records_);
     if (crc != chunk.uncompressed_crc) {
       fail(chunk_offset_, "Chunk",
@@ -121,9 +129,14 @@ bool McapReader::next_in_chunk(Item& item) {
     const std::uint64_t length = cursor.u64("record length");
     const std::string_view body = cursor.take(length, "record");
     chunk_at_ += cursor.offset();
-    item.record = opcode == static_cast<std::uint8_t>(mcap::Opcode::message)
-                      ? mcap::Record(mcap::parse_message(body))
-                      : mcap::parse_record(opcode, body);
+    auto* message = std::get_if<mcap::Message>(&item.record);
+    if (message && opcode == static_cast<std::uint8_t>(mcap::Opcode::message)) {
+      *message = mcap::parse_message(body);  // most records: no change of the variant's type
+    } else if (opcode == static_cast<std::uint8_t>(mcap::Opcode::message)) {
+      item.record = mcap::parse_message(body);
+    } else {
+      item.record = mcap::parse_record(opcode, body);
+    }
   } catch (const CutRecord& e) {
     fail(chunk_offset_, "Chunk",
          "byte " + std::to_string(offset) + " of its records (" + mcap::opcode_name(opcode) +
@@ -138,9 +151,12 @@ bool McapReader::next_in_chunk(Item& item) {
 void McapReader::check_crcs(const Item& item) {
   if (const auto* end = std::get_if<mcap::DataEnd>(&item.record)) {
     // The data section's CRC: every byte from the magic to the DataEnd record.
-    const std::uint32_t crc = check_crcs_ && end->data_section_crc != 0
-                                  ? crc32_of(bytes_.substr(0, item.offset))
-                                  : end->data_section_crc;
+    std::uint32_t crc = end->data_section_crc;
+    if (check_crcs_ && end->data_section_crc != 0) {
+      // Computed up to this record as the records went by, when the footer said to expect it.
+      crc = data_crc_at_end_ ? data_crc_ : crc32_of(bytes_.substr(0, item.offset));
+    }
+    data_crc_at_end_ = false;  // the summary is not in the data section
     if (crc != end->data_section_crc) {
       fail(item.offset, "DataEnd",
            "the data section's CRC is " + std::to_string(crc) + ", the file says " +

@@ -1,7 +1,9 @@
 // An MCAP file's messages as a TopicLog: each channel's topic, typed by its schema's name.
 #pragma once
 
+#include <cstdint>
 #include <unordered_map>
+#include <vector>
 
 #include "imutrack/bags/mcap_reader.hpp"
 #include "imutrack/bags/topic_log.hpp"
@@ -18,7 +20,9 @@ class McapTopicLog final : public TopicLog {
   McapReader reader_;
   McapReader::Item item_;
   std::unordered_map<std::uint16_t, std::string> schema_names_;
-  std::unordered_map<std::uint16_t, std::uint32_t> topic_of_channel_;
+  /// By channel id (at most 65,535 of them): a lookup per message, no hashing.
+  static constexpr std::uint32_t kNoTopic = UINT32_MAX;
+  std::vector<std::uint32_t> topic_of_channel_;
 };
 
 }  // namespace imutrack::bags

@@ -1,55 +1,12 @@
 #include "ros1_bag_topic_log.hpp"
 
-#include <optional>
-
+#include "bag_record_fields.hpp"
 #include "imutrack/bags/byte_cursor.hpp"
 #include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "mapped_file.hpp"
 
 namespace imutrack::bags {
-
-namespace {
-
-// The record kinds of bag format 2.0 (the "op" header field).
-enum class Op : std::uint8_t {
-  message_data = 0x02,
-  bag_header = 0x03,
-  index_data = 0x04,
-  chunk = 0x05,
-  chunk_info = 0x06,
-  connection = 0x07,
-};
-
-// A header field's value ("name=value" fields, each prefixed by its length).
-std::optional<std::string_view> field(std::string_view header, std::string_view name) {
-  ByteCursor fields(header);
-  while (!fields.empty()) {
-    const std::string_view f = fields.prefixed32("header field");
-    const std::size_t equals = f.find('=');
-    if (equals == std::string_view::npos) throw CutRecord("a header field without '='");
-    if (f.substr(0, equals) == name) return f.substr(equals + 1);
-  }
-  return std::nullopt;
-}
-
-std::string_view required(std::string_view header, std::string_view name) {
-  const auto value = field(header, name);
-  if (!value) throw CutRecord("no \"" + std::string(name) + "\" field in the record's header");
-  return *value;
-}
-
-template <typename T>
-T number_field(std::string_view header, std::string_view name) {
-  const std::string_view bytes = required(header, name);
-  if (bytes.size() != sizeof(T)) {
-    throw CutRecord("field \"" + std::string(name) + "\" has " + std::to_string(bytes.size()) +
-                    " bytes, expected " + std::to_string(sizeof(T)));
-  }
-  return ByteCursor(bytes).number<T>(name.data());
-}
-
-}  // namespace
 
 Ros1BagTopicLog::Ros1BagTopicLog(const std::string& path)
     : TopicLog(path), file_(std::make_unique<MappedFile>(path)), bytes_(file_->bytes()) {
@@ -69,12 +26,12 @@ void Ros1BagTopicLog::fail(std::uint64_t offset, const std::string& what) const 
 
 bool Ros1BagTopicLog::next(TopicMessage& message) {
   for (;;) {
-    Record record;
+    BagRecord record;
     if (in_chunk_) {
       const std::uint64_t offset = chunk_at_;
       if (next_in_chunk(record)) {
         try {
-          if (take(record, chunk_offset_, message)) return true;
+          if (take(record, record_keys(record.header), chunk_offset_, message)) return true;
         } catch (const CutRecord& e) {
           fail(chunk_offset_, "byte " + std::to_string(offset) + " of its chunk: " + e.what());
         }
@@ -84,9 +41,10 @@ bool Ros1BagTopicLog::next(TopicMessage& message) {
     const std::uint64_t offset = at_;
     if (!next_top_level(record)) return false;
     try {
-      if (number_field<std::uint8_t>(record.header, "op") == static_cast<std::uint8_t>(Op::chunk)) {
+      const BagRecordKeys keys = record_keys(record.header);
+      if (number_value<std::uint8_t>(keys.op, "op") == static_cast<std::uint8_t>(BagOp::chunk)) {
         open_chunk(record, offset);
-      } else if (take(record, offset, message)) {
+      } else if (take(record, keys, offset, message)) {
         return true;
       }
     } catch (const CutRecord& e) {
@@ -95,39 +53,30 @@ bool Ros1BagTopicLog::next(TopicMessage& message) {
   }
 }
 
-Ros1BagTopicLog::Record Ros1BagTopicLog::record_at(std::string_view bytes, std::uint64_t& at) {
-  ByteCursor cursor(bytes.substr(at));
-  Record record;
-  record.header = cursor.prefixed32("record header");
-  record.data = cursor.prefixed32("record data");
-  at += cursor.offset();
-  return record;
-}
-
-bool Ros1BagTopicLog::next_top_level(Record& record) {
+bool Ros1BagTopicLog::next_top_level(BagRecord& record) {
   if (at_ == bytes_.size()) return false;
   try {
-    record = record_at(bytes_, at_);
+    record = bag_record_at(bytes_, at_);
   } catch (const CutRecord&) {
     fail(at_, "the file is cut short in the middle of a record");
   }
   return true;
 }
 
-bool Ros1BagTopicLog::next_in_chunk(Record& record) {
+bool Ros1BagTopicLog::next_in_chunk(BagRecord& record) {
   if (chunk_at_ == chunk_.size()) {
     in_chunk_ = false;
     return false;
   }
   try {
-    record = record_at(chunk_, chunk_at_);
+    record = bag_record_at(chunk_, chunk_at_);
   } catch (const CutRecord& e) {
     fail(chunk_offset_, "byte " + std::to_string(chunk_at_) + " of its chunk: " + e.what());
   }
   return true;
 }
 
-void Ros1BagTopicLog::open_chunk(const Record& record, std::uint64_t offset) {
+void Ros1BagTopicLog::open_chunk(const BagRecord& record, std::uint64_t offset) {
   const std::string_view compression = required(record.header, "compression");
   const auto size = number_field<std::uint32_t>(record.header, "size");
   try {
@@ -140,24 +89,25 @@ void Ros1BagTopicLog::open_chunk(const Record& record, std::uint64_t offset) {
   in_chunk_ = true;
 }
 
-bool Ros1BagTopicLog::take(const Record& record, std::uint64_t offset, TopicMessage& message) {
-  const auto op = number_field<std::uint8_t>(record.header, "op");
-  if (op == static_cast<std::uint8_t>(Op::connection)) {
-    const auto connection = number_field<std::uint32_t>(record.header, "conn");
+bool Ros1BagTopicLog::take(const BagRecord& record, const BagRecordKeys& keys, std::uint64_t offset,
+                           TopicMessage& message) {
+  const auto op = number_value<std::uint8_t>(keys.op, "op");
+  if (op == static_cast<std::uint8_t>(BagOp::connection)) {
+    const auto connection = number_value<std::uint32_t>(keys.conn, "conn");
     // The topic and type are in the record's data, itself a header of name=value fields.
     topic_of_connection_[connection] =
         topic_index(required(record.header, "topic"), required(record.data, "type"), "ros1");
     return false;
   }
-  if (op != static_cast<std::uint8_t>(Op::message_data)) return false;  // index, chunk info
-  const auto connection = number_field<std::uint32_t>(record.header, "conn");
+  if (op != static_cast<std::uint8_t>(BagOp::message_data)) return false;  // index, chunk info
+  const auto connection = number_value<std::uint32_t>(keys.conn, "conn");
   const auto topic = topic_of_connection_.find(connection);
   if (topic == topic_of_connection_.end()) {
     throw CutRecord("a message of connection " + std::to_string(connection) +
                     ", which no connection record before it names");
   }
-  ByteCursor time(required(record.header, "time"));
-  const std::uint64_t sec = time.u32("time"), nsec = time.u32("time");
+  const auto time = number_value<std::uint64_t>(keys.time, "time");  // sec, then nsec (u32 each)
+  const std::uint64_t sec = time & 0xFFFFFFFFu, nsec = time >> 32;
   message.topic = topic->second;
   message.receive_time_ns = sec * 1'000'000'000u + nsec;
   message.data = record.data;

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "bag_record_fields.hpp"
+#include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/bags/topic_log.hpp"
 
 namespace imutrack::bags {
@@ -23,23 +25,18 @@ class Ros1BagTopicLog final : public TopicLog {
   bool next(TopicMessage& message) override;
 
  private:
-  /// One record: its header's fields (name=value) and its data.
-  struct Record {
-    std::string_view header, data;
-  };
-  /// The record at byte at of bytes; at moves past it. Throws CutRecord.
-  static Record record_at(std::string_view bytes, std::uint64_t& at);
-  bool next_top_level(Record& record);
-  bool next_in_chunk(Record& record);
+  bool next_top_level(BagRecord& record);
+  bool next_in_chunk(BagRecord& record);
   /// Handles a record; true when it is a message (then in message).
-  bool take(const Record& record, std::uint64_t offset, TopicMessage& message);
-  void open_chunk(const Record& record, std::uint64_t offset);
+  bool take(const BagRecord& record, const BagRecordKeys& keys, std::uint64_t offset,
+            TopicMessage& message);
+  void open_chunk(const BagRecord& record, std::uint64_t offset);
   [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const;
 
   std::unique_ptr<MappedFile> file_;
   std::string_view bytes_;  // the whole file
   std::uint64_t at_ = 0;
-  std::string scratch_;  // a compressed chunk's records
+  ChunkScratch scratch_;  // a compressed chunk's records
   std::string_view chunk_;
   std::uint64_t chunk_at_ = 0;
   std::uint64_t chunk_offset_ = 0;

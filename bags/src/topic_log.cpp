@@ -19,12 +19,16 @@ std::uint32_t TopicLog::topic_index(std::string_view name, std::string_view type
   for (std::uint32_t i = 0; i < topics_.size(); ++i) {
     if (topics_[i].name == name && topics_[i].type == type) return i;
   }
+  topics_.push_back(topic_info(name, type, encoding_name));
+  return static_cast<std::uint32_t>(topics_.size() - 1);
+}
+
+TopicInfo topic_info(std::string_view name, std::string_view type, std::string_view encoding_name) {
   TopicInfo info{std::string(name), std::string(type), MessageEncoding::other,
                  std::string(encoding_name)};
   if (encoding_name == "ros1") info.encoding = MessageEncoding::ros1;
   if (encoding_name == "cdr") info.encoding = MessageEncoding::cdr;
-  topics_.push_back(std::move(info));
-  return static_cast<std::uint32_t>(topics_.size() - 1);
+  return info;
 }
 
 std::string shown(std::string_view name) {

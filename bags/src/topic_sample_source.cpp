@@ -1,6 +1,7 @@
 #include "imutrack/bags/topic_sample_source.hpp"
 
 #include "imutrack/bags/byte_cursor.hpp"
+#include "imutrack/bags/log_index.hpp"
 #include "imutrack/logs/io_error.hpp"
 #include "imutrack/logs/option_error.hpp"
 #include "imutrack/logs/utc_time.hpp"
@@ -45,19 +46,6 @@ const TopicStatistics* only_topic(const LogContents& contents, ImuMessageType ki
   return found;
 }
 
-void choose_clock(ChosenTopics& chosen) {
-  const TopicStatistics* unusable = !chosen.imu.stamps_unusable.empty() ? &chosen.imu
-                                    : chosen.mag && !chosen.mag->stamps_unusable.empty()
-                                        ? &*chosen.mag
-                                        : nullptr;
-  if (unusable) {
-    chosen.by_receive_time = true;
-    chosen.receive_time_reason = unusable->info.name + "'s " + unusable->stamps_unusable;
-  }
-  chosen.origin_ns = chosen.by_receive_time ? static_cast<std::int64_t>(chosen.imu.first_receive_ns)
-                                            : chosen.imu.first_stamp_ns;
-}
-
 }  // namespace
 
 ChosenTopics choose_topics(const LogContents& contents, const TopicSelection& selection) {
@@ -75,31 +63,32 @@ ChosenTopics choose_topics(const LogContents& contents, const TopicSelection& se
                                : "several sensor_msgs/Imu topics (" +
                                      listing(contents, ImuMessageType::imu) + "): name one"));
   }
-  if (chosen.imu.count == 0) {
-    throw OptionError("imu_topic",
-                      shown(chosen.imu.info.name) + " in " + contents.path + " has no message");
-  }
   if (selection.mag_topic == "none") {
   } else if (!selection.mag_topic.empty()) {
     chosen.mag = named_topic(contents, selection.mag_topic, ImuMessageType::magnetic_field,
                              "mag_topic", "sensor_msgs/MagneticField");
   } else if (const TopicStatistics* only = only_topic(contents, ImuMessageType::magnetic_field)) {
-    if (only->count > 0) chosen.mag = *only;
+    if (only->count > 0 || !contents.counted) chosen.mag = *only;
   }
-  choose_clock(chosen);
   return chosen;
 }
 
 TopicSampleSource::TopicSampleSource(const std::string& path, ChosenTopics topics, CrcChecks crcs)
-    : log_(open_topic_log(path, crcs)), topics_(std::move(topics)) {}
+    : log_(open_topic_log(path, crcs)), topics_(std::move(topics)) {
+  has_pending_ = read_imu(pending_imu_, pending_by_receive_);
+  if (!has_pending_) {
+    throw OptionError("imu_topic",
+                      shown(topics_.imu.info.name) + " in " + path + " has no message");
+  }
+}
 
 double TopicSampleSource::seconds(std::int64_t ns) const {
   // In integer ns first: a double of ns since 1970 keeps only a quarter of a microsecond.
-  return static_cast<double>(ns - topics_.origin_ns) / 1e9;
+  return static_cast<double>(ns - origin_ns_.value_or(0)) / 1e9;
 }
 
 // The next IMU message, taking in the magnetometer messages before it.
-bool TopicSampleSource::read_imu(ImuMessage& imu) {
+bool TopicSampleSource::read_imu(ImuMessage& imu, bool& by_receive) {
   while (log_->next(message_)) {
     // A topic is named once (TopicLog::topic_index): look at each new one only.
     for (; topics_seen_ < log_->topics().size(); ++topics_seen_) {
@@ -112,19 +101,18 @@ bool TopicSampleSource::read_imu(ImuMessage& imu) {
         mag_index_ = index;
       }
     }
-    const auto when = [&](Stamp stamp) {
-      return topics_.by_receive_time ? static_cast<std::int64_t>(message_.receive_time_ns)
-                                     : stamp.ns;
-    };
     try {
       if (message_.topic == imu_index_) {
         decode_imu(message_.data, topics_.imu.info.encoding, imu);
-        imu.stamp.ns = when(imu.stamp);
+        imu.stamp.ns = clock_.time_ns(TopicClock::imu, imu.stamp, message_.receive_time_ns);
+        by_receive = clock_.on_receive_times();
+        if (!origin_ns_) origin_ns_ = imu.stamp.ns;
         return true;
       }
       if (message_.topic == mag_index_) {
         decode_magnetic_field(message_.data, topics_.mag->info.encoding, next_mag_);
-        next_mag_.stamp.ns = when(next_mag_.stamp);
+        next_mag_.stamp.ns =
+            clock_.time_ns(TopicClock::magnetometer, next_mag_.stamp, message_.receive_time_ns);
         mags_.push(next_mag_);
       }
     } catch (const CutRecord& e) {
@@ -136,15 +124,16 @@ bool TopicSampleSource::read_imu(ImuMessage& imu) {
 }
 
 bool TopicSampleSource::next(ImuSample& sample) {
-  if (!has_pending_) has_pending_ = read_imu(pending_imu_);
   while (has_pending_) {
     // The messages up to the next IMU one: every magnetometer reading stamped at or before this
     // IMU sample has come by then, however the recorder interleaved the topics.
-    const bool more = read_imu(next_imu_);
+    const bool more = read_imu(next_imu_, next_by_receive_);
     const std::optional<MagneticFieldMessage> mag = mags_.take_latest_until(pending_imu_.stamp.ns);
     if (mag) mag_seen_ = true;
     const ImuMessage imu = pending_imu_;
+    const bool by_receive = pending_by_receive_;
     pending_imu_ = next_imu_;
+    pending_by_receive_ = next_by_receive_;
     has_pending_ = more;
     if (topics_.mag && !mag_seen_) {
       ++skipped_before_mag_;
@@ -157,7 +146,7 @@ bool TopicSampleSource::next(ImuSample& sample) {
     if (imu.has_linear_acceleration) sample.accel_m_s2 = imu.linear_acceleration_m_s2;
     sample.mag_uT.reset();
     if (mag) sample.mag_uT = mag->field_T * kMicroteslaPerTesla;
-    sample.time_source = topics_.by_receive_time ? TimeSource::host : TimeSource::device;
+    sample.time_source = by_receive ? TimeSource::host : TimeSource::device;
     return true;
   }
   return false;
@@ -170,11 +159,9 @@ std::string TopicSampleSource::columns_note() const {
 }
 
 std::string TopicSampleSource::time_note() const {
-  std::string note = topics_.by_receive_time
-                         ? "t_s: the recorder's receive times, not the header stamps (" +
-                               topics_.receive_time_reason + ")"
-                         : "t_s: the header stamps";
-  note += ", t = 0 at " + utc_iso8601_ns(topics_.origin_ns);
+  std::string note =
+      "t_s: " + clock_.describe({topics_.imu.info.name, topics_.mag ? topics_.mag->info.name : ""});
+  if (origin_ns_) note += ", t = 0 at " + utc_iso8601_ns(*origin_ns_);
   if (skipped_before_mag_ > 0) {
     note += "; " + std::to_string(skipped_before_mag_) +
             " IMU samples before the first magnetometer reading left out";
@@ -184,6 +171,9 @@ std::string TopicSampleSource::time_note() const {
 
 std::unique_ptr<TopicSampleSource> open_topic_samples(const std::string& path,
                                                       const TopicSelection& selection) {
+  if (std::optional<LogContents> index = read_log_index(path)) {
+    return std::make_unique<TopicSampleSource>(path, choose_topics(*index, selection));
+  }
   // The first pass (read_log_contents) checks the file's CRCs; this one need not again.
   return std::make_unique<TopicSampleSource>(
       path, choose_topics(read_log_contents(path), selection), CrcChecks::already_done);

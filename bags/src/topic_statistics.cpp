@@ -41,16 +41,20 @@ void count_stamp(TopicStatistics& topic, Stamp stamp, std::uint64_t n) {
 // The topics the log has named since the last call, counted from none.
 void add_new_topics(const TopicLog& log, LogContents& contents) {
   for (std::size_t i = contents.topics.size(); i < log.topics().size(); ++i) {
-    TopicStatistics topic;
-    topic.info = log.topics()[i];
-    // A type imutrack reads, in a serialization it can decode.
-    topic.kind = topic.info.encoding == MessageEncoding::other ? ImuMessageType::other
-                                                               : imu_message_type(topic.info.type);
-    contents.topics.push_back(std::move(topic));
+    contents.topics.push_back(uncounted_topic(log.topics()[i]));
   }
 }
 
 }  // namespace
+
+TopicStatistics uncounted_topic(TopicInfo info) {
+  TopicStatistics topic;
+  topic.info = std::move(info);
+  // A type imutrack reads, in a serialization it can decode.
+  topic.kind = topic.info.encoding == MessageEncoding::other ? ImuMessageType::other
+                                                             : imu_message_type(topic.info.type);
+  return topic;
+}
 
 double TopicStatistics::rate_hz() const {
   if (count < 2) return 0.0;

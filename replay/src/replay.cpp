@@ -159,9 +159,33 @@ void read_whole_log(const ReplayOptions& options, SampleSource& reader,
   }
 }
 
+// The log read again beside the smoother's estimates, which carry no readings: the sample of
+// each estimate's time, for an output that records the readings (--offline --format mcap).
+class ReadingsAgain {
+ public:
+  explicit ReadingsAgain(std::unique_ptr<SampleSource> source) : source_(std::move(source)) {
+    has_ = source_ && source_->next(sample_);
+  }
+  /// The next sample at t_s, or null (the estimates come in time order, one per sample; two
+  /// samples of one time are handed out in turn).
+  const ImuSample* at(double t_s) {
+    if (handed_out_) has_ = source_->next(sample_);
+    handed_out_ = false;
+    while (has_ && sample_.t_s < t_s) has_ = source_->next(sample_);
+    if (!has_ || sample_.t_s != t_s) return nullptr;
+    handed_out_ = true;
+    return &sample_;
+  }
+
+ private:
+  std::unique_ptr<SampleSource> source_;
+  ImuSample sample_;
+  bool has_ = false, handed_out_ = false;
+};
+
 // The smoother's estimates into the outputs, and what it ended with into the report.
 void smooth_into(ForwardBackwardSmoother& smoother, WriteBehindOutputs& outputs,
-                 ReplayReport& report, const ReplayProgress& progress,
+                 ReadingsAgain& readings, ReplayReport& report, const ReplayProgress& progress,
                  const std::function<void(const Estimate&)>& on_estimate) {
   Estimate last;
   bool any = false;
@@ -170,7 +194,7 @@ void smooth_into(ForwardBackwardSmoother& smoother, WriteBehindOutputs& outputs,
   if (progress) progress("smoothing", 0, total);
   smoother.run([&](const Estimate& e) {
     if (on_estimate) on_estimate(e);
-    outputs.consume(e, smoother.mode());
+    outputs.consume(e, smoother.mode(), readings.at(e.t_s));
     last = e;
     any = true;
     if (progress && ++handed_out % kReplayProgressEvery == 0)
@@ -236,7 +260,8 @@ ReplayReport run_replay(const ReplayOptions& asked, const ReplayProgress& progre
   {
     WriteBehindOutputs writing(outputs, options.pipelined);
     if (smoother) {
-      smooth_into(*smoother, writing, report, progress, options.on_estimate);
+      ReadingsAgain readings(outputs.wants_readings() ? open_samples(options) : nullptr);
+      smooth_into(*smoother, writing, readings, report, progress, options.on_estimate);
     } else {
       track_into(options, params, *reader, writing, outputs.wants_readings(), report, progress);
     }

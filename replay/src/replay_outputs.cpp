@@ -72,8 +72,8 @@ ReplayOutputs::ReplayOutputs(const ReplayOptions& options, ReplayReport& report,
   if (!options.output_path.empty() && options.format == OrientationFormat::mcap) {
     mcap_ = std::make_unique<bags::McapEstimateWriter>(
         OutputFile(options.output_path, OutputMode::replace), report.utc_start_ns.value_or(0),
-        options.offline ? bags::McapEstimateWriter::Readings::left_out
-                        : bags::McapEstimateWriter::Readings::written);
+        readings_can_be_read(options) ? bags::McapEstimateWriter::Readings::written
+                                      : bags::McapEstimateWriter::Readings::left_out);
   } else if (!options.output_path.empty()) {
     writer_ =
         std::make_unique<OrientationWriter>(options.output_path, options.format, options.euler);

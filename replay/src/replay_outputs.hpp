@@ -28,9 +28,12 @@ class ReplayOutputs {
   /// when the --rate grid outgrows the log.
   /// reading, when given (wants_readings()), is the sample e is of: written before it.
   void consume(const Estimate& e, TrackingMode mode, const ImuSample* reading = nullptr);
-  /// Whether an output records the input readings too (--format mcap, live): consume()'s caller
-  /// then hands them over.
-  bool wants_readings() const { return mcap_ != nullptr && !options_.offline; }
+  /// Whether an output records the input readings too (--format mcap; --offline too, unless the
+  /// log is standard input, which cannot be read again): consume()'s caller then hands them over.
+  bool wants_readings() const { return mcap_ != nullptr && readings_can_be_read(options_); }
+  static bool readings_can_be_read(const ReplayOptions& options) {
+    return !options.offline || options.log_path != "-";
+  }
 
   /// After the last estimate: query times past it are answered out of range, the outputs are
   /// completed (or abandoned when nothing was integrated), and the score goes into the report.

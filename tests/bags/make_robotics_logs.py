@@ -4,7 +4,18 @@ python3-rosbag and python3-sensor-msgs, not imutrack's code) and as ROS 2 MCAP f
 messages and MCAP records packed here by the specification, chunks compressed with
 python3-zstandard and python3-lz4).
 
-  make_robotics_logs.py SAMPLE_LOG ROWS OUT_DIR [--zero-stamps] [--orientation TRUTH_LOG]
+  make_robotics_logs.py SAMPLE_LOG ROWS OUT_DIR [--zero-stamps | --stamps-back-at K]
+                        [--orientation TRUTH_LOG]
+
+ROWS beyond the log's own repeat it, its times continued. --zero-stamps leaves the bags' header
+stamps zero; --stamps-back-at K sets them 1 s back from the K-th sample on (0-based), as a device
+clock stepped back would. The receive times are the true stamps 0.25 ms late either way, and the
+MCAP files keep the true stamps.
+
+The MCAP files log_C.mcap and log_C_nosummary.mcap (C: none, zstd, lz4) have every CRC (the data
+section's, each chunk's, the summary's) and no statistics; log_C_chunkcrc.mcap has what the mcap
+C++ writer (rosbag2's) writes by default: each chunk's CRC, none of the data section, and
+statistics in its summary.
 
 With --orientation, each Imu message carries the truth log's row of its time as its own
 orientation (a nan row as none, REP 145), and truth.csv is that truth on the CSV's times.
@@ -25,10 +36,13 @@ def read_samples(path, rows):
     with opener(path, "rt") as f:
         lines = [l for l in f if not l.startswith("#")]
     header = lines[0].strip().split(",")
-    out = []
-    for line in lines[1 : rows + 1]:
-        v = dict(zip(header, map(float, line.strip().split(","))))
-        out.append(v)
+    first = [dict(zip(header, map(float, l.strip().split(",")))) for l in lines[1 : rows + 1]]
+    # ROWS beyond the log's own repeat it, its times continued at its mean interval.
+    out, span = list(first), first[-1]["t_s"] - first[0]["t_s"]
+    step = span / (len(first) - 1) if len(first) > 1 else 0.0
+    while len(out) < rows:
+        shift = (len(out) // len(first)) * (span + step)
+        out.append(dict(first[len(out) % len(first)], t_s=first[len(out) % len(first)]["t_s"] + shift))
     return out
 
 
@@ -63,7 +77,7 @@ def write_truth(path, truth, ns):
             f.write(",".join([repr((t - ns[0]) / 1e9)] + [repr(v) for v in q]) + "\n")
 
 
-def write_bags(out_dir, samples, ns, zero_stamps, truth):
+def write_bags(out_dir, samples, ns, zero_stamps, back_at, truth):
     import rosbag
     import rospy
     from sensor_msgs.msg import Imu, MagneticField
@@ -71,7 +85,8 @@ def write_bags(out_dir, samples, ns, zero_stamps, truth):
     for compression in ("none", "bz2", "lz4"):
         with rosbag.Bag(f"{out_dir}/log_{compression}.bag", "w", compression=compression) as bag:
             for k, (s, t) in enumerate(zip(samples, ns)):
-                stamp = rospy.Time(0) if zero_stamps else rospy.Time(t // 10**9, t % 10**9)
+                shown = t - 10**9 if back_at is not None and k >= back_at else t
+                stamp = rospy.Time(0) if zero_stamps else rospy.Time(shown // 10**9, shown % 10**9)
                 received = rospy.Time((t + 250_000) // 10**9, (t + 250_000) % 10**9)
                 imu = Imu()
                 imu.header.stamp = stamp
@@ -167,7 +182,7 @@ def string(s):
     return struct.pack("<I", len(b)) + b
 
 
-def write_mcap(path, samples, ns, compression, summary, truth):
+def write_mcap(path, samples, ns, compression, summary, truth, chunk_crcs_only=False):
     magic = b"\x89MCAP0\r\n"
     schemas = [(1, "sensor_msgs/msg/Imu"), (2, "sensor_msgs/msg/MagneticField")]
     channels = [(1, 1, "/imu/data"), (2, 2, "/imu/mag")]
@@ -202,10 +217,16 @@ def write_mcap(path, samples, ns, compression, summary, truth):
                       string(compression) + struct.pack("<Q", len(packed)) + packed)
         chunk_indexes.append((start, end, offset, len(out) - offset, compression, len(packed),
                               len(inner)))
-    out += record(0x0F, struct.pack("<I", zlib.crc32(out)))
+    out += record(0x0F, struct.pack("<I", 0 if chunk_crcs_only else zlib.crc32(out)))
     summary_start = len(out) if summary else 0
     if summary:
         out += schema_records + channel_records
+        if chunk_crcs_only:  # statistics, with each channel's count
+            counts = struct.pack("<HQHQ", 1, len(samples), 2, len(samples))
+            out += record(0x0B, struct.pack("<QHIIIIQQ", 2 * len(samples), 2, 2, 0, 0,
+                                            len(chunk_indexes), ns[0] + 250_000,
+                                            ns[-1] + 250_000) +
+                          struct.pack("<I", len(counts)) + counts)
         for start, end, offset, length, comp, packed, inner in chunk_indexes:
             out += record(0x08, struct.pack("<QQQQ", start, end, offset, length) +
                           struct.pack("<I", 0) + struct.pack("<Q", 0) + string(comp) +
@@ -221,6 +242,9 @@ def write_mcap(path, samples, ns, compression, summary, truth):
 def main():
     log, rows, out_dir = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     zero_stamps = "--zero-stamps" in sys.argv
+    back_at = None
+    if "--stamps-back-at" in sys.argv:
+        back_at = int(sys.argv[sys.argv.index("--stamps-back-at") + 1])
     truth = None
     if "--orientation" in sys.argv:
         truth = read_truth(sys.argv[sys.argv.index("--orientation") + 1], rows)
@@ -229,11 +253,13 @@ def main():
     write_csv(f"{out_dir}/log.csv", samples, ns)
     if truth:
         write_truth(f"{out_dir}/truth.csv", truth, ns)
-    write_bags(out_dir, samples, ns, zero_stamps, truth)
+    write_bags(out_dir, samples, ns, zero_stamps, back_at, truth)
     for compression in ("", "zstd", "lz4"):
         for summary in (True, False):
             name = f"log_{compression or 'none'}{'' if summary else '_nosummary'}.mcap"
             write_mcap(f"{out_dir}/{name}", samples, ns, compression, summary, truth)
+        write_mcap(f"{out_dir}/log_{compression or 'none'}_chunkcrc.mcap", samples, ns,
+                   compression, True, truth, chunk_crcs_only=True)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 // libFuzzer target for the robotics-log readers: any bytes as an MCAP file or a ROS 1 bag (the
 // fuzzer's input behind either format's magic), counted whole by read_log_contents (every
-// record, chunk and Imu/MagneticField message) or refused with its IoError. The error must be
-// one line naming the file; nothing may read out of bounds.
+// record, chunk and Imu/MagneticField message), then read as samples by open_topic_samples
+// (through the file's index, when read_log_index finds one), or refused with an IoError or an
+// OptionError. The error must be one line naming the file; nothing may read out of bounds.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -9,8 +10,11 @@
 #include <cstdlib>
 #include <string>
 
+#include "imutrack/bags/log_index.hpp"
+#include "imutrack/bags/topic_sample_source.hpp"
 #include "imutrack/bags/topic_statistics.hpp"
 #include "imutrack/logs/io_error.hpp"
+#include "imutrack/logs/option_error.hpp"
 
 namespace {
 
@@ -29,6 +33,17 @@ void read_as(const std::string& magic, const std::uint8_t* data, std::size_t siz
   } catch (const imutrack::IoError& e) {
     const std::string message = e.what();
     if (message.rfind(path, 0) != 0 || message.find('\n') != std::string::npos) std::abort();
+  }
+  try {
+    (void)imutrack::bags::read_log_index(path);
+    const auto samples = imutrack::bags::open_topic_samples(path, {});
+    for (imutrack::ImuSample s; samples->next(s);) {
+    }
+  } catch (const imutrack::IoError& e) {
+    const std::string message = e.what();
+    if (message.rfind(path, 0) != 0 || message.find('\n') != std::string::npos) std::abort();
+  } catch (const imutrack::OptionError& e) {
+    if (std::string(e.what()).find('\n') != std::string::npos) std::abort();
   }
   close(fd);
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -18,10 +19,25 @@ class BadChunk : public std::runtime_error {
 /// "" or "none" (stored), "zstd", "lz4", "bz2".
 bool known_compression(std::string_view name);
 
+/// What decompress_chunk keeps from one chunk to the next: the output buffer's capacity and the
+/// codecs' contexts, each made on first use (a zstd context is about 160 KB to set up, and an
+/// lz4 one allocates its block buffers once).
+class ChunkScratch {
+ public:
+  ChunkScratch();
+  ~ChunkScratch();
+  ChunkScratch(const ChunkScratch&) = delete;
+  ChunkScratch& operator=(const ChunkScratch&) = delete;
+
+  std::string bytes;
+  struct Contexts;
+  std::unique_ptr<Contexts> contexts;
+};
+
 /// compressed, decompressed by the named method, which must come to exactly uncompressed_size
-/// bytes (both formats record it): a view of scratch, whose capacity is reused from call to call,
-/// or of compressed itself when the chunk is stored. Throws BadChunk.
+/// bytes (both formats record it): a view of scratch.bytes, or of compressed itself when the
+/// chunk is stored. Throws BadChunk.
 std::string_view decompress_chunk(std::string_view compression, std::string_view compressed,
-                                  std::uint64_t uncompressed_size, std::string& scratch);
+                                  std::uint64_t uncompressed_size, ChunkScratch& scratch);
 
 }  // namespace imutrack::bags

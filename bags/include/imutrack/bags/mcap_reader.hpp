@@ -1,14 +1,16 @@
 // Reads an MCAP file from its start to its end, as a stream: every record in file order, with
 // each chunk's records in its place (the Chunk record itself is not handed out). It needs no
 // summary or index, so a file whose writer never wrote them reads as well. Checks what the spec
-// lets a reader check: the magic at both ends, each chunk's uncompressed CRC, the data section's
-// CRC and the summary's, whenever the writer filled them in (a zero CRC is "not computed").
+// lets a reader check: the magic at both ends, the data section's CRC (computed as the records
+// pass, checked at the DataEnd) or, in a file without one, each chunk's uncompressed CRC, and
+// the summary's CRC, whenever the writer filled them in (a zero CRC is "not computed").
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "imutrack/bags/chunk_decompression.hpp"
 #include "imutrack/bags/mcap_records.hpp"
 
 namespace imutrack::bags {
@@ -44,6 +46,8 @@ class McapReader {
   bool next_in_chunk(Item& item);
   void open_chunk(const mcap::Chunk& chunk);
   void check_crcs(const Item& item);
+  /// The data section's CRC, continued up to byte to (when the file has one to check).
+  void extend_data_crc(std::uint64_t to);
   void check_end();
   bool has_data_section_crc() const;
   [[noreturn]] void fail(std::uint64_t offset, const char* record, const std::string& what) const;
@@ -53,8 +57,10 @@ class McapReader {
   std::string_view bytes_;  // the whole file
   bool check_crcs_ = true;
   bool data_crc_at_end_ = false;  // the DataEnd has a CRC, which the reader will check
-  std::uint64_t at_ = 0;          // the next record's offset in the file
-  std::string scratch_;           // a compressed chunk's records
+  std::uint32_t data_crc_ = 0;    // of the bytes before data_crc_upto_
+  std::uint64_t data_crc_upto_ = 0;
+  std::uint64_t at_ = 0;  // the next record's offset in the file
+  ChunkScratch scratch_;  // a compressed chunk's records
   std::string_view chunk_records_;
   std::uint64_t chunk_offset_ = 0, chunk_at_ = 0;
   bool in_chunk_ = false, done_ = false;

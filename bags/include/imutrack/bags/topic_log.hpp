@@ -21,6 +21,9 @@ struct TopicInfo {
   std::string encoding_name;  ///< as the file says: "ros1", "cdr", "json", ...
 };
 
+/// A topic as a file names it, its encoding told by the encoding's name.
+TopicInfo topic_info(std::string_view name, std::string_view type, std::string_view encoding_name);
+
 struct TopicMessage {
   std::uint32_t topic = 0;            ///< index into TopicLog::topics()
   std::uint64_t receive_time_ns = 0;  ///< the recorder's time: bag record time, MCAP log_time

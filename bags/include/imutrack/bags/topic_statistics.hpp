@@ -1,5 +1,6 @@
 // What a bag or MCAP file holds, topic by topic: one pass over every message. `imutrack topics`
-// prints it; the sample source reads it to find its topics and to know which clock to trust.
+// prints it; the sample source takes its topics from it when the file has no index
+// (log_index.hpp).
 #pragma once
 
 #include <cstdint>
@@ -28,10 +29,15 @@ struct TopicStatistics {
   double rate_hz() const;
 };
 
+/// A topic with nothing counted yet, of the kind its type and encoding make it.
+TopicStatistics uncounted_topic(TopicInfo info);
+
 struct LogContents {
   std::string path;
   LogFormat format = LogFormat::csv;
   std::vector<TopicStatistics> topics;  ///< in the order the file first names them
+  /// false: the counts are not known (an MCAP summary without statistics, read_log_index)
+  bool counted = true;
 };
 
 /// Every message of the file, counted. Throws IoError as the readers do, and for an Imu or
