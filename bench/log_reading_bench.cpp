@@ -1,7 +1,8 @@
 // What reading a log costs per sample, by format: every sample of each LOG taken from
 // bags::open_log_samples (the reader replay, calibrate and allan use), nothing done with them.
 // Prints, for each log, the samples and the best of RUNS whole reads in ns a sample, opening
-// included. bench/robotics_log_speed writes one log in every format and runs this on them.
+// included. tests/bags/make_robotics_logs.py writes one log in every format
+// (docs/robotics-logs.md says how, and what it measured).
 //   taskset -c 1 build/bench/log_reading_bench RUNS LOG...
 #include <algorithm>
 #include <chrono>

@@ -38,6 +38,7 @@ target_link_libraries(tracker_tests PRIVATE imutrack::replay)
 imutrack_test_binary(bags unit
   mcap_conformance_test.cpp
   mcap_writer_test.cpp
+  mcap_reader_chunks_test.cpp
   topic_clock_test.cpp
   log_index_test.cpp
   imu_messages_test.cpp)

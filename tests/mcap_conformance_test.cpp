@@ -167,11 +167,13 @@ std::string broken_copy(testing::TempDir& dir, const std::string& name, std::siz
   return dir.write("broken.mcap", bytes.substr(0, keep));
 }
 
+// The error reading the file, or what cut_short() says of it, or "no error".
 std::string error_reading(const std::string& path) {
   try {
     McapReader reader(path);
     for (McapReader::Item item; reader.next(item);) {
     }
+    if (!reader.cut_short().empty()) return "cut short: " + reader.cut_short();
   } catch (const IoError& e) {
     return e.what();
   }
@@ -200,12 +202,23 @@ TEST(McapConformance, ABadCrcACutFileAndAWrongMagicNameTheFileAndTheOffset) {
                                           ": byte 28 (Chunk): its records' CRC is 3660125308, "
                                           "the chunk says 3631196709");
   }
-  // Cut in the middle of the summary.
+  // Cut in the middle of the summary, as a writer cut off leaves it: read up to there. A file
+  // with its footer whose record runs past the end is cut, not cut off: an error.
   {
     const std::string path = broken_copy(dir, chunked, 0, 0, 300);
-    EXPECT_EQ(error_reading(path), path +
-                                       ": byte 276 (Channel): the file is cut short: 41 "
-                                       "bytes needed, 15 left");
+    EXPECT_EQ(error_reading(path), "cut short: " + path +
+                                       ": byte 276 (Channel): the file ends in this record, "
+                                       "before the footer its writer writes last, as where the "
+                                       "writer was cut off: read up to it");
+    const std::string at_a_record = broken_copy(dir, chunked, 0, 0, 276);
+    EXPECT_EQ(error_reading(at_a_record),
+              "cut short: " + at_a_record +
+                  ": byte 276: the file ends here, before the footer its writer writes last, as "
+                  "where the writer was cut off: read up to there");
+    const std::string overrun = broken_copy(dir, chunked, 28 + 6, 1);  // the Chunk's length
+    EXPECT_NE(error_reading(overrun).find(overrun + ": byte 28 (Chunk): the file is cut short: "),
+              std::string::npos)
+        << error_reading(overrun);
   }
   // The data section's CRC of an unchunked file.
   {

@@ -293,6 +293,30 @@ TEST_F(RoboticsLogs, ACutFileNamesTheRecordsOffsetAndLeavesTheOutputAsItWas) {
   EXPECT_EQ(contents(out), "an earlier output\n");
 }
 
+// A bag its recorder never closed (index_pos 0), cut off in a chunk: its samples up to that
+// chunk are read, with a warning, and their estimates are those of the whole bag's first ones.
+TEST_F(RoboticsLogs, ABagCutOffBeforeItWasClosedIsReadUpToItsLastWholeRecord) {
+  std::string bag = contents(file("log_lz4.bag"));
+  const std::size_t field = bag.find("index_pos=");
+  ASSERT_NE(field, std::string::npos);
+  std::fill_n(bag.begin() + static_cast<std::ptrdiff_t>(field + 10), 8, '\0');
+  const std::string cut = dir_->write("cut_off.bag", bag.substr(0, bag.size() / 2));
+  const auto r = run_imutrack("replay " + cut + " -o " + file("cut_off.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + cut + ": byte "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": the bag ends in the middle of this record, and its recorder never "
+                       "closed it (no index), as where the recorder was cut off: read up to "
+                       "there\n"),
+            std::string::npos)
+      << r.err;
+  ASSERT_EQ(run_imutrack("replay " + file("log_lz4.bag") + " -o " + file("whole.csv")).exit_code,
+            0);
+  const std::string part = contents(file("cut_off.csv")), whole = contents(file("whole.csv"));
+  EXPECT_GT(std::count(part.begin(), part.end(), '\n'), 100);
+  EXPECT_LT(part.size(), whole.size());
+  EXPECT_EQ(whole.substr(0, part.size()), part);
+}
+
 // Read in one pass (its summary gives the topics), a file's CRCs are checked as its samples are
 // read: a changed byte in a stored chunk is caught at the DataEnd, after every sample was taken,
 // and the output that was there stays as it was.

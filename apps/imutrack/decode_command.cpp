@@ -51,6 +51,7 @@ int export_topics(const DecodeArguments& a) {
   std::fprintf(stderr, "decoded %llu samples from %s: %s; %s\n",
                static_cast<unsigned long long>(written), a.options.log_path.c_str(),
                samples->columns_note().c_str(), samples->time_note().c_str());
+  cli::warn(samples->cut_last_row());
   return written > 0 ? 0 : 1;
 }
 

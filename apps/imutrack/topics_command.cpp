@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_values.hpp"
 #include "imutrack/bags/topic_statistics.hpp"
 #include "imutrack/logs/io_error.hpp"
 
@@ -41,6 +42,7 @@ std::function<int()> add_topics_command(CLI::App& app) {
                   t.info.encoding_name.c_str(), static_cast<unsigned long long>(t.count),
                   t.rate_hz(), remark(t).c_str());
     }
+    cli::warn(contents.cut_short);
     return 0;
   };
 }

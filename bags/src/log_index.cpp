@@ -69,7 +69,9 @@ std::optional<LogContents> mcap_summary(const std::string& path, std::string_vie
     if (const auto* s = std::get_if<mcap::Statistics>(&record)) statistics = *s;
   }
   if (channels.empty()) return std::nullopt;  // a summary of chunk indexes alone
-  LogContents contents{path, LogFormat::mcap, {}};
+  LogContents contents;
+  contents.path = path;
+  contents.format = LogFormat::mcap;
   // An empty map of channel counts is "not available" (the spec), unless there is no message.
   contents.counted =
       statistics && (!statistics->channel_message_counts.empty() || statistics->message_count == 0);
@@ -97,7 +99,9 @@ std::optional<LogContents> bag_index(const std::string& path, std::string_view b
   const auto connections = number_field<std::uint32_t>(header.header, "conn_count");
   const auto chunks = number_field<std::uint32_t>(header.header, "chunk_count");
   if (at == 0 || at >= bytes.size()) return std::nullopt;  // a bag never closed
-  LogContents contents{path, LogFormat::ros1_bag, {}};
+  LogContents contents;
+  contents.path = path;
+  contents.format = LogFormat::ros1_bag;
   IndexedTopics topics(contents);
   std::map<std::uint32_t, std::size_t> topic_of_connection;
   for (std::uint32_t i = 0; i < connections; ++i) {

@@ -34,6 +34,7 @@ SampleLog load_log_samples(const std::string& path, const LogReading& reading) {
   SampleLog log;
   for (ImuSample s; source->next(s);) log.samples.push_back(s);
   log.columns_note = source->columns_note() + "; " + source->time_note();
+  log.cut_last_row = source->cut_last_row();
   log.has_accel = !log.samples.empty() && log.samples.front().accel_m_s2.has_value();
   log.has_mag = source->topics().mag.has_value();
   return log;

@@ -10,6 +10,11 @@
 
 namespace imutrack::bags {
 
+namespace {
+// A Footer record: its prefix, then summary_start, summary_offset_start (u64) and summary_crc.
+constexpr std::size_t kFooterRecordBytes = mcap::kRecordPrefixBytes + 20;
+}  // namespace
+
 McapReader::McapReader(const std::string& path, Crcs crcs)
     : path_(path),
       file_(std::make_unique<MappedFile>(path)),
@@ -19,6 +24,10 @@ McapReader::McapReader(const std::string& path, Crcs crcs)
     throw IoError::in_file(path_, "not an MCAP file (it does not start with MCAP's magic bytes)");
   }
   at_ = mcap::kMagic.size();
+  has_footer_ = bytes_.size() >= 2 * mcap::kMagic.size() + kFooterRecordBytes &&
+                bytes_.ends_with(mcap::kMagic) &&
+                bytes_[bytes_.size() - mcap::kMagic.size() - kFooterRecordBytes] ==
+                    static_cast<char>(mcap::Opcode::footer);
   data_crc_at_end_ = check_crcs_ && has_data_section_crc();
 }
 
@@ -26,11 +35,12 @@ McapReader::McapReader(const std::string& path, Crcs crcs)
 // DataEnd sit at offsets the footer gives, so this costs two reads of a few bytes. A file cut
 // short has neither, and says no.
 bool McapReader::has_data_section_crc() const {
-  constexpr std::size_t kFooterRecord = mcap::kRecordPrefixBytes + 20,
-                        kDataEndRecord = mcap::kRecordPrefixBytes + 4;
-  if (bytes_.size() < 2 * mcap::kMagic.size() + kFooterRecord + kDataEndRecord) return false;
-  const std::size_t footer = bytes_.size() - mcap::kMagic.size() - kFooterRecord;
-  if (bytes_[footer] != static_cast<char>(mcap::Opcode::footer)) return false;
+  constexpr std::size_t kDataEndRecord = mcap::kRecordPrefixBytes + 4;
+  if (!has_footer_ ||
+      bytes_.size() < 2 * mcap::kMagic.size() + kFooterRecordBytes + kDataEndRecord) {
+    return false;
+  }
+  const std::size_t footer = bytes_.size() - mcap::kMagic.size() - kFooterRecordBytes;
   std::uint64_t summary_start;
   std::memcpy(&summary_start, bytes_.data() + footer + mcap::kRecordPrefixBytes,
               sizeof summary_start);
@@ -49,23 +59,40 @@ void McapReader::fail(std::uint64_t offset, const char* record, const std::strin
   throw IoError::in_file(path_, "byte " + std::to_string(offset) + " (" + record + "): " + what);
 }
 
+bool McapReader::end_cut_short(std::uint64_t offset, const char* record, const std::string& what) {
+  if (has_footer_) fail(offset, record, what);
+  done_ = true;
+  const std::string at = path_ + ": byte " + std::to_string(offset);
+  constexpr const char* kCutOff = ", as where the writer was cut off: ";
+  if (std::strcmp(record, "closing magic") == 0) {
+    cut_short_ = at + " (closing magic): the file ends in it" + kCutOff + "every record was read";
+  } else if (offset == bytes_.size()) {
+    cut_short_ = at + ": the file ends here, before the footer its writer writes last" + kCutOff +
+                 "read up to there";
+  } else {
+    cut_short_ = at + " (" + record + "): the file ends in this record, before the footer its " +
+                 "writer writes last" + kCutOff + "read up to it";
+  }
+  return false;
+}
+
 bool McapReader::next(Item& item) {
   if (in_chunk_ && next_in_chunk(item)) return true;
   if (done_) return false;
   const std::uint64_t offset = at_;
   const std::uint64_t left = bytes_.size() - offset;
   if (left < mcap::kRecordPrefixBytes) {
-    fail(offset, "record",
-         "the file is cut short: " + std::to_string(mcap::kRecordPrefixBytes) + " bytes needed, " +
-             std::to_string(left) + " left");
+    return end_cut_short(offset, "record",
+                         "the file is cut short: " + std::to_string(mcap::kRecordPrefixBytes) +
+                             " bytes needed, " + std::to_string(left) + " left");
   }
   const auto opcode = static_cast<std::uint8_t>(bytes_[offset]);
   std::uint64_t length;
   std::memcpy(&length, bytes_.data() + offset + 1, sizeof length);
   if (length > left - mcap::kRecordPrefixBytes) {
-    fail(offset, mcap::opcode_name(opcode),
-         "the file is cut short: " + std::to_string(length) + " bytes needed, " +
-             std::to_string(left - mcap::kRecordPrefixBytes) + " left");
+    return end_cut_short(offset, mcap::opcode_name(opcode),
+                         "the file is cut short: " + std::to_string(length) + " bytes needed, " +
+                             std::to_string(left - mcap::kRecordPrefixBytes) + " left");
   }
   const std::string_view body = bytes_.substr(offset + mcap::kRecordPrefixBytes, length);
   extend_data_crc(offset);
@@ -184,6 +211,10 @@ void McapReader::check_crcs(const Item& item) {
 void McapReader::check_end() {
   const std::string_view rest = bytes_.substr(at_);
   if (!rest.starts_with(mcap::kMagic)) {
+    if (rest.size() < mcap::kMagic.size() && mcap::kMagic.starts_with(rest)) {
+      end_cut_short(at_, "closing magic", "the file is cut short");
+      return;
+    }
     fail(at_, "closing magic",
          rest.size() < mcap::kMagic.size() ? "the file is cut short" : "not MCAP's magic bytes");
   }

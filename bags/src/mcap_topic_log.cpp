@@ -28,6 +28,7 @@ bool McapTopicLog::next(TopicMessage& message) {
       topic_of_channel_[c->id] = topic_index(c->topic, type, c->message_encoding);
     }
   }
+  set_cut_short(reader_.cut_short());
   return false;
 }
 

@@ -16,6 +16,14 @@ Ros1BagTopicLog::Ros1BagTopicLog(const std::string& path)
                            "\"#ROSBAG V2.0\")");
   }
   at_ = kRos1BagVersionLine.size();
+  try {
+    std::uint64_t at = at_;
+    const BagRecord header = bag_record_at(bytes_, at);
+    closed_ = number_field<std::uint8_t>(header.header, "op") ==
+                  static_cast<std::uint8_t>(BagOp::bag_header) &&
+              number_field<std::uint64_t>(header.header, "index_pos") != 0;
+  } catch (const CutRecord&) {  // next() reports it
+  }
 }
 
 Ros1BagTopicLog::~Ros1BagTopicLog() = default;
@@ -54,13 +62,25 @@ bool Ros1BagTopicLog::next(TopicMessage& message) {
 }
 
 bool Ros1BagTopicLog::next_top_level(BagRecord& record) {
-  if (at_ == bytes_.size()) return false;
+  if (at_ == bytes_.size()) {
+    if (!closed_) say_cut_short("the bag ends here");
+    return false;
+  }
   try {
     record = bag_record_at(bytes_, at_);
   } catch (const CutRecord&) {
-    fail(at_, "the file is cut short in the middle of a record");
+    if (closed_) fail(at_, "the file is cut short in the middle of a record");
+    say_cut_short("the bag ends in the middle of this record");
+    return false;
   }
   return true;
+}
+
+void Ros1BagTopicLog::say_cut_short(const char* where) {
+  set_cut_short(path() + ": byte " + std::to_string(at_) + ": " + where +
+                ", and its recorder never closed it (no index), as where the recorder was cut "
+                "off: read up to there");
+  at_ = bytes_.size();
 }
 
 bool Ros1BagTopicLog::next_in_chunk(BagRecord& record) {

@@ -65,7 +65,9 @@ double TopicStatistics::rate_hz() const {
 }
 
 LogContents read_log_contents(const std::string& path) {
-  LogContents contents{path, sniff_log_format(path), {}};
+  LogContents contents;
+  contents.path = path;
+  contents.format = sniff_log_format(path);
   const auto log = open_topic_log(path);
   TopicMessage m;
   while (log->next(m)) {
@@ -77,6 +79,7 @@ LogContents read_log_contents(const std::string& path) {
       count_stamp(topic, stamp_of(*log, m, topic), topic.count);
   }
   add_new_topics(*log, contents);  // named, but with no message (a connection record alone)
+  contents.cut_short = log->cut_short();
   return contents;
 }
 

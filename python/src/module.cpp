@@ -412,17 +412,24 @@ void bind_logs_and_calibration(py::module_& m) {
       [](const std::string& path, const std::string& columns, const std::string& topic,
          const std::string& mag_topic) {
         const std::optional<ColumnLayout> layout = columns_layout(columns);
-        return arrays_from_samples(with_keywords([&] {
-                                     return bags::load_log_samples(
-                                         path, {layout ? &*layout : nullptr,
-                                                TimeColumnOrder::Rule::strictly_increasing,
-                                                {topic, mag_topic}});
-                                   }).samples);
+        const SampleLog log = with_keywords([&] {
+          return bags::load_log_samples(path, {layout ? &*layout : nullptr,
+                                               TimeColumnOrder::Rule::strictly_increasing,
+                                               {topic, mag_topic}});
+        });
+        // The command line's warning of a cut last row, or of a file cut off, as Python's.
+        if (!log.cut_last_row.empty() &&
+            PyErr_WarnEx(PyExc_UserWarning, log.cut_last_row.c_str(), 1) != 0) {
+          throw py::error_already_set();
+        }
+        return arrays_from_samples(log.samples);
       },
       py::arg("path"), py::arg("columns") = "", py::arg("topic") = "", py::arg("mag_topic") = "",
       "A sample log (plain or .gz), ROS 1 bag or MCAP file as arrays: t, gyro[, accel][, mag]; "
       "columns as `--columns` for a CSV in another program's layout (t:ms,gx:dps,...), else read "
-      "by name; topic and mag_topic as `--topic` and `--mag-topic` for a bag or MCAP file");
+      "by name; topic and mag_topic as `--topic` and `--mag-topic` for a bag or MCAP file. A "
+      "last row cut short, or a bag or MCAP file cut off before its writer closed it, is read up "
+      "to there with a UserWarning that says where");
   m.def(
       "write_sample_log",
       [](const std::string& path, const Array& t, const Array& gyro,

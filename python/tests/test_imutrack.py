@@ -390,3 +390,19 @@ def test_a_bag_and_an_mcap_file_read_as_the_same_samples_as_their_csv(tmp_path):
         assert scored["samples"] == 500
     with pytest.raises(ValueError, match="topic: no topic /nope"):
         imutrack.read_sample_log(str(tmp_path / "log_lz4.bag"), topic="/nope")
+
+    # Cut off before its footer, as a recorder killed leaves it: its whole chunks (of 1000
+    # samples), and a warning.
+    longer = tmp_path / "longer"
+    longer.mkdir()
+    subprocess.run(["/usr/bin/python3", str(SOURCE / "tests/bags/make_robotics_logs.py"),
+                    str(BROAD / "07_undisturbed_fast_rotation_B.csv.gz"), "2500", str(longer)],
+                   check=True)
+    whole = (longer / "log_none.mcap").read_bytes()
+    (longer / "cut_off.mcap").write_bytes(whole[:len(whole) // 2])
+    with pytest.warns(UserWarning, match=r"cut_off.mcap: byte \d+ \(Chunk\): the file ends in "
+                                         r"this record, before the footer"):
+        cut = imutrack.read_sample_log(str(longer / "cut_off.mcap"))
+    assert len(cut["t"]) == 1000
+    np.testing.assert_array_equal(
+        cut["gyro"], imutrack.read_sample_log(str(longer / "log.csv"))["gyro"][:1000])

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace imutrack::bags {
@@ -40,6 +41,10 @@ class TopicLog {
 
   const std::vector<TopicInfo>& topics() const { return topics_; }
   const std::string& path() const { return path_; }
+  /// After next() returned false: "file: byte N: ..." where a file its writer never closed (an
+  /// MCAP file without its footer, a bag without its index) ends; every message before it was
+  /// read. Empty for a file its writer closed.
+  const std::string& cut_short() const { return cut_short_; }
   /// "file: byte N": where a message is, for a diagnostic about its contents.
   std::string where(const TopicMessage& message) const;
 
@@ -49,9 +54,11 @@ class TopicLog {
   /// connection, and give one topic several).
   std::uint32_t topic_index(std::string_view name, std::string_view type,
                             std::string_view encoding_name);
+  void set_cut_short(std::string diagnostic) { cut_short_ = std::move(diagnostic); }
 
  private:
   std::string path_;
+  std::string cut_short_;
   std::vector<TopicInfo> topics_;
 };
 

@@ -49,6 +49,8 @@ class TopicSampleSource final : public SampleSource {
   bool next(ImuSample& sample) override;
   std::string columns_note() const override;
   std::string time_note() const override;
+  /// Where a file its writer never closed ends (TopicLog::cut_short), once read to the end.
+  std::string cut_last_row() const override { return log_->cut_short(); }
   std::optional<std::int64_t> utc_start_ns() const override { return origin_ns_; }
 
   const ChosenTopics& topics() const { return topics_; }

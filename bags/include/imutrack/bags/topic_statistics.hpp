@@ -38,6 +38,7 @@ struct LogContents {
   std::vector<TopicStatistics> topics;  ///< in the order the file first names them
   /// false: the counts are not known (an MCAP summary without statistics, read_log_index)
   bool counted = true;
+  std::string cut_short;  ///< where a file its writer never closed ends (TopicLog::cut_short)
 };
 
 /// Every message of the file, counted. Throws IoError as the readers do, and for an Imu or
