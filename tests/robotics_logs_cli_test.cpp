@@ -315,6 +315,15 @@ TEST_F(RoboticsLogs, ABagCutOffBeforeItWasClosedIsReadUpToItsLastWholeRecord) {
   EXPECT_GT(std::count(part.begin(), part.end(), '\n'), 100);
   EXPECT_LT(part.size(), whole.size());
   EXPECT_EQ(whole.substr(0, part.size()), part);
+  // Every command that reads it says so, and goes on.
+  const std::string warning = "warning: " + cut + ": byte ";
+  for (const std::string& command :
+       {"topics " + cut, "decode " + cut + " -o " + file("cut_off_samples.csv"),
+        "calibrate bias " + cut + " --force", "allan " + cut}) {
+    const auto other = run_imutrack(command);
+    EXPECT_EQ(other.exit_code, 0) << command << ": " << other.err;
+    EXPECT_NE(other.err.find(warning), std::string::npos) << command << ": " << other.err;
+  }
 }
 
 // Read in one pass (its summary gives the topics), a file's CRCs are checked as its samples are
