@@ -97,4 +97,24 @@ inline BagRecord bag_record_at(std::string_view bytes, std::uint64_t& at) {
   return record;
 }
 
+/// The bag header's fields: where the index section starts (0: the recorder never closed the
+/// bag) and how many connection and chunk info records it holds.
+struct BagHeader {
+  std::uint64_t index_pos = 0;
+  std::uint32_t conn_count = 0, chunk_count = 0;
+};
+
+/// The bag header, the record at byte at (after the version line); nullopt when that record is
+/// of another kind. Throws CutRecord.
+inline std::optional<BagHeader> bag_header_at(std::string_view bytes, std::uint64_t at) {
+  const BagRecord record = bag_record_at(bytes, at);
+  if (number_field<std::uint8_t>(record.header, "op") !=
+      static_cast<std::uint8_t>(BagOp::bag_header)) {
+    return std::nullopt;
+  }
+  return BagHeader{number_field<std::uint64_t>(record.header, "index_pos"),
+                   number_field<std::uint32_t>(record.header, "conn_count"),
+                   number_field<std::uint32_t>(record.header, "chunk_count")};
+}
+
 }  // namespace imutrack::bags

@@ -35,24 +35,20 @@ class IndexedTopics {
 
 // The summary section's records, from its start to its offsets (or the footer).
 std::optional<LogContents> mcap_summary(const std::string& path, std::string_view bytes) {
-  constexpr std::size_t kFooterBody = 20, kFooterCrcBytes = mcap::kRecordPrefixBytes + 16;
+  const std::optional<std::uint64_t> footer_offset = mcap::footer_offset(bytes);
+  if (!footer_offset) return std::nullopt;
+  const std::uint64_t footer_at = *footer_offset;
   const std::size_t magic = mcap::kMagic.size();
-  if (bytes.size() < 2 * magic + mcap::kRecordPrefixBytes + kFooterBody) return std::nullopt;
-  const std::size_t footer_at = bytes.size() - magic - mcap::kRecordPrefixBytes - kFooterBody;
-  if (!bytes.ends_with(mcap::kMagic) ||
-      bytes[footer_at] != static_cast<char>(mcap::Opcode::footer)) {
-    return std::nullopt;
-  }
   const auto footer = std::get<mcap::Footer>(
       mcap::parse_record(static_cast<std::uint8_t>(mcap::Opcode::footer),
-                         bytes.substr(footer_at + mcap::kRecordPrefixBytes, kFooterBody)));
+                         bytes.substr(footer_at + mcap::kRecordPrefixBytes,
+                                      mcap::kFooterRecordBytes - mcap::kRecordPrefixBytes)));
   const std::uint64_t from = footer.summary_start, to = footer.summary_offset_start != 0
                                                             ? footer.summary_offset_start
                                                             : footer_at;
   if (from < magic || from > to || to > footer_at) return std::nullopt;
   // A summary that is not what its writer wrote is not trusted; the streamed pass says why.
-  if (footer.summary_crc != 0 &&
-      crc32_of(bytes.substr(from, footer_at + kFooterCrcBytes - from)) != footer.summary_crc) {
+  if (footer.summary_crc != 0 && summary_crc_of(bytes, from, footer_at) != footer.summary_crc) {
     return std::nullopt;
   }
   std::map<std::uint16_t, std::string_view> schema_names;
@@ -90,28 +86,23 @@ std::optional<LogContents> mcap_summary(const std::string& path, std::string_vie
 // The index section at the bag header's index_pos: its connection records, then its chunk
 // info records.
 std::optional<LogContents> bag_index(const std::string& path, std::string_view bytes) {
-  std::uint64_t at = kRos1BagVersionLine.size();
-  const BagRecord header = bag_record_at(bytes, at);
-  if (number_field<std::uint8_t>(header.header, "op") !=
-      static_cast<std::uint8_t>(BagOp::bag_header))
-    return std::nullopt;
-  at = number_field<std::uint64_t>(header.header, "index_pos");
-  const auto connections = number_field<std::uint32_t>(header.header, "conn_count");
-  const auto chunks = number_field<std::uint32_t>(header.header, "chunk_count");
-  if (at == 0 || at >= bytes.size()) return std::nullopt;  // a bag never closed
+  const std::optional<BagHeader> header = bag_header_at(bytes, kRos1BagVersionLine.size());
+  if (!header) return std::nullopt;
+  std::uint64_t at = header->index_pos;
+  if (at == 0 || at >= bytes.size()) return std::nullopt;  // a bag never closed, or cut short
   LogContents contents;
   contents.path = path;
   contents.format = LogFormat::ros1_bag;
   IndexedTopics topics(contents);
   std::map<std::uint32_t, std::size_t> topic_of_connection;
-  for (std::uint32_t i = 0; i < connections; ++i) {
+  for (std::uint32_t i = 0; i < header->conn_count; ++i) {
     const BagRecord r = bag_record_at(bytes, at);
     if (number_field<std::uint8_t>(r.header, "op") != static_cast<std::uint8_t>(BagOp::connection))
       return std::nullopt;
     topic_of_connection[number_field<std::uint32_t>(r.header, "conn")] =
         topics.add(required(r.header, "topic"), required(r.data, "type"), "ros1");
   }
-  for (std::uint32_t i = 0; i < chunks; ++i) {
+  for (std::uint32_t i = 0; i < header->chunk_count; ++i) {
     const BagRecord r = bag_record_at(bytes, at);
     if (number_field<std::uint8_t>(r.header, "op") != static_cast<std::uint8_t>(BagOp::chunk_info))
       return std::nullopt;

@@ -9,11 +9,22 @@
 #include <cstdint>
 #include <string_view>
 
+#include "imutrack/bags/mcap_records.hpp"
+
 namespace imutrack::bags {
 
 /// The CRC-32 of bytes after the bytes crc was computed over (0: none before).
 inline std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc = 0) {
   return libdeflate_crc32(crc, bytes.data(), bytes.size());
+}
+
+/// What a Footer at footer_at holds as the summary's CRC: that of the bytes from from (the
+/// summary's start, or the footer's in a file without one) to its summary_offset_start field,
+/// inclusive. from <= footer_at.
+inline std::uint32_t summary_crc_of(std::string_view file, std::uint64_t from,
+                                    std::uint64_t footer_at) {
+  constexpr std::uint64_t kFooterBytesCovered = mcap::kRecordPrefixBytes + 16;
+  return crc32_of(file.substr(from, footer_at + kFooterBytesCovered - from));
 }
 
 }  // namespace imutrack::bags

@@ -10,11 +10,6 @@
 
 namespace imutrack::bags {
 
-namespace {
-// A Footer record: its prefix, then summary_start, summary_offset_start (u64) and summary_crc.
-constexpr std::size_t kFooterRecordBytes = mcap::kRecordPrefixBytes + 20;
-}  // namespace
-
 McapReader::McapReader(const std::string& path, Crcs crcs)
     : path_(path),
       file_(std::make_unique<MappedFile>(path)),
@@ -24,10 +19,7 @@ McapReader::McapReader(const std::string& path, Crcs crcs)
     throw IoError::in_file(path_, "not an MCAP file (it does not start with MCAP's magic bytes)");
   }
   at_ = mcap::kMagic.size();
-  has_footer_ = bytes_.size() >= 2 * mcap::kMagic.size() + kFooterRecordBytes &&
-                bytes_.ends_with(mcap::kMagic) &&
-                bytes_[bytes_.size() - mcap::kMagic.size() - kFooterRecordBytes] ==
-                    static_cast<char>(mcap::Opcode::footer);
+  has_footer_ = mcap::footer_offset(bytes_).has_value();
   data_crc_at_end_ = check_crcs_ && has_data_section_crc();
 }
 
@@ -36,11 +28,9 @@ McapReader::McapReader(const std::string& path, Crcs crcs)
 // short has neither, and says no.
 bool McapReader::has_data_section_crc() const {
   constexpr std::size_t kDataEndRecord = mcap::kRecordPrefixBytes + 4;
-  if (!has_footer_ ||
-      bytes_.size() < 2 * mcap::kMagic.size() + kFooterRecordBytes + kDataEndRecord) {
-    return false;
-  }
-  const std::size_t footer = bytes_.size() - mcap::kMagic.size() - kFooterRecordBytes;
+  const std::optional<std::uint64_t> footer_at = mcap::footer_offset(bytes_);
+  if (!footer_at || *footer_at < mcap::kMagic.size() + kDataEndRecord) return false;
+  const std::uint64_t footer = *footer_at;
   std::uint64_t summary_start;
   std::memcpy(&summary_start, bytes_.data() + footer + mcap::kRecordPrefixBytes,
               sizeof summary_start);
@@ -192,12 +182,9 @@ void McapReader::check_crcs(const Item& item) {
   }
   if (const auto* footer = std::get_if<mcap::Footer>(&item.record)) {
     done_ = true;
-    // The summary's CRC: from its start (or the footer's, without one) to the footer's
-    // summary_offset_start field, inclusive.
-    constexpr std::uint64_t kFooterCrcBytes = mcap::kRecordPrefixBytes + 16;
     const std::uint64_t from = footer->summary_start != 0 ? footer->summary_start : item.offset;
     if (check_crcs_ && footer->summary_crc != 0 && from <= item.offset) {
-      const std::uint32_t crc = crc32_of(bytes_.substr(from, item.offset + kFooterCrcBytes - from));
+      const std::uint32_t crc = summary_crc_of(bytes_, from, item.offset);
       if (crc != footer->summary_crc) {
         fail(item.offset, "Footer",
              "the summary's CRC is " + std::to_string(crc) + ", the file says " +

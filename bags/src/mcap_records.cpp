@@ -199,6 +199,15 @@ Record parse_record(std::uint8_t opcode, std::string_view body) {
   }
 }
 
+std::optional<std::uint64_t> footer_offset(std::string_view file) {
+  if (file.size() < 2 * kMagic.size() + kFooterRecordBytes || !file.ends_with(kMagic)) {
+    return std::nullopt;
+  }
+  const std::uint64_t at = file.size() - kMagic.size() - kFooterRecordBytes;
+  if (file[at] != static_cast<char>(Opcode::footer)) return std::nullopt;
+  return at;
+}
+
 const char* opcode_name(std::uint8_t opcode) {
   static constexpr const char* kNames[] = {
       "record",   "Header",        "Footer",        "Schema",     "Channel",         "Message",

@@ -17,11 +17,8 @@ Ros1BagTopicLog::Ros1BagTopicLog(const std::string& path)
   }
   at_ = kRos1BagVersionLine.size();
   try {
-    std::uint64_t at = at_;
-    const BagRecord header = bag_record_at(bytes_, at);
-    closed_ = number_field<std::uint8_t>(header.header, "op") ==
-                  static_cast<std::uint8_t>(BagOp::bag_header) &&
-              number_field<std::uint64_t>(header.header, "index_pos") != 0;
+    const std::optional<BagHeader> header = bag_header_at(bytes_, at_);
+    closed_ = header && header->index_pos != 0;
   } catch (const CutRecord&) {  // next() reports it
   }
 }

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -17,6 +18,8 @@ namespace imutrack::bags::mcap {
 inline constexpr std::string_view kMagic{"\x89MCAP0\r\n", 8};
 /// What comes before every record's body: its opcode (1 byte) and its length (8).
 inline constexpr std::size_t kRecordPrefixBytes = 9;
+/// A Footer record: its prefix, summary_start and summary_offset_start (u64), summary_crc (u32).
+inline constexpr std::size_t kFooterRecordBytes = kRecordPrefixBytes + 20;
 
 enum class Opcode : std::uint8_t {
   header = 0x01,
@@ -129,5 +132,9 @@ Message parse_message(std::string_view body);
 const char* record_name(const Record& record);
 /// The same by opcode; "record" for one the spec does not define.
 const char* opcode_name(std::uint8_t opcode);
+
+/// The Footer record's offset in a file that ends with one and the closing magic, as every
+/// writer ends a file it closes; nullopt for one cut off before them.
+std::optional<std::uint64_t> footer_offset(std::string_view file);
 
 }  // namespace imutrack::bags::mcap
